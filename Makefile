@@ -1,0 +1,106 @@
+# sphdem build.  `make` builds build/sphdem; see README.md for the rest.
+#   make test        all unit and case-level tests (installs missing packages)
+#   make SAN=1 test  the same under AddressSanitizer + UBSan (build-san/)
+#   make bench       benchmarks, figures into docs/benchmarks.md
+#   make demo        the default case, output in out/demo
+#   make validate    validation runs and ParaView checks, docs/validation.md
+#   PORTABLE=1       no -march=native
+
+CC      ?= gcc
+PKGS    := hdf5 libcjson gsl
+PY      := /usr/bin/python3
+
+ifeq ($(SAN),1)
+BUILD   := build-san
+OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+LDSAN   := -fsanitize=address,undefined
+else
+BUILD   := build
+OPT     := -O3 -g $(if $(PORTABLE),,-march=native)
+LDSAN   :=
+endif
+
+# snprintf truncation is intended where buffers are bounded: no warning for it.
+PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
+CFLAGS  += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Werror \
+           -Wno-unknown-pragmas -Wno-format-truncation -fPIC -Icore $(PKG_CFLAGS)
+LDLIBS  := $(PKG_LIBS) -ldl -lm
+LDFLAGS += -fopenmp $(LDSAN)
+
+CORE_SRC   := $(filter-out core/main.c,$(wildcard core/*.c))
+PLUGIN_SRC := $(wildcard plugins/*/*.c)
+LIB_OBJ    := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(PLUGIN_SRC)) \
+              $(BUILD)/obj/stage_list.o
+UNIT_SRC   := $(wildcard tests/unit/test_*.c)
+UNIT_BIN   := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
+
+.PHONY: all deps deps-validate test bench demo validate docs format tidy clean
+all: $(BUILD)/sphdem
+
+$(BUILD)/obj/%.o: %.c $(wildcard core/*.h plugins/*/*.h)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+# The built-in stage list: every `const sd_stage sd_stage_*` and
+# `const sd_integrator sd_integrator_*` defined in plugins/ (FFmpeg's
+# allfilters pattern: no constructors, a list made at build time).
+$(BUILD)/stage_list.c: $(PLUGIN_SRC) tools/gen_stage_list.sh
+	@mkdir -p $(dir $@)
+	sh tools/gen_stage_list.sh $(PLUGIN_SRC) > $@
+$(BUILD)/obj/stage_list.o: $(BUILD)/stage_list.c core/stage.h
+	$(CC) $(CFLAGS) -c $< -o $@
+
+$(BUILD)/libsphdem.a: $(LIB_OBJ)
+	ar rcs $@ $^
+
+# -rdynamic: plugins loaded with dlopen call the core's functions.
+$(BUILD)/sphdem: $(BUILD)/obj/core/main.o $(BUILD)/libsphdem.a
+	$(CC) $(LDFLAGS) -rdynamic $^ $(LDLIBS) -o $@
+
+$(BUILD)/tests/%: tests/unit/%.c $(BUILD)/libsphdem.a tests/unit/test_util.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -Itests/unit $< $(BUILD)/libsphdem.a $(LDFLAGS) -rdynamic $(LDLIBS) -lcmocka -o $@
+
+# A user plugin, built as a user would: a shared object with sd_plugin.
+$(BUILD)/tests/libsdtest.so: tests/plugin/test_plugin.c core/*.h
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -shared $< -o $@
+
+$(BUILD)/bench_neighbours: tools/bench/bench_neighbours.c $(BUILD)/libsphdem.a
+	$(CC) $(CFLAGS) $< $(BUILD)/libsphdem.a $(LDFLAGS) $(LDLIBS) -o $@
+
+deps:
+	@sh tools/install_deps.sh
+
+deps-validate:
+	@sh tools/install_deps.sh --validate
+
+test: deps
+	$(MAKE) $(BUILD)/sphdem $(UNIT_BIN) $(BUILD)/tests/libsdtest.so
+	BUILD=$(BUILD) PY=$(PY) sh tests/run_tests.sh
+
+bench: deps
+	$(MAKE) $(BUILD)/sphdem $(BUILD)/bench_neighbours
+	BUILD=$(BUILD) sh tools/bench.sh
+
+demo: deps
+	$(MAKE) $(BUILD)/sphdem
+	$(BUILD)/sphdem run cases/ballistic.json --out out/demo
+	@echo "open out/demo/particles.xdmf in ParaView (Xdmf3 reader); summary in out/demo/summary.json"
+
+validate: deps deps-validate
+	$(MAKE) $(BUILD)/sphdem
+	BUILD=$(BUILD) PY=$(PY) sh tools/validate.sh
+
+docs: $(BUILD)/sphdem
+	$(BUILD)/sphdem plugins --markdown > docs/options.md
+
+format:
+	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tools/bench/*.c
+
+tidy:
+	clang-tidy core/*.c plugins/*/*.c -- $(CFLAGS) -I$(BUILD)
+
+clean:
+	rm -rf build build-san

@@ -1,0 +1,33 @@
+/**
+ * @file bodies.h
+ * @brief The rigid-body store owned by the core (filled by DEM stages).
+ *
+ * A case without bodies has n = 0 and allocates nothing.  The pose is the
+ * centre of mass and a unit quaternion taking body-frame vectors to the
+ * world frame; writers (bodies.csv, summary.json, snapshots) read it here.
+ */
+#ifndef SD_BODIES_H
+#define SD_BODIES_H
+
+#include <stddef.h>
+
+#define SD_BODY_NAME_MAX 64
+
+typedef struct sd_body {
+  char name[SD_BODY_NAME_MAX];
+  double mass;          /**< kg */
+  double volume;        /**< m^3 */
+  double inertia[3];    /**< principal moments (kg m^2) */
+  double bbox_body[2][3]; /**< extent in the body frame (m) */
+  double x[3];          /**< centre of mass, world (m) */
+  double q[4];          /**< orientation (w, x, y, z) */
+  double v[3];          /**< velocity of the centre of mass (m/s) */
+  double w[3];          /**< angular velocity, world (rad/s) */
+} sd_body;
+
+typedef struct sd_bodies {
+  size_t n;
+  sd_body *b;
+} sd_bodies;
+
+#endif

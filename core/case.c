@@ -1,0 +1,597 @@
+/** @file case.c  Case file reading, overrides, validation and set-up. */
+#include "case.h"
+
+#include <cJSON.h>
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "options.h"
+
+#define BIG 1e12
+
+/* ---- Sections of the case, each described by one option table. ---- */
+
+typedef struct top_opts {
+  char name[SD_OPT_STR_MAX];
+  char description[SD_OPT_STR_MAX];
+  int dim;
+  double dp;
+} top_opts;
+
+static const sd_option top_table[] = {
+    {"name", "case name", "", SD_OPT_STRING, offsetof(top_opts, name), 0, 0, 0,
+     0, "", {0}},
+    {"description", "one line on what the case is", "", SD_OPT_STRING,
+     offsetof(top_opts, description), 0, 0, 0, 0, "", {0}},
+    {"dim", "2 (x-z plane) or 3", "1", SD_OPT_INT, offsetof(top_opts, dim), 3,
+     2, 3, 1, NULL, {0}},
+    {"dp", "particle spacing", "m", SD_OPT_DOUBLE, offsetof(top_opts, dp), 0,
+     1e-6, 100, 1, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+static const char top_sections[] =
+    "time|physics|domain|particles|integrator|pipeline|output|guard|plugins";
+
+typedef struct time_opts {
+  double end, dt_max, dt_min;
+} time_opts;
+static const sd_option time_table[] = {
+    {"end", "end time of the run", "s", SD_OPT_DOUBLE,
+     offsetof(time_opts, end), 0, 0, 1e9, 1, NULL, {0}},
+    {"dt_max", "largest time step", "s", SD_OPT_DOUBLE,
+     offsetof(time_opts, dt_max), 1e-3, 1e-12, 1e6, 0, NULL, {0}},
+    {"dt_min", "a step below this means the run has collapsed (exit 3)", "s",
+     SD_OPT_DOUBLE, offsetof(time_opts, dt_min), 1e-12, 0, 1e6, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct physics_opts {
+  double gravity[3];
+  double rho0, h_over_dp;
+} physics_opts;
+static const sd_option physics_table[] = {
+    {"gravity", "gravitational acceleration", "m/s^2", SD_OPT_VEC3,
+     offsetof(physics_opts, gravity), 0, -1e6, 1e6, 0, NULL, {0, 0, -9.81}},
+    {"rho0", "reference density of the fluid", "kg/m^3", SD_OPT_DOUBLE,
+     offsetof(physics_opts, rho0), 1000, 1e-6, 1e6, 0, NULL, {0}},
+    {"h_over_dp", "smoothing length over dp (kernel support is 2h)", "1",
+     SD_OPT_DOUBLE, offsetof(physics_opts, h_over_dp), 1.7320508075688772,
+     0.5, 4, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct domain_opts {
+  double min[3], max[3];
+} domain_opts;
+static const sd_option domain_table[] = {
+    {"min", "lower corner of the domain: particles beyond it are lost", "m",
+     SD_OPT_VEC3, offsetof(domain_opts, min), 0, -BIG, BIG, 1, NULL, {0}},
+    {"max", "upper corner of the domain", "m", SD_OPT_VEC3,
+     offsetof(domain_opts, max), 0, -BIG, BIG, 1, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct output_opts {
+  double every;
+} output_opts;
+static const sd_option output_table[] = {
+    {"every", "default interval of the output pipeline", "s", SD_OPT_DOUBLE,
+     offsetof(output_opts, every), 0.01, 1e-9, 1e9, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct guard_opts {
+  int check_every, good_every;
+  double max_lost;
+} guard_opts;
+static const sd_option guard_table[] = {
+    {"check_every", "steps between checks for NaN and lost particles", "1",
+     SD_OPT_INT, offsetof(guard_opts, check_every), 1, 1, 1000000, 0, NULL,
+     {0}},
+    {"good_every", "steps between in-memory copies of the last good state",
+     "1", SD_OPT_INT, offsetof(guard_opts, good_every), 100, 1, 100000000, 0,
+     NULL, {0}},
+    {"max_lost_fraction", "fraction of fluid particles that may leave the "
+     "domain before the run is called unphysical", "1", SD_OPT_DOUBLE,
+     offsetof(guard_opts, max_lost), 0.01, 0, 1, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+/* The tables, for `sphdem plugins --markdown` (docs/options.md). */
+const sd_case_section sd_case_sections[] = {
+    {"(top level)", top_table}, {"time", time_table},
+    {"physics", physics_table}, {"domain", domain_table},
+    {"output", output_table},   {"guard", guard_table},
+    {NULL, NULL}};
+
+/* ---- Reading and overriding ---- */
+
+int sd_case_read(const char *path, cJSON **out, sd_error *err) {
+  *out = NULL;
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return sd_error_set(err, SD_ERR_INPUT, "%s: cannot open: %s", path,
+                        strerror(errno));
+  fseek(f, 0, SEEK_END);
+  long len = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  if (len < 0 || len > (64L << 20)) {
+    fclose(f);
+    return sd_error_set(err, SD_ERR_INPUT, "%s: not a case file (size %ld)",
+                        path, len);
+  }
+  char *text = sd_malloc((size_t)len + 1);
+  size_t got = fread(text, 1, (size_t)len, f);
+  fclose(f);
+  text[got] = '\0';
+  const char *end = NULL;
+  cJSON *root = cJSON_ParseWithOpts(text, &end, 1);
+  if (!root) {
+    /* Point at the line and column where parsing stopped. */
+    int line = 1, col = 1;
+    for (const char *c = text; end && c < end && *c; c++, col++)
+      if (*c == '\n') {
+        line++;
+        col = 0;
+      }
+    sd_error_set(err, SD_ERR_INPUT, "%s:%d:%d: invalid JSON near \"%.20s\"",
+                 path, line, col, end ? end : "");
+    free(text);
+    return SD_ERR_INPUT;
+  }
+  free(text);
+  if (!cJSON_IsObject(root)) {
+    cJSON_Delete(root);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: the top level must be a JSON object", path);
+  }
+  *out = root;
+  return SD_OK;
+}
+
+int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
+  const char *eq = strchr(assignment, '=');
+  if (!eq || eq == assignment)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--set %s: expected KEY=VALUE (e.g. time.end=0.5)",
+                        assignment);
+  char key[512];
+  snprintf(key, sizeof key, "%.*s", (int)(eq - assignment), assignment);
+  cJSON *value = cJSON_Parse(eq + 1);
+  if (!value)
+    value = cJSON_CreateString(eq + 1);
+  /* Split "a.b[2].c" into tokens a, b, [2], c. */
+  cJSON *node = root;
+  char *s = key;
+  char done[512] = "";
+  while (*s) {
+    int is_index = 0;
+    char tok[256];
+    size_t l;
+    if (*s == '[') {
+      l = strcspn(s + 1, "]");
+      snprintf(tok, sizeof tok, "%.*s", (int)l, s + 1);
+      s += l + 1 + (s[l + 1] == ']');
+      is_index = 1;
+    } else {
+      l = strcspn(s, ".[");
+      snprintf(tok, sizeof tok, "%.*s", (int)l, s);
+      s += l;
+      is_index = cJSON_IsArray(node) && l > 0 && isdigit((unsigned char)tok[0]);
+    }
+    if (*s == '.')
+      s++;
+    int last = *s == '\0';
+    if (!*tok) {
+      cJSON_Delete(value);
+      return sd_error_set(err, SD_ERR_INPUT, "--set %s: empty key in path",
+                          assignment);
+    }
+    if (is_index) {
+      char *endp;
+      long k = strtol(tok, &endp, 10);
+      int size = cJSON_IsArray(node) ? cJSON_GetArraySize(node) : -1;
+      if (*endp || k < 0 || k >= size) {
+        cJSON_Delete(value);
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "--set %s: %s[%s] does not exist (%s)", assignment,
+                            *done ? done : "(top level)", tok,
+                            size < 0 ? "not an array"
+                                     : "index out of range");
+      }
+      if (last) {
+        cJSON_ReplaceItemInArray(node, (int)k, value);
+        return SD_OK;
+      }
+      node = cJSON_GetArrayItem(node, (int)k);
+      snprintf(done + strlen(done), sizeof done - strlen(done), "[%ld]", k);
+      continue;
+    }
+    if (!cJSON_IsObject(node)) {
+      cJSON_Delete(value);
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "--set %s: %s is not an object, cannot hold key "
+                          "\"%s\"",
+                          assignment, *done ? done : "(top level)", tok);
+    }
+    cJSON *child = cJSON_GetObjectItemCaseSensitive(node, tok);
+    if (last) {
+      if (child)
+        cJSON_ReplaceItemInObjectCaseSensitive(node, tok, value);
+      else
+        cJSON_AddItemToObject(node, tok, value);
+      return SD_OK;
+    }
+    if (!child)
+      child = cJSON_AddObjectToObject(node, tok);
+    node = child;
+    snprintf(done + strlen(done), sizeof done - strlen(done), "%s%s",
+             *done ? "." : "", tok);
+  }
+  cJSON_Delete(value);
+  return SD_OK;
+}
+
+/* ---- Set-up ---- */
+
+static const char *const phase_key[SD_NPHASES] = {"rates", "after_step",
+                                                  "output"};
+
+/* Resolve the names of one pipeline list, appending unknown ones to `bad`. */
+static int read_pipeline_list(sd_sim *sim, const cJSON *list, int phase,
+                              double every_default, char *bad, size_t nbad,
+                              sd_error *err) {
+  char path[128], b[96];
+  snprintf(path, sizeof path, "pipeline.%s", phase_key[phase]);
+  if (!cJSON_IsArray(list))
+    return sd_error_set(err, SD_ERR_INPUT, "%s = %s must be an array of stages",
+                        path, sd_json_brief(list, b, sizeof b));
+  int n = cJSON_GetArraySize(list);
+  sim->pipe[phase] = sd_calloc((size_t)n, sizeof(sd_instance));
+  sim->npipe[phase] = n;
+  for (int k = 0; k < n; k++) {
+    const cJSON *item = cJSON_GetArrayItem(list, k);
+    sd_instance *in = &sim->pipe[phase][k];
+    snprintf(in->path, sizeof in->path, "%s[%d]", path, k);
+    in->every = every_default;
+    const cJSON *name = cJSON_IsString(item)
+                            ? item
+                            : cJSON_GetObjectItemCaseSensitive(item, "stage");
+    if (!cJSON_IsString(name))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s = %s must be a stage name or an object with "
+                          "\"stage\"",
+                          in->path, sd_json_brief(item, b, sizeof b));
+    in->stage = sd_stage_find(name->valuestring);
+    if (!in->stage) {
+      size_t used = strlen(bad);
+      snprintf(bad + used, nbad - used, "%s%s = \"%s\"", used ? "; " : "",
+               in->path, name->valuestring);
+      continue;
+    }
+    if (!(in->stage->phases & (1u << phase))) {
+      char allowed[64] = "";
+      for (int p = 0; p < SD_NPHASES; p++)
+        if (in->stage->phases & (1u << p))
+          snprintf(allowed + strlen(allowed), sizeof allowed - strlen(allowed),
+                   "%s%s", *allowed ? "|" : "", phase_key[p]);
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s = \"%s\": this stage runs in pipeline.%s, not "
+                          "in %s",
+                          in->path, in->stage->name, allowed, path);
+    }
+  }
+  return SD_OK;
+}
+
+/* Options of every resolved instance; run after all names are known. */
+static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
+                                 sd_error *err) {
+  char b[96], p[256];
+  for (int phase = 0; phase < SD_NPHASES; phase++)
+    for (int k = 0; k < sim->npipe[phase]; k++) {
+      sd_instance *in = &sim->pipe[phase][k];
+      const cJSON *item = cJSON_GetArrayItem(lists[phase], k);
+      const cJSON *obj = cJSON_IsObject(item) ? item : NULL;
+      const sd_stage *st = in->stage;
+      if (st->version < 1 || st->version > SD_STAGE_V1)
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s: stage \"%s\" has interface version %d, this "
+                            "core knows 1..%d",
+                            in->path, st->name, st->version, SD_STAGE_V1);
+      in->priv = sd_calloc(1, st->priv_size ? st->priv_size : 1);
+      const char *reserved =
+          phase == SD_PHASE_OUTPUT ? "stage|name|every" : "stage|name";
+      int rc = sd_options_apply(st->options, obj, in->path, reserved, in->priv,
+                                err);
+      if (rc)
+        return rc;
+      const cJSON *nm = obj ? cJSON_GetObjectItemCaseSensitive(obj, "name") : NULL;
+      if (nm) {
+        sd_path_key(p, sizeof p, in->path, "name");
+        if (!cJSON_IsString(nm) || !*nm->valuestring ||
+            strlen(nm->valuestring) >= sizeof in->name)
+          return sd_error_set(err, SD_ERR_INPUT,
+                              "%s = %s must be a non-empty string", p,
+                              sd_json_brief(nm, b, sizeof b));
+        snprintf(in->name, sizeof in->name, "%s", nm->valuestring);
+      } else if (st->flags & SD_STAGE_PROBE) {
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s.name is required: it names the probe's column "
+                            "in probes.csv",
+                            in->path);
+      }
+      const cJSON *ev = obj ? cJSON_GetObjectItemCaseSensitive(obj, "every") : NULL;
+      if (ev) {
+        sd_path_key(p, sizeof p, in->path, "every");
+        if (!cJSON_IsNumber(ev) || !(ev->valuedouble > 0) ||
+            !isfinite(ev->valuedouble))
+          return sd_error_set(err, SD_ERR_INPUT,
+                              "%s = %s must be a positive number of seconds",
+                              p, sd_json_brief(ev, b, sizeof b));
+        in->every = ev->valuedouble;
+      }
+      if (*in->name)
+        snprintf(in->label, sizeof in->label, "%s@%s", st->name, in->name);
+      else
+        snprintf(in->label, sizeof in->label, "%s", st->name);
+    }
+  return SD_OK;
+}
+
+static int read_plugins(const cJSON *list, const char *case_path,
+                        sd_error *err) {
+  char b[96], p[64];
+  if (!list)
+    return SD_OK;
+  if (!cJSON_IsArray(list))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "plugins = %s must be an array of file names",
+                        sd_json_brief(list, b, sizeof b));
+  for (int k = 0; k < cJSON_GetArraySize(list); k++) {
+    const cJSON *it = cJSON_GetArrayItem(list, k);
+    snprintf(p, sizeof p, "plugins[%d]", k);
+    if (!cJSON_IsString(it))
+      return sd_error_set(err, SD_ERR_INPUT, "%s = %s must be a file name", p,
+                          sd_json_brief(it, b, sizeof b));
+    /* Relative to the case file, so a case and its plugin travel together. */
+    char file[4096];
+    const char *slash = strrchr(case_path, '/');
+    if (it->valuestring[0] != '/' && slash)
+      snprintf(file, sizeof file, "%.*s/%s", (int)(slash - case_path),
+               case_path, it->valuestring);
+    else
+      snprintf(file, sizeof file, "%s", it->valuestring);
+    int rc = sd_plugin_load(file, p, err);
+    if (rc)
+      return rc;
+  }
+  return SD_OK;
+}
+
+int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
+                 sd_error *err) {
+  memset(sim, 0, sizeof *sim);
+  sd_particles_init(&sim->P);
+  sd_grid_init(&sim->grid);
+  sim->case_json = json;
+  snprintf(sim->case_path, sizeof sim->case_path, "%s", case_path);
+  sim->threads = 1;
+  char b[96];
+
+  top_opts top;
+  int rc = sd_options_apply(top_table, json, "", top_sections, &top, err);
+  if (rc)
+    return rc;
+  snprintf(sim->name, sizeof sim->name, "%s", top.name);
+  sim->dim = top.dim;
+  sim->dp = top.dp;
+
+  time_opts tm;
+  physics_opts ph;
+  domain_opts dom;
+  output_opts out;
+  guard_opts gd;
+  const cJSON *sec;
+  sec = cJSON_GetObjectItemCaseSensitive(json, "time");
+  if (!sec)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "time is required: an object with at least \"end\"");
+  if ((rc = sd_options_apply(time_table, sec, "time", NULL, &tm, err)))
+    return rc;
+  if ((rc = sd_options_apply(physics_table,
+                             cJSON_GetObjectItemCaseSensitive(json, "physics"),
+                             "physics", NULL, &ph, err)))
+    return rc;
+  sec = cJSON_GetObjectItemCaseSensitive(json, "domain");
+  if (!sec)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "domain is required: {\"min\": [x,y,z], \"max\": "
+                        "[x,y,z]}");
+  if ((rc = sd_options_apply(domain_table, sec, "domain", NULL, &dom, err)))
+    return rc;
+  if ((rc = sd_options_apply(output_table,
+                             cJSON_GetObjectItemCaseSensitive(json, "output"),
+                             "output", NULL, &out, err)))
+    return rc;
+  if ((rc = sd_options_apply(guard_table,
+                             cJSON_GetObjectItemCaseSensitive(json, "guard"),
+                             "guard", NULL, &gd, err)))
+    return rc;
+  if (tm.dt_min >= tm.dt_max)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "time.dt_min = %g must be below time.dt_max = %g",
+                        tm.dt_min, tm.dt_max);
+  sim->t_end = tm.end;
+  sim->dt_max = tm.dt_max;
+  sim->dt_min = tm.dt_min;
+  memcpy(sim->gravity, ph.gravity, sizeof ph.gravity);
+  sim->rho0 = ph.rho0;
+  sim->h = ph.h_over_dp * sim->dp;
+  if (sim->dim == 2)
+    dom.min[1] = dom.max[1] = sim->gravity[1] = 0;
+  for (int d = 0; d < 3; d++) {
+    if (sim->dim == 2 && d == 1)
+      continue;
+    if (!(dom.max[d] > dom.min[d]))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "domain: empty: max[%d] = %g is not above min[%d] = "
+                          "%g",
+                          d, dom.max[d], d, dom.min[d]);
+  }
+  memcpy(sim->domain_min, dom.min, sizeof dom.min);
+  memcpy(sim->domain_max, dom.max, sizeof dom.max);
+  sim->guard_check_every = gd.check_every;
+  sim->guard_good_every = gd.good_every;
+  sim->guard_max_lost = gd.max_lost;
+
+  /* Geometry. */
+  const cJSON *parts = cJSON_GetObjectItemCaseSensitive(json, "particles");
+  if (parts && !cJSON_IsArray(parts))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "particles = %s must be an array of regions",
+                        sd_json_brief(parts, b, sizeof b));
+  sim->ngeom = parts ? cJSON_GetArraySize(parts) : 0;
+  sim->geom = sd_calloc((size_t)sim->ngeom, sizeof(sd_geom));
+  for (int k = 0; k < sim->ngeom; k++) {
+    char p[64];
+    sd_path_index(p, sizeof p, "particles", k);
+    if ((rc = sd_geom_parse(cJSON_GetArrayItem(parts, k), p, sim->dim,
+                            &sim->geom[k], err)))
+      return rc;
+  }
+  if ((rc = sd_geom_check(sim->geom, sim->ngeom, sim, err)))
+    return rc;
+  sim->n_planned = 0;
+  for (int k = 0; k < sim->ngeom; k++)
+    sim->n_planned += sd_geom_generate(&sim->geom[k], sim, 0);
+
+  /* Plugins before names: a case may name stages its plugin brings. */
+  if ((rc = read_plugins(cJSON_GetObjectItemCaseSensitive(json, "plugins"),
+                         case_path, err)))
+    return rc;
+
+  /* Integrator. */
+  const cJSON *ig = cJSON_GetObjectItemCaseSensitive(json, "integrator");
+  const cJSON *ty = ig ? cJSON_GetObjectItemCaseSensitive(ig, "type") : NULL;
+  if (ig && !cJSON_IsObject(ig))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "integrator = %s must be an object {\"type\": ...}",
+                        sd_json_brief(ig, b, sizeof b));
+  if (ty && !cJSON_IsString(ty))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "integrator.type = %s must be a string",
+                        sd_json_brief(ty, b, sizeof b));
+  const char *iname = ty ? ty->valuestring : "symplectic";
+  sim->integrator = sd_integrator_find(iname);
+  if (!sim->integrator)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "integrator.type = \"%s\": unknown integrator (see "
+                        "`sphdem plugins`)",
+                        iname);
+  sim->integrator_priv = sd_calloc(1, sim->integrator->priv_size + 1);
+  if ((rc = sd_options_apply(sim->integrator->options, ig, "integrator",
+                             "type", sim->integrator_priv, err)))
+    return rc;
+
+  /* Pipeline: every name first, all unknown ones in one message. */
+  const cJSON *pl = cJSON_GetObjectItemCaseSensitive(json, "pipeline");
+  if (pl && !cJSON_IsObject(pl))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "pipeline = %s must be an object with rates, "
+                        "after_step, output",
+                        sd_json_brief(pl, b, sizeof b));
+  for (const cJSON *it = pl ? pl->child : NULL; it; it = it->next) {
+    int known = 0;
+    for (int p = 0; p < SD_NPHASES; p++)
+      known |= strcmp(it->string, phase_key[p]) == 0;
+    if (!known)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "pipeline.%s: unknown key (allowed here: rates, "
+                          "after_step, output)",
+                          it->string);
+  }
+  const cJSON *lists[SD_NPHASES];
+  char bad[1024] = "";
+  for (int p = 0; p < SD_NPHASES; p++) {
+    lists[p] = pl ? cJSON_GetObjectItemCaseSensitive(pl, phase_key[p]) : NULL;
+    if (lists[p] && (rc = read_pipeline_list(sim, lists[p], p, out.every, bad,
+                                             sizeof bad, err)))
+      return rc;
+  }
+  if (*bad)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: unknown stage%s (see `sphdem plugins`)", bad,
+                        strchr(bad, ';') ? "s" : "");
+  return read_instance_options(sim, lists, err);
+}
+
+/* ---- Memory ---- */
+
+double sd_machine_memory_available(void) {
+  FILE *f = fopen("/proc/meminfo", "r");
+  if (!f)
+    return 0;
+  char line[256];
+  double kb = 0;
+  while (fgets(line, sizeof line, f))
+    if (sscanf(line, "MemAvailable: %lf kB", &kb) == 1)
+      break;
+  fclose(f);
+  return kb * 1024.0;
+}
+
+double sd_sim_memory_estimate(const sd_sim *sim) {
+  /* Per particle: the fields so far, their growth slack (x1.5), the sort
+   * scratch (8 B) and grid keys and permutation (12 B), the guard's good
+   * copy of the state, and 96 B for fields the stages register at init. */
+  double field = (double)sd_particles_bytes_per_particle(&sim->P) + 96.0;
+  double per = 1.5 * (field + 8.0 + 12.0) + field;
+  return 32e6 + per * (double)sim->n_planned;
+}
+
+int sd_sim_allocate(sd_sim *sim, sd_error *err) {
+  double need = sd_sim_memory_estimate(sim);
+  double have = sd_machine_memory_available();
+  if (have > 0 && need > have)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "dp = %g: %zu particles need about %.1f GiB, more "
+                        "than the %.1f GiB this machine has free",
+                        sim->dp, sim->n_planned, need / 1073741824.0,
+                        have / 1073741824.0);
+  sd_particles_resize(&sim->P, 0);
+  for (int k = 0; k < sim->ngeom; k++)
+    sd_geom_generate(&sim->geom[k], sim, 1);
+  int rc = SD_OK;
+  if (sim->integrator->init &&
+      (rc = sim->integrator->init(sim, sim->integrator_priv, err)))
+    return rc;
+  for (int phase = 0; phase < SD_NPHASES; phase++)
+    for (int k = 0; k < sim->npipe[phase]; k++) {
+      sd_instance *in = &sim->pipe[phase][k];
+      in->inited = 1;
+      if (in->stage->init && (rc = in->stage->init(sim, in->priv, err)))
+        return rc;
+    }
+  return SD_OK;
+}
+
+void sd_sim_free(sd_sim *sim) {
+  for (int phase = 0; phase < SD_NPHASES; phase++) {
+    for (int k = 0; k < sim->npipe[phase]; k++) {
+      sd_instance *in = &sim->pipe[phase][k];
+      if (in->inited && in->stage->uninit)
+        in->stage->uninit(sim, in->priv);
+      free(in->priv);
+    }
+    free(sim->pipe[phase]);
+  }
+  if (sim->integrator && sim->integrator->uninit && sim->integrator_priv)
+    sim->integrator->uninit(sim, sim->integrator_priv);
+  free(sim->integrator_priv);
+  free(sim->geom);
+  free(sim->bodies.b);
+  sd_particles_free(&sim->P);
+  sd_particles_free(&sim->good);
+  sd_grid_free(&sim->grid);
+  cJSON_Delete(sim->case_json);
+  memset(sim, 0, sizeof *sim);
+}

@@ -1,0 +1,190 @@
+/** @file checkpoint.c  Atomic full-state checkpoints and restart. */
+#include "checkpoint.h"
+
+#include <cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "h5util.h"
+
+/* Numbers stored per body, in this order (names are stored apart). */
+#define BODY_NUMS 24
+static void body_pack(const sd_body *b, double *o) {
+  int k = 0;
+  o[k++] = b->mass;
+  o[k++] = b->volume;
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->inertia[d];
+  for (int s = 0; s < 2; s++)
+    for (int d = 0; d < 3; d++)
+      o[k++] = b->bbox_body[s][d];
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->x[d];
+  for (int d = 0; d < 4; d++)
+    o[k++] = b->q[d];
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->v[d];
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->w[d];
+}
+static void body_unpack(sd_body *b, const double *o) {
+  int k = 0;
+  b->mass = o[k++];
+  b->volume = o[k++];
+  for (int d = 0; d < 3; d++)
+    b->inertia[d] = o[k++];
+  for (int s = 0; s < 2; s++)
+    for (int d = 0; d < 3; d++)
+      b->bbox_body[s][d] = o[k++];
+  for (int d = 0; d < 3; d++)
+    b->x[d] = o[k++];
+  for (int d = 0; d < 4; d++)
+    b->q[d] = o[k++];
+  for (int d = 0; d < 3; d++)
+    b->v[d] = o[k++];
+  for (int d = 0; d < 3; d++)
+    b->w[d] = o[k++];
+}
+
+int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
+                        long step, const char *path, sd_error *err) {
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  sd_h5_quiet();
+  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  if (f < 0)
+    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot create checkpoint", tmp);
+  int bad = 0;
+  bad |= sd_h5_attr_write_double(f, "format_version", 1);
+  bad |= sd_h5_attr_write_double(f, "t", t);
+  bad |= sd_h5_attr_write_double(f, "step", (double)step);
+  bad |= sd_h5_attr_write_double(f, "n", (double)P->n);
+  bad |= sd_h5_attr_write_double(f, "n_lost", (double)sim->n_lost);
+  char *text = cJSON_PrintUnformatted(sim->case_json);
+  bad |= sd_h5_write_string(f, "case", text);
+  cJSON_free(text);
+  hid_t g = H5Gcreate2(f, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  bad |= g < 0;
+  for (int k = 0; g >= 0 && k < P->nfields; k++) {
+    const sd_field *fd = &P->field[k];
+    if (!(fd->flags & SD_FIELD_CHECKPOINT))
+      continue;
+    hid_t gf = H5Gcreate2(g, fd->name, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    for (int c = 0; c < fd->ncomp; c++) {
+      char nm[8];
+      snprintf(nm, sizeof nm, "c%d", c);
+      bad |= sd_h5_write(gf, nm, fd->type, P->n, 1, fd->comp[c]);
+    }
+    H5Gclose(gf);
+  }
+  if (g >= 0)
+    H5Gclose(g);
+  size_t nb = sim->bodies.n;
+  double *buf = sd_malloc((nb ? nb : 1) * BODY_NUMS * sizeof *buf);
+  for (size_t i = 0; i < nb; i++)
+    body_pack(&sim->bodies.b[i], buf + i * BODY_NUMS);
+  bad |= sd_h5_write(f, "bodies", SD_F64, nb, BODY_NUMS, buf);
+  free(buf);
+  bad |= H5Fclose(f) < 0;
+  if (bad) {
+    unlink(tmp);
+    return sd_error_set(err, SD_ERR_FAIL, "%s: writing the checkpoint failed",
+                        tmp);
+  }
+  /* rename() is atomic: a reader sees the old checkpoint or the new one. */
+  if (rename(tmp, path) != 0)
+    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot rename to %s", tmp,
+                        path);
+  return SD_OK;
+}
+
+static hid_t open_checkpoint(const char *path, sd_error *err) {
+  sd_h5_quiet();
+  if (access(path, R_OK) != 0) {
+    sd_error_set(err, SD_ERR_INPUT, "--restart %s: no such file", path);
+    return -1;
+  }
+  hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
+  double v;
+  if (f < 0 || sd_h5_attr_read_double(f, "format_version", &v) || v != 1) {
+    if (f >= 0)
+      H5Fclose(f);
+    sd_error_set(err, SD_ERR_INPUT,
+                 "--restart %s: not a sphdem checkpoint (format 1)", path);
+    return -1;
+  }
+  return f;
+}
+
+int sd_checkpoint_read_case(const char *path, cJSON **json, sd_error *err) {
+  *json = NULL;
+  hid_t f = open_checkpoint(path, err);
+  if (f < 0)
+    return err->code;
+  char *text = sd_h5_read_string(f, "case");
+  H5Fclose(f);
+  *json = text ? cJSON_Parse(text) : NULL;
+  free(text);
+  if (!*json)
+    return sd_error_set(err, SD_ERR_INPUT, "--restart %s: stored case unreadable",
+                        path);
+  return SD_OK;
+}
+
+int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
+  hid_t f = open_checkpoint(path, err);
+  if (f < 0)
+    return err->code;
+  double t, step, n, lost;
+  int bad = sd_h5_attr_read_double(f, "t", &t) |
+            sd_h5_attr_read_double(f, "step", &step) |
+            sd_h5_attr_read_double(f, "n", &n) |
+            sd_h5_attr_read_double(f, "n_lost", &lost);
+  sd_particles *P = &sim->P;
+  if (!bad)
+    sd_particles_resize(P, (size_t)n);
+  hid_t g = bad ? -1 : H5Gopen2(f, "fields", H5P_DEFAULT);
+  for (int k = 0; g >= 0 && !bad && k < P->nfields; k++) {
+    sd_field *fd = &P->field[k];
+    if (!(fd->flags & SD_FIELD_CHECKPOINT))
+      continue;
+    if (H5Lexists(g, fd->name, H5P_DEFAULT) <= 0) {
+      H5Gclose(g);
+      H5Fclose(f);
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "--restart %s: field \"%s\" is missing: was it "
+                          "written by a different case or pipeline?",
+                          path, fd->name);
+    }
+    hid_t gf = H5Gopen2(g, fd->name, H5P_DEFAULT);
+    for (int c = 0; c < fd->ncomp; c++) {
+      char nm[8];
+      snprintf(nm, sizeof nm, "c%d", c);
+      bad |= sd_h5_read(gf, nm, fd->type, fd->comp[c], P->n) != (long)P->n;
+    }
+    H5Gclose(gf);
+  }
+  if (g >= 0)
+    H5Gclose(g);
+  long nb = sd_h5_size(f, "bodies");
+  if (!bad && nb >= 0 && (size_t)nb == sim->bodies.n * BODY_NUMS && nb > 0) {
+    double *buf = sd_malloc((size_t)nb * sizeof *buf);
+    bad |= sd_h5_read(f, "bodies", SD_F64, buf, (size_t)nb) != nb;
+    for (size_t i = 0; !bad && i < sim->bodies.n; i++)
+      body_unpack(&sim->bodies.b[i], buf + i * BODY_NUMS);
+    free(buf);
+  } else if (nb != (long)(sim->bodies.n * BODY_NUMS)) {
+    bad = 1;
+  }
+  H5Fclose(f);
+  if (bad)
+    return sd_error_set(err, SD_ERR_INPUT, "--restart %s: unreadable or does "
+                        "not match the case", path);
+  sim->t = t;
+  sim->step = (long)step;
+  sim->n_lost = (size_t)lost;
+  sim->restarted = 1;
+  return SD_OK;
+}

@@ -1,0 +1,233 @@
+/** @file geometry.c  Lattice fills for fluid boxes, tanks and obstacles. */
+#include "geometry.h"
+
+#include <cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <stddef.h>
+#include <string.h>
+
+#include "case.h"
+#include "options.h"
+#include "sim.h"
+
+#define BIG 1e12
+
+static const sd_option geom_options[] = {
+    {"type", "what to build", "", SD_OPT_CHOICE, offsetof(sd_geom, type), 0, 0,
+     0, 1, "fluid_box|tank|box_obstacle", {0}},
+    {"name", "label in messages and output", "", SD_OPT_STRING,
+     offsetof(sd_geom, name), 0, 0, 0, 0, "", {0}},
+    {"min", "lower corner (inner corner for a tank)", "m", SD_OPT_VEC3,
+     offsetof(sd_geom, min), 0, -BIG, BIG, 1, NULL, {0}},
+    {"max", "upper corner (inner corner for a tank)", "m", SD_OPT_VEC3,
+     offsetof(sd_geom, max), 0, -BIG, BIG, 1, NULL, {0}},
+    {"velocity", "initial velocity (fluid_box)", "m/s", SD_OPT_VEC3,
+     offsetof(sd_geom, velocity), 0, -BIG, BIG, 0, NULL, {0, 0, 0}},
+    {"open_top", "tank without a lid (tank)", "", SD_OPT_BOOL,
+     offsetof(sd_geom, open_top), 1, 0, 1, 0, NULL, {0}},
+    {"layers", "boundary particle layers; 0: ceil(2h/dp), the kernel support",
+     "1", SD_OPT_INT, offsetof(sd_geom, layers), 0, 0, 64, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+const sd_option *sd_geom_options(void) { return geom_options; }
+
+int sd_geom_parse(const cJSON *obj, const char *path, int dim, sd_geom *g,
+                  sd_error *err) {
+  memset(g, 0, sizeof *g);
+  int rc = sd_options_apply(geom_options, obj, path, NULL, g, err);
+  if (rc)
+    return rc;
+  snprintf(g->path, sizeof g->path, "%s", path);
+  /* Keys that mean nothing for this type are errors too: a velocity on a
+   * tank is a mistake the user wants to hear about. */
+  static const char *const only[][2] = {{"velocity", "fluid_box"},
+                                        {"open_top", "tank"},
+                                        {"layers", "tank|box_obstacle"}};
+  char tn[32];
+  sd_choice_name(geom_options[0].choices, g->type, tn, sizeof tn);
+  for (size_t k = 0; k < sizeof only / sizeof only[0]; k++)
+    if (cJSON_GetObjectItemCaseSensitive(obj, only[k][0]) &&
+        !strstr(only[k][1], tn))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.%s: not allowed for type \"%s\" (only %s)", path,
+                          only[k][0], tn, only[k][1]);
+  if (dim == 2) {
+    g->min[1] = g->max[1] = 0;
+    g->velocity[1] = 0;
+  }
+  for (int d = 0; d < 3; d++) {
+    if (dim == 2 && d == 1)
+      continue;
+    if (!(g->max[d] > g->min[d]))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: empty region: max[%d] = %g is not above "
+                          "min[%d] = %g",
+                          path, d, g->max[d], d, g->min[d]);
+  }
+  return SD_OK;
+}
+
+/* Lattice counts and spacings of an entry; see the file comment. */
+typedef struct lattice {
+  long n[3];     /* points along each axis inside [min, max] */
+  double s[3];   /* spacing along each axis */
+  int layers;    /* wall layers */
+} lattice;
+
+static void make_lattice(const sd_geom *g, const sd_sim *sim, lattice *L) {
+  L->layers = g->layers ? g->layers : (int)ceil(2.0 * sim->h / sim->dp - 1e-9);
+  for (int d = 0; d < 3; d++) {
+    double ext = g->max[d] - g->min[d];
+    if (sim->dim == 2 && d == 1) {
+      L->n[d] = 1;
+      L->s[d] = 1.0;
+      continue;
+    }
+    if (g->type == SD_GEOM_FLUID_BOX) {
+      L->n[d] = (long)floor(ext / sim->dp + 1e-9);
+      L->s[d] = sim->dp;
+    } else {
+      L->n[d] = (long)floor(ext / sim->dp + 0.5);
+      if (L->n[d] < 1)
+        L->n[d] = 1;
+      L->s[d] = ext / (double)L->n[d];
+    }
+  }
+}
+
+/* Does lattice point (i, j, k) belong to the entry? */
+static int keep_point(const sd_geom *g, const lattice *L, int dim, long i,
+                      long j, long k) {
+  const long idx[3] = {i, j, k};
+  if (g->type == SD_GEOM_FLUID_BOX)
+    return 1;
+  int outside = 0, near_face = 0;
+  for (int d = 0; d < 3; d++) {
+    if (dim == 2 && d == 1)
+      continue;
+    if (idx[d] < 0 || idx[d] >= L->n[d])
+      outside = 1;
+    if (idx[d] < L->layers || idx[d] >= L->n[d] - L->layers)
+      near_face = 1;
+  }
+  return g->type == SD_GEOM_TANK ? outside : near_face;
+}
+
+size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
+  lattice L;
+  make_lattice(g, sim, &L);
+  const int dim = sim->dim;
+  long lo[3] = {0, 0, 0}, hi[3];
+  for (int d = 0; d < 3; d++)
+    hi[d] = L.n[d];
+  if (g->type == SD_GEOM_TANK)
+    for (int d = 0; d < 3; d++) {
+      if (dim == 2 && d == 1)
+        continue;
+      lo[d] = -L.layers;
+      hi[d] = L.n[d] + ((d == 2 && g->open_top) ? 0 : L.layers);
+    }
+  const int kind = g->type == SD_GEOM_FLUID_BOX ? SD_KIND_FLUID : SD_KIND_WALL;
+  const double vol = L.s[0] * L.s[2] * (dim == 3 ? L.s[1] : 1.0);
+  size_t count = 0;
+  sd_particles *P = &sim->P;
+  for (long k = lo[2]; k < hi[2]; k++)
+    for (long j = lo[1]; j < hi[1]; j++)
+      for (long i = lo[0]; i < hi[0]; i++) {
+        if (!keep_point(g, &L, dim, i, j, k))
+          continue;
+        count++;
+        if (!write)
+          continue;
+        size_t m = P->n;
+        sd_particles_resize(P, m + 1);
+        const long idx[3] = {i, j, k};
+        for (int d = 0; d < 3; d++) {
+          sd_f64(P, SD_POS, d)[m] =
+              (dim == 2 && d == 1) ? 0.0
+                                   : g->min[d] + ((double)idx[d] + 0.5) * L.s[d];
+          sd_f64(P, SD_VEL, d)[m] = kind == SD_KIND_FLUID ? g->velocity[d] : 0;
+        }
+        sd_f64(P, SD_RHO, 0)[m] = sim->rho0;
+        sd_f64(P, SD_MASS, 0)[m] = sim->rho0 * vol;
+        sd_i8(P, SD_KINDF)[m] = (int8_t)kind;
+        sd_i32(P, SD_BODY)[m] = -1;
+        sd_i64(P, SD_ID)[m] = (int64_t)m;
+      }
+  return count;
+}
+
+/* Outer box of an entry: where its particles can be. */
+static void outer_box(const sd_geom *g, const sd_sim *sim, double lo[3],
+                      double hi[3]) {
+  lattice L;
+  make_lattice(g, sim, &L);
+  for (int d = 0; d < 3; d++) {
+    double pad = (g->type == SD_GEOM_TANK) ? L.layers * L.s[d] : 0;
+    if (sim->dim == 2 && d == 1)
+      pad = 0;
+    lo[d] = g->min[d] - pad;
+    hi[d] = g->max[d] + ((d == 2 && g->type == SD_GEOM_TANK && g->open_top) ? 0 : pad);
+  }
+}
+
+static int boxes_overlap(const double alo[3], const double ahi[3],
+                         const double blo[3], const double bhi[3], int dim) {
+  for (int d = 0; d < 3; d++) {
+    if (dim == 2 && d == 1)
+      continue;
+    double tol = 1e-12 * (1.0 + fabs(ahi[d]) + fabs(bhi[d]));
+    if (ahi[d] <= blo[d] + tol || bhi[d] <= alo[d] + tol)
+      return 0;
+  }
+  return 1;
+}
+
+int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
+  for (int a = 0; a < n; a++) {
+    if (sd_geom_generate(&g[a], (sd_sim *)sim, 0) == 0)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: region is thinner than dp = %g: it holds no "
+                          "particle",
+                          g[a].path, sim->dp);
+    double lo[3], hi[3];
+    outer_box(&g[a], sim, lo, hi);
+    for (int d = 0; d < 3; d++)
+      if (lo[d] < sim->domain_min[d] || hi[d] > sim->domain_max[d])
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s: its particles reach %c = [%g, %g], outside "
+                            "domain [%g, %g]",
+                            g[a].path, "xyz"[d], lo[d], hi[d],
+                            sim->domain_min[d], sim->domain_max[d]);
+    for (int b = 0; b < a; b++) {
+      const sd_geom *A = &g[a], *B = &g[b];
+      if (A->type == SD_GEOM_TANK && B->type == SD_GEOM_TANK)
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s: a second tank (the first is %s)", A->path,
+                            B->path);
+      if (A->type == SD_GEOM_TANK || B->type == SD_GEOM_TANK) {
+        /* Everything else must lie inside the tank's inner box. */
+        const sd_geom *T = A->type == SD_GEOM_TANK ? A : B;
+        const sd_geom *O = A->type == SD_GEOM_TANK ? B : A;
+        for (int d = 0; d < 3; d++) {
+          if (sim->dim == 2 && d == 1)
+            continue;
+          double tol = 1e-12 * (1 + fabs(T->max[d]));
+          if (O->min[d] < T->min[d] - tol ||
+              (O->max[d] > T->max[d] + tol && !(d == 2 && T->open_top)))
+            return sd_error_set(err, SD_ERR_INPUT,
+                                "%s overlaps the tank wall of %s along %c: "
+                                "[%g, %g] is not inside [%g, %g]",
+                                O->path, T->path, "xyz"[d], O->min[d],
+                                O->max[d], T->min[d], T->max[d]);
+        }
+        continue;
+      }
+      if (boxes_overlap(A->min, A->max, B->min, B->max, sim->dim))
+        return sd_error_set(err, SD_ERR_INPUT, "%s overlaps %s", A->path,
+                            B->path);
+    }
+  }
+  return SD_OK;
+}

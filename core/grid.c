@@ -1,0 +1,146 @@
+/** @file grid.c  Cell binning and the stable parallel counting sort. */
+#include "grid.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+#include "sd_error.h"
+
+void sd_grid_init(sd_grid *g) { memset(g, 0, sizeof *g); }
+
+void sd_grid_free(sd_grid *g) {
+  free(g->start);
+  free(g->cell_of);
+  free(g->perm);
+  free(g->hist);
+  memset(g, 0, sizeof *g);
+}
+
+static int max_threads(void) {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
+/* Bounding box of the positions; returns 0 if all are finite. */
+static int bounding_box(const sd_particles *p, double lo[3], double hi[3]) {
+  int bad = 0;
+  for (int d = 0; d < 3; d++) {
+    const double *restrict x = sd_f64(p, SD_POS, d);
+    double a = INFINITY, b = -INFINITY;
+#pragma omp parallel for reduction(min : a) reduction(max : b) reduction(| : bad)
+    for (size_t i = 0; i < p->n; i++) {
+      a = fmin(a, x[i]);
+      b = fmax(b, x[i]);
+      bad |= !isfinite(x[i]);
+    }
+    lo[d] = a;
+    hi[d] = b;
+  }
+  return bad ? -1 : 0;
+}
+
+int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
+  const size_t n = p->n;
+  g->built = 0;
+  g->cell = cell;
+  double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
+  if (n && bounding_box(p, lo, hi))
+    return -1;
+  double total = 1;
+  for (int d = 0; d < 3; d++) {
+    g->origin[d] = lo[d];
+    double span = hi[d] - lo[d];
+    g->nc[d] = (int)floor(span / cell) + 1;
+    total *= g->nc[d];
+  }
+  if (!(total < 2147483647.0))
+    return -1;
+  g->ncells = (size_t)total;
+
+  const int nt = max_threads();
+  if (n > g->cap_n) {
+    g->cap_n = n + n / 4;
+    g->cell_of = sd_realloc(g->cell_of, g->cap_n * sizeof *g->cell_of);
+    g->perm = sd_realloc(g->perm, g->cap_n * sizeof *g->perm);
+  }
+  if (g->ncells + 1 > g->cap_cells) {
+    g->cap_cells = g->ncells + 1;
+    g->start = sd_realloc(g->start, g->cap_cells * sizeof *g->start);
+  }
+  /* Per-thread histograms make the scatter both parallel and stable; when
+   * cells far outnumber particles one histogram is cheaper. */
+  const int nh = (g->ncells > 4 * n + 1024) ? 1 : nt;
+  if ((size_t)nh * g->ncells > g->cap_hist) {
+    g->cap_hist = (size_t)nh * g->ncells;
+    g->hist = sd_realloc(g->hist, g->cap_hist * sizeof *g->hist);
+  }
+
+  const double inv = 1.0 / cell;
+  const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
+  const double *restrict px = sd_f64(p, SD_POS, 0);
+  const double *restrict py = sd_f64(p, SD_POS, 1);
+  const double *restrict pz = sd_f64(p, SD_POS, 2);
+  uint32_t *restrict key = g->cell_of;
+  size_t *restrict hist = g->hist;
+  size_t *restrict perm = g->perm;
+  const size_t ncells = g->ncells;
+
+#pragma omp parallel num_threads(nh)
+  {
+#ifdef _OPENMP
+    const int t = omp_get_thread_num(), tn = omp_get_num_threads();
+#else
+    const int t = 0, tn = 1;
+#endif
+    /* Contiguous chunk per thread: the same in the count and the scatter. */
+    const size_t i0 = n * (size_t)t / tn, i1 = n * (size_t)(t + 1) / tn;
+    size_t *restrict h = hist + (size_t)t * ncells;
+    memset(h, 0, ncells * sizeof *h);
+    for (size_t i = i0; i < i1; i++) {
+      int ix = (int)((px[i] - lo[0]) * inv);
+      int iy = (int)((py[i] - lo[1]) * inv);
+      int iz = (int)((pz[i] - lo[2]) * inv);
+      ix = ix < nx ? ix : nx - 1; /* guard the top face against round-off */
+      iy = iy < ny ? iy : ny - 1;
+      iz = iz < nz ? iz : nz - 1;
+      uint32_t c = (uint32_t)(((size_t)iz * ny + iy) * nx + ix);
+      key[i] = c;
+      h[c]++;
+    }
+#pragma omp barrier
+    /* Exclusive prefix sum, cell-major then thread: the scatter below then
+     * keeps the original order inside each cell.  Serial: it costs
+     * O(threads x cells), small beside the O(n) passes. */
+#pragma omp single
+    {
+      size_t run = 0;
+      for (size_t c = 0; c < ncells; c++) {
+        g->start[c] = run;
+        for (int s = 0; s < tn; s++) {
+          size_t k = hist[(size_t)s * ncells + c];
+          hist[(size_t)s * ncells + c] = run;
+          run += k;
+        }
+      }
+      g->start[ncells] = run;
+    }
+    for (size_t i = i0; i < i1; i++)
+      perm[h[key[i]]++] = i;
+  }
+
+  sd_particles_permute(p, perm);
+  /* Sorted keys: cell c owns [start[c], start[c+1]). */
+#pragma omp parallel for schedule(static)
+  for (size_t c = 0; c < ncells; c++)
+    for (size_t i = g->start[c]; i < g->start[c + 1]; i++)
+      key[i] = (uint32_t)c;
+  g->built = 1;
+  return 0;
+}

@@ -1,0 +1,180 @@
+/** @file particles.c  The structure-of-arrays particle store. */
+#include "particles.h"
+
+#include <stdlib.h>
+#include <string.h>
+
+#include "sd_error.h"
+
+size_t sd_dtype_size(sd_dtype t) {
+  switch (t) {
+  case SD_F64:
+  case SD_I64:
+    return 8;
+  case SD_F32:
+  case SD_I32:
+    return 4;
+  case SD_I8:
+    return 1;
+  }
+  return 0;
+}
+
+const char *sd_dtype_name(sd_dtype t) {
+  static const char *const names[] = {"f64", "f32", "i64", "i32", "i8"};
+  return names[t];
+}
+
+void sd_particles_init(sd_particles *p) {
+  memset(p, 0, sizeof *p);
+  const unsigned ck = SD_FIELD_CHECKPOINT;
+  /* The order must match enum sd_core_field. */
+  sd_particles_add_field(p, "position", SD_F64, 3, ck);
+  sd_particles_add_field(p, "velocity", SD_F64, 3, ck);
+  sd_particles_add_field(p, "acceleration", SD_F64, 3, 0);
+  sd_particles_add_field(p, "density", SD_F64, 1, ck);
+  sd_particles_add_field(p, "density_rate", SD_F64, 1, 0);
+  sd_particles_add_field(p, "pressure", SD_F64, 1, ck);
+  sd_particles_add_field(p, "mass", SD_F64, 1, ck);
+  sd_particles_add_field(p, "kind", SD_I8, 1, ck);
+  sd_particles_add_field(p, "body", SD_I32, 1, ck);
+  sd_particles_add_field(p, "id", SD_I64, 1, ck);
+}
+
+void sd_particles_free(sd_particles *p) {
+  for (int f = 0; f < p->nfields; f++)
+    for (int c = 0; c < p->field[f].ncomp; c++)
+      free(p->field[f].comp[c]);
+  free(p->scratch);
+  memset(p, 0, sizeof *p);
+}
+
+int sd_particles_find(const sd_particles *p, const char *name) {
+  for (int f = 0; f < p->nfields; f++)
+    if (strcmp(p->field[f].name, name) == 0)
+      return f;
+  return -1;
+}
+
+int sd_particles_add_field(sd_particles *p, const char *name, sd_dtype type,
+                           int ncomp, unsigned flags) {
+  int f = sd_particles_find(p, name);
+  if (f >= 0)
+    return (p->field[f].type == type && p->field[f].ncomp == ncomp) ? f : -1;
+  if (p->nfields == SD_MAX_FIELDS || strlen(name) >= SD_FIELD_NAME_MAX ||
+      ncomp < 1 || ncomp > 3)
+    return -1;
+  f = p->nfields++;
+  sd_field *fd = &p->field[f];
+  memset(fd, 0, sizeof *fd);
+  strcpy(fd->name, name);
+  fd->type = type;
+  fd->ncomp = ncomp;
+  fd->flags = flags;
+  for (int c = 0; c < ncomp; c++)
+    fd->comp[c] = sd_calloc(p->cap ? p->cap : 1, sd_dtype_size(type));
+  return f;
+}
+
+void sd_particles_resize(sd_particles *p, size_t n) {
+  if (n > p->cap) {
+    size_t cap = p->cap ? p->cap : 64;
+    while (cap < n)
+      cap += cap / 2 + 1;
+    for (int f = 0; f < p->nfields; f++) {
+      size_t es = sd_dtype_size(p->field[f].type);
+      for (int c = 0; c < p->field[f].ncomp; c++) {
+        char *a = sd_realloc(p->field[f].comp[c], cap * es);
+        memset(a + p->cap * es, 0, (cap - p->cap) * es);
+        p->field[f].comp[c] = a;
+      }
+    }
+    p->scratch = sd_realloc(p->scratch, cap * 8);
+    p->cap = cap;
+  }
+  /* Elements between n and the old n are zeroed, so a shrink then a grow
+   * never resurrects stale values. */
+  for (int f = 0; f < p->nfields && n < p->n; f++) {
+    size_t es = sd_dtype_size(p->field[f].type);
+    for (int c = 0; c < p->field[f].ncomp; c++)
+      memset((char *)p->field[f].comp[c] + n * es, 0, (p->n - n) * es);
+  }
+  p->n = n;
+}
+
+/* Gather one array through perm into scratch and copy it back. */
+static void gather(void *restrict a, void *restrict tmp, size_t es,
+                   const size_t *restrict perm, size_t n) {
+  switch (es) {
+  case 8: {
+    const uint64_t *src = a;
+    uint64_t *dst = tmp;
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; i++)
+      dst[i] = src[perm[i]];
+    break;
+  }
+  case 4: {
+    const uint32_t *src = a;
+    uint32_t *dst = tmp;
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; i++)
+      dst[i] = src[perm[i]];
+    break;
+  }
+  default: {
+    const uint8_t *src = a;
+    uint8_t *dst = tmp;
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < n; i++)
+      dst[i] = src[perm[i]];
+  }
+  }
+  memcpy(a, tmp, n * es);
+}
+
+void sd_particles_permute(sd_particles *p, const size_t *perm) {
+  for (int f = 0; f < p->nfields; f++)
+    for (int c = 0; c < p->field[f].ncomp; c++)
+      gather(p->field[f].comp[c], p->scratch, sd_dtype_size(p->field[f].type),
+             perm, p->n);
+}
+
+size_t sd_particles_compact(sd_particles *p, const unsigned char *keep) {
+  size_t m = 0;
+  size_t *perm = sd_malloc((p->n ? p->n : 1) * sizeof *perm);
+  for (size_t i = 0; i < p->n; i++)
+    if (keep[i])
+      perm[m++] = i;
+  size_t n_old = p->n;
+  p->n = m; /* gather only the kept prefix */
+  sd_particles_permute(p, perm);
+  p->n = n_old;
+  sd_particles_resize(p, m);
+  free(perm);
+  return m;
+}
+
+void sd_particles_copy(sd_particles *dst, const sd_particles *src) {
+  if (dst->nfields != src->nfields || dst->cap < src->n) {
+    sd_particles_free(dst);
+    sd_particles_init(dst);
+    for (int f = SD_NCORE; f < src->nfields; f++)
+      sd_particles_add_field(dst, src->field[f].name, src->field[f].type,
+                             src->field[f].ncomp, src->field[f].flags);
+    sd_particles_resize(dst, src->n);
+  }
+  dst->n = src->n;
+  for (int f = 0; f < src->nfields; f++) {
+    size_t es = sd_dtype_size(src->field[f].type);
+    for (int c = 0; c < src->field[f].ncomp; c++)
+      memcpy(dst->field[f].comp[c], src->field[f].comp[c], src->n * es);
+  }
+}
+
+size_t sd_particles_bytes_per_particle(const sd_particles *p) {
+  size_t b = 0;
+  for (int f = 0; f < p->nfields; f++)
+    b += sd_dtype_size(p->field[f].type) * (size_t)p->field[f].ncomp;
+  return b;
+}

@@ -1,0 +1,93 @@
+/** @file registry.c  Finding stages by name: built-in list plus dlopen. */
+#include "stage.h"
+
+#include <dlfcn.h>
+#include <stdlib.h>
+#include <string.h>
+
+#define MAX_PLUGINS 16
+
+/* Loaded once during set-up and never changed while a run steps. */
+static struct {
+  void *handle;
+  const sd_plugin_table *table;
+} plugins[MAX_PLUGINS];
+static int nplugins;
+
+int sd_plugin_load(const char *file, const char *json_path, sd_error *err) {
+  if (nplugins == MAX_PLUGINS)
+    return sd_error_set(err, SD_ERR_INPUT, "%s = \"%s\": more than %d plugins",
+                        json_path, file, MAX_PLUGINS);
+  /* A bare name would be searched in the system paths; a path is what a
+   * case means. */
+  char buf[4096];
+  if (!strchr(file, '/') && strlen(file) + 3 < sizeof buf) {
+    strcpy(buf, "./");
+    strcat(buf, file);
+    file = buf;
+  }
+  void *h = dlopen(file, RTLD_NOW | RTLD_LOCAL);
+  if (!h)
+    return sd_error_set(err, SD_ERR_INPUT, "%s = \"%s\": cannot load: %s",
+                        json_path, file, dlerror());
+  const sd_plugin_table *t = dlsym(h, "sd_plugin");
+  if (!t || t->version < 1 || t->version > SD_STAGE_V1 || !t->stages) {
+    dlclose(h);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s = \"%s\": no valid 'sd_plugin' table (version "
+                        "%d expected)",
+                        json_path, file, SD_STAGE_V1);
+  }
+  plugins[nplugins].handle = h;
+  plugins[nplugins].table = t;
+  nplugins++;
+  return SD_OK;
+}
+
+void sd_plugins_unload(void) {
+  while (nplugins > 0) {
+    nplugins--;
+    dlclose(plugins[nplugins].handle);
+  }
+}
+
+void sd_stage_foreach(void (*f)(const sd_stage *, void *), void *ctx) {
+  for (int k = nplugins - 1; k >= 0; k--)
+    for (const sd_stage *const *s = plugins[k].table->stages; *s; s++)
+      f(*s, ctx);
+  for (const sd_stage *const *s = sd_builtin_stages; *s; s++)
+    f(*s, ctx);
+}
+
+void sd_integrator_foreach(void (*f)(const sd_integrator *, void *),
+                           void *ctx) {
+  for (int k = nplugins - 1; k >= 0; k--)
+    for (const sd_integrator *const *s = plugins[k].table->integrators; s && *s;
+         s++)
+      f(*s, ctx);
+  for (const sd_integrator *const *s = sd_builtin_integrators; *s; s++)
+    f(*s, ctx);
+}
+
+const sd_stage *sd_stage_find(const char *name) {
+  for (int k = nplugins - 1; k >= 0; k--)
+    for (const sd_stage *const *s = plugins[k].table->stages; *s; s++)
+      if (strcmp((*s)->name, name) == 0)
+        return *s;
+  for (const sd_stage *const *s = sd_builtin_stages; *s; s++)
+    if (strcmp((*s)->name, name) == 0)
+      return *s;
+  return NULL;
+}
+
+const sd_integrator *sd_integrator_find(const char *name) {
+  for (int k = nplugins - 1; k >= 0; k--)
+    for (const sd_integrator *const *s = plugins[k].table->integrators; s && *s;
+         s++)
+      if (strcmp((*s)->name, name) == 0)
+        return *s;
+  for (const sd_integrator *const *s = sd_builtin_integrators; *s; s++)
+    if (strcmp((*s)->name, name) == 0)
+      return *s;
+  return NULL;
+}

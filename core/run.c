@@ -1,0 +1,382 @@
+/** @file run.c  The time loop and the core services stages call. */
+#include "run.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <signal.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <string.h>
+#include <time.h>
+#include <unistd.h>
+
+#include "checkpoint.h"
+
+/* ---- Services for stages (sim.h) ---- */
+
+void sd_sim_need_radius(sd_sim *sim, double r) {
+  if (r > sim->radius)
+    sim->radius = r;
+}
+
+void sd_sim_limit_dt(sd_sim *sim, double dt, const char *reason) {
+  if (dt < sim->dt_limit) {
+    sim->dt_limit = dt;
+    snprintf(sim->dt_reason, sizeof sim->dt_reason, "%s", reason);
+  }
+}
+
+int sd_sim_add_probe(sd_sim *sim, const char *name) {
+  for (int k = 0; k < sim->nprobes; k++)
+    if (strcmp(sim->probe_name[k], name) == 0)
+      return -1;
+  if (sim->nprobes == SD_MAX_PROBES)
+    return -1;
+  snprintf(sim->probe_name[sim->nprobes], sizeof sim->probe_name[0], "%s",
+           name);
+  sim->probe_value[sim->nprobes] = NAN;
+  return sim->nprobes++;
+}
+
+const char *sd_sim_instance_name(const sd_sim *sim, const void *priv) {
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p]; k++)
+      if (sim->pipe[p][k].priv == priv)
+        return sim->pipe[p][k].name;
+  return "";
+}
+
+int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...) {
+  if (sim->err.code)
+    return sim->err.code;
+  va_list ap;
+  va_start(ap, fmt);
+  char msg[sizeof sim->err.msg];
+  vsnprintf(msg, sizeof msg, fmt, ap);
+  va_end(ap);
+  return sd_error_set(&sim->err, code, "%s", msg);
+}
+
+void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
+  size_t a = 0, b = 0, c = 0;
+  const int8_t *restrict kind = sd_i8(&sim->P, SD_KINDF);
+#pragma omp parallel for reduction(+ : a, b, c)
+  for (size_t i = 0; i < sim->P.n; i++) {
+    a += kind[i] == SD_KIND_FLUID;
+    b += kind[i] == SD_KIND_WALL;
+    c += kind[i] == SD_KIND_BODY;
+  }
+  count[0] = a;
+  count[1] = b;
+  count[2] = c;
+}
+
+int sd_sim_eval_rates(sd_sim *sim) {
+  sd_particles *P = &sim->P;
+  for (int d = 0; d < 3; d++)
+    memset(sd_f64(P, SD_ACC, d), 0, P->n * sizeof(double));
+  memset(sd_f64(P, SD_DRHO, 0), 0, P->n * sizeof(double));
+  if (sim->radius > 0 && sd_grid_build(&sim->grid, P, sim->radius) != 0)
+    return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                       "a particle position is not finite at t = %.9g s "
+                       "(step %ld): cannot sort into cells",
+                       sim->t, sim->step);
+  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
+    sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
+    int rc = in->stage->run(sim, in->priv);
+    if (rc)
+      return sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
+  }
+  return SD_OK;
+}
+
+/* ---- Output schedule ---- */
+
+/* Time of instance in's next output. */
+static double next_output(const sd_instance *in) {
+  return (double)in->next_k * in->every;
+}
+
+/* Instances due at the current time (within round-off of the clock). */
+int sd_sim_run_outputs(sd_sim *sim, int force) {
+  for (int k = 0; k < sim->npipe[SD_PHASE_OUTPUT]; k++) {
+    sd_instance *in = &sim->pipe[SD_PHASE_OUTPUT][k];
+    double tol = 1e-9 * in->every;
+    if (!force && sim->t < next_output(in) - tol)
+      continue;
+    int rc = in->stage->run(sim, in->priv);
+    if (rc)
+      return sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
+    in->next_k = (long)floor(sim->t / in->every + 1e-9) + 1;
+  }
+  return SD_OK;
+}
+
+/* The next time the clock must land on exactly: an output or the end. */
+static double next_event(const sd_sim *sim) {
+  double te = sim->t_end;
+  for (int k = 0; k < sim->npipe[SD_PHASE_OUTPUT]; k++) {
+    double tn = next_output(&sim->pipe[SD_PHASE_OUTPUT][k]);
+    if (tn < te)
+      te = tn;
+  }
+  return te;
+}
+
+double sd_sim_choose_dt(sd_sim *sim) {
+  double dt = sim->dt_max;
+  snprintf(sim->dt_reason_used, sizeof sim->dt_reason_used, "dt_max");
+  if (sim->dt_limit < dt) {
+    dt = sim->dt_limit;
+    snprintf(sim->dt_reason_used, sizeof sim->dt_reason_used, "%s",
+             sim->dt_reason);
+  }
+  /* Land exactly on the next output or end time, spreading the remainder
+   * over the steps before it rather than taking one tiny step. */
+  double gap = next_event(sim) - sim->t;
+  if (gap > 0) {
+    double steps = ceil(gap / dt - 1e-9);
+    if (steps < 1)
+      steps = 1;
+    dt = gap / steps;
+  }
+  sim->dt = dt;
+  return dt;
+}
+
+/* ---- Guard: non-finite values and particles leaving the domain ---- */
+
+static int guard_check(sd_sim *sim, size_t n_fluid0) {
+  sd_particles *P = &sim->P;
+  const int8_t *kind = sd_i8(P, SD_KINDF);
+  size_t bad_i = (size_t)-1, out = 0;
+  const double *x[3], *v[3];
+  for (int d = 0; d < 3; d++) {
+    x[d] = sd_f64(P, SD_POS, d);
+    v[d] = sd_f64(P, SD_VEL, d);
+  }
+  const double *rho = sd_f64(P, SD_RHO, 0);
+#pragma omp parallel for reduction(min : bad_i) reduction(+ : out)
+  for (size_t i = 0; i < P->n; i++) {
+    int finite = isfinite(rho[i]);
+    int inside = 1;
+    for (int d = 0; d < 3; d++) {
+      finite &= isfinite(x[d][i]) && isfinite(v[d][i]);
+      inside &= x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
+    }
+    if (!finite && i < bad_i)
+      bad_i = i;
+    out += finite && !inside && kind[i] == SD_KIND_FLUID;
+  }
+  if (bad_i != (size_t)-1) {
+    size_t i = bad_i;
+    static const char *const kn[] = {"fluid", "wall", "body"};
+    return sd_sim_fail(
+        sim, SD_ERR_UNPHYSICAL,
+        "non-finite state of %s particle id %lld at x = (%g, %g, %g), v = "
+        "(%g, %g, %g), rho = %g, at t = %.9g s, step %ld",
+        kn[kind[i] % 3], (long long)sd_i64(P, SD_ID)[i], x[0][i], x[1][i],
+        x[2][i], v[0][i], v[1][i], v[2][i], rho[i], sim->t, sim->step);
+  }
+  if (out) {
+    unsigned char *keep = sd_malloc(P->n);
+    for (size_t i = 0; i < P->n; i++) {
+      int inside = 1;
+      for (int d = 0; d < 3; d++)
+        inside &= x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
+      keep[i] = inside || kind[i] != SD_KIND_FLUID;
+    }
+    sd_particles_compact(P, keep);
+    free(keep);
+    sim->n_lost += out;
+    sd_warning("t = %.6g s: %zu fluid particle(s) left the domain and were "
+               "removed (%zu in all)",
+               sim->t, out, sim->n_lost);
+    if ((double)sim->n_lost > sim->guard_max_lost * (double)n_fluid0)
+      return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                         "%zu of %zu fluid particles have left the domain "
+                         "[%g,%g]x[%g,%g]x[%g,%g] by t = %.9g s (step %ld), "
+                         "more than guard.max_lost_fraction = %g",
+                         sim->n_lost, n_fluid0, sim->domain_min[0],
+                         sim->domain_max[0], sim->domain_min[1],
+                         sim->domain_max[1], sim->domain_min[2],
+                         sim->domain_max[2], sim->t, sim->step,
+                         sim->guard_max_lost);
+  }
+  return SD_OK;
+}
+
+static void keep_good(sd_sim *sim) {
+  sd_particles_copy(&sim->good, &sim->P);
+  sim->good_t = sim->t;
+  sim->good_step = sim->step;
+}
+
+/* ---- Signals and clocks ---- */
+
+static volatile sig_atomic_t got_signal;
+static void on_signal(int s) { got_signal = s; }
+
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+static void format_hms(double s, char *buf, size_t n) {
+  if (!isfinite(s) || s < 0)
+    s = 0;
+  long t = (long)(s + 0.5);
+  snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
+}
+
+static void progress_line(const sd_sim *sim, double t0, double wall0,
+                          long steps) {
+  double el = wall_now() - wall0;
+  double frac = (sim->t - t0) / (sim->t_end - t0 > 0 ? sim->t_end - t0 : 1);
+  char eta[32];
+  format_hms(frac > 0 ? el * (1 - frac) / frac : 0, eta, sizeof eta);
+  fprintf(stderr,
+          "\r  t = %.4f / %.4f s  %5.1f%%  step %ld  %.0f steps/s  ETA %s  "
+          "dt %.2e (%s)   ",
+          sim->t, sim->t_end, 100.0 * (sim->t / sim->t_end), sim->step,
+          steps / (el > 0 ? el : 1), eta, sim->dt, sim->dt_reason_used);
+  fflush(stderr);
+}
+
+static void checkpoint_path(const sd_sim *sim, char *buf, size_t n) {
+  snprintf(buf, n, "%s/checkpoint.h5", sim->out_dir);
+}
+
+int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
+               sd_error *err) {
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_signal;
+  sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  got_signal = 0;
+
+  memset(res, 0, sizeof *res);
+  res->status = "failed";
+  res->dt_min_used = INFINITY;
+  const double wall0 = wall_now(), t0 = sim->t;
+  double last_ckpt = wall0, last_progress = wall0;
+  const int show = o->progress && isatty(2) && !sd_log_is_quiet();
+  int shown = 0;
+  size_t counts[3];
+  sd_sim_count_kinds(sim, counts);
+  const size_t n_fluid0 = counts[0] + sim->n_lost;
+  char ck[1100];
+  checkpoint_path(sim, ck, sizeof ck);
+
+  /* Output schedule: on restart the outputs at the checkpoint's time were
+   * written before it was taken. */
+  for (int k = 0; k < sim->npipe[SD_PHASE_OUTPUT]; k++) {
+    sd_instance *in = &sim->pipe[SD_PHASE_OUTPUT][k];
+    in->next_k = sim->restarted ? (long)floor(sim->t / in->every + 1e-9) + 1 : 0;
+  }
+  int rc = sim->restarted ? SD_OK : sd_sim_run_outputs(sim, 0);
+  keep_good(sim);
+
+  const double t_tol = 1e-12 * (sim->t_end > 1 ? sim->t_end : 1);
+  while (rc == SD_OK && sim->t < sim->t_end - t_tol) {
+    if (got_signal) {
+      rc = SD_ERR_FAIL;
+      res->status = "interrupted";
+      sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, err);
+      sd_error_set(err, SD_ERR_FAIL,
+                   "interrupted by signal %d at t = %.9g s (step %ld); state "
+                   "saved: continue with --restart %s",
+                   (int)got_signal, sim->t, sim->step, ck);
+      break;
+    }
+    if (o->max_steps > 0 && res->steps >= o->max_steps) {
+      res->status = "stopped";
+      rc = sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, err);
+      if (!rc)
+        sd_message("stopped after %ld steps at t = %.9g s; state saved in %s",
+                   res->steps, sim->t, ck);
+      break;
+    }
+    sim->dt_limit = INFINITY;
+    snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
+    rc = sim->integrator->step(sim, sim->integrator_priv);
+    if (rc == SD_OK && sim->err.code)
+      rc = sim->err.code;
+    if (rc)
+      break;
+    if (sim->dt < sim->dt_min) {
+      rc = sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                       "time step %.3g s (limited by %s) fell below "
+                       "time.dt_min = %.3g s at t = %.9g s, step %ld",
+                       sim->dt, sim->dt_reason_used, sim->dt_min, sim->t,
+                       sim->step);
+      break;
+    }
+    /* Advance the clock; land exactly on the event dt was chosen for. */
+    double t_next = sim->t + sim->dt, t_event = next_event(sim);
+    if (fabs(t_next - t_event) < 1e-9 * sim->dt)
+      t_next = t_event;
+    sim->t = t_next;
+    if (sim->dt < res->dt_min_used)
+      res->dt_min_used = sim->dt;
+    if (sim->dt > res->dt_max_used)
+      res->dt_max_used = sim->dt;
+    sim->step++;
+    res->steps++;
+    for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
+      sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
+      if ((rc = in->stage->run(sim, in->priv)))
+        sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
+    }
+    if (rc == SD_OK && sim->step % sim->guard_check_every == 0)
+      rc = guard_check(sim, n_fluid0);
+    if (rc == SD_OK && sim->step % sim->guard_good_every == 0)
+      keep_good(sim);
+    if (rc == SD_OK)
+      rc = sd_sim_run_outputs(sim, 0);
+    double now = wall_now();
+    if (rc == SD_OK && o->checkpoint_every > 0 &&
+        now - last_ckpt >= o->checkpoint_every) {
+      rc = sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, err);
+      last_ckpt = now;
+    }
+    if (show && now - wall0 > 2.0 && now - last_progress > 0.5) {
+      progress_line(sim, t0, wall0, res->steps);
+      last_progress = now;
+      shown = 1;
+    }
+  }
+  if (shown)
+    fputc('\n', stderr);
+  res->wall_s = wall_now() - wall0;
+  if (rc == SD_OK && strcmp(res->status, "stopped") != 0) {
+    res->status = "done";
+    /* The last state is always written, even off the output schedule. */
+    for (int k = 0; k < sim->npipe[SD_PHASE_OUTPUT]; k++) {
+      sd_instance *in = &sim->pipe[SD_PHASE_OUTPUT][k];
+      if (fabs(sim->t - (double)(in->next_k - 1) * in->every) >
+          1e-9 * in->every) {
+        int r = in->stage->run(sim, in->priv);
+        if (r)
+          rc = sd_sim_fail(sim, r, "%s failed at t = %g s", in->label, sim->t);
+      }
+    }
+  }
+  if (rc && sim->err.code) {
+    sd_error_set(err, sim->err.code, "%s", sim->err.msg);
+  }
+  if (rc == SD_ERR_UNPHYSICAL) {
+    res->status = "unphysical";
+    sd_error good_err = {0};
+    if (sd_checkpoint_write(sim, &sim->good, sim->good_t, sim->good_step, ck,
+                            &good_err) == SD_OK) {
+      size_t l = strlen(err->msg);
+      snprintf(err->msg + l, sizeof err->msg - l,
+               "; last good state (t = %.9g s, step %ld) saved in %s",
+               sim->good_t, sim->good_step, ck);
+    }
+  }
+  return rc;
+}

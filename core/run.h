@@ -1,0 +1,36 @@
+/**
+ * @file run.h
+ * @brief The time loop: steps, output schedule, guard, checkpoints,
+ * progress line and signals.
+ */
+#ifndef SD_RUN_H
+#define SD_RUN_H
+
+#include "sim.h"
+
+typedef struct sd_run_opts {
+  double checkpoint_every; /**< wall seconds between checkpoints (0: off) */
+  long max_steps;          /**< stop after this many steps, checkpointed */
+  int progress;            /**< 1: a progress line on stderr if a terminal */
+} sd_run_opts;
+
+/** Outcome of a run, for summary.json. */
+typedef struct sd_run_result {
+  const char *status; /**< "done", "interrupted", "stopped", "unphysical",
+                           "failed" */
+  double wall_s;
+  long steps;         /**< steps taken by this invocation */
+  double dt_min_used, dt_max_used;
+} sd_run_result;
+
+/** Run from sim->t to sim->t_end.  Returns the exit status. */
+int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
+               sd_error *err);
+
+/** Choose this step's dt from the limits reported so far (integrators). */
+double sd_sim_choose_dt(sd_sim *sim);
+
+/** Run the output pipeline for instances that are due (force: all). */
+int sd_sim_run_outputs(sd_sim *sim, int force);
+
+#endif

@@ -1,0 +1,118 @@
+/**
+ * @file sim.h
+ * @brief The simulation: scene constants, particle store, cell grid,
+ * bodies, clock and the stage pipeline; and the core services stages call.
+ */
+#ifndef SD_SIM_H
+#define SD_SIM_H
+
+#include <stddef.h>
+
+#include "bodies.h"
+#include "geometry.h"
+#include "grid.h"
+#include "particles.h"
+#include "stage.h"
+
+struct cJSON;
+
+/** One stage in the pipeline: the stage, its private block and schedule. */
+typedef struct sd_instance {
+  const sd_stage *stage;
+  void *priv;
+  char label[96];  /**< "stage@name" or "stage" */
+  char name[64];   /**< the case's "name" (probe column), or "" */
+  char path[128];  /**< JSON path, for messages */
+  double every;    /**< output phase: interval in sim time (s) */
+  long next_k;     /**< output phase: next output is at next_k * every */
+  int inited;
+} sd_instance;
+
+#define SD_MAX_PROBES 128
+
+typedef struct sd_sim {
+  /* Scene (read from the case, constant during a run). */
+  int dim;               /**< 2 (x-z plane) or 3 */
+  double dp;             /**< particle spacing (m) */
+  double h;              /**< smoothing length (m) */
+  double rho0;           /**< reference density (kg/m^3) */
+  double gravity[3];     /**< m/s^2 */
+  double domain_min[3], domain_max[3];
+  char name[128];
+
+  /* Clock. */
+  double t, t_end;
+  double dt;             /**< the step being taken (s) */
+  double dt_max, dt_min;
+  long step;
+  double dt_limit;       /**< min of the limits reported this step */
+  char dt_reason[32];    /**< which limit set dt_limit */
+  char dt_reason_used[32];
+
+  /* State. */
+  sd_particles P;
+  sd_grid grid;
+  double radius;         /**< neighbour radius asked by stages (0: none) */
+  sd_bodies bodies;
+  size_t n_lost;         /**< particles removed for leaving the domain */
+
+  /* Pipeline. */
+  const sd_integrator *integrator;
+  void *integrator_priv;
+  sd_instance *pipe[SD_NPHASES];
+  int npipe[SD_NPHASES];
+
+  /* Probe columns (probes.csv): names and the latest values. */
+  int nprobes;
+  char probe_name[SD_MAX_PROBES][64];
+  double probe_value[SD_MAX_PROBES];
+
+  /* Geometry of the case (particles are generated from it). */
+  sd_geom *geom;
+  int ngeom;
+  size_t n_planned;      /**< particles the geometry will make */
+
+  /* Guard against unphysical states (exit status 3). */
+  int guard_check_every;     /**< steps between checks */
+  int guard_good_every;      /**< steps between in-memory good copies */
+  double guard_max_lost;     /**< fraction of fluid allowed to leave */
+  sd_particles good;         /**< last state that passed the check */
+  double good_t;
+  long good_step;
+
+  /* Run. */
+  int restarted;         /**< 1 when continued from a checkpoint */
+  char out_dir[1024];
+  int threads;
+  sd_error err;          /**< first failure of a stage during the run */
+  struct cJSON *case_json; /**< the resolved case (after --set) */
+  char case_path[1024];
+} sd_sim;
+
+/** Ask for a neighbour search of at least this radius (init only). */
+void sd_sim_need_radius(sd_sim *sim, double r);
+
+/** Report a time-step limit from a stage's run (thread-unsafe: call once
+ *  per run, after the stage's own reduction). */
+void sd_sim_limit_dt(sd_sim *sim, double dt, const char *reason);
+
+/** Register a probe column; returns its index or -1 (table full / dup). */
+int sd_sim_add_probe(sd_sim *sim, const char *name);
+
+/** The case's "name" of the instance owning priv ("" if none). */
+const char *sd_sim_instance_name(const sd_sim *sim, const void *priv);
+
+/** Record a failure during run(); returns code. */
+int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
+    __attribute__((format(printf, 3, 4)));
+
+/**
+ * One force evaluation: zero accelerations and density rates, re-sort the
+ * cells if any stage asked for neighbours, run the rates pipeline.
+ */
+int sd_sim_eval_rates(sd_sim *sim);
+
+/** Number of particles of each kind (fluid, wall, body). */
+void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]);
+
+#endif

@@ -1,0 +1,90 @@
+/** @file summary.c  summary.json writer. */
+#include "summary.h"
+
+#include <cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <sys/resource.h>
+
+#include "version.h"
+
+double sd_peak_rss_mb(void) {
+  struct rusage ru;
+  getrusage(RUSAGE_SELF, &ru);
+  return (double)ru.ru_maxrss / 1024.0; /* Linux: kilobytes */
+}
+
+static cJSON *vec(const double *v, int n) {
+  return cJSON_CreateDoubleArray(v, n);
+}
+
+int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
+                     const sd_error *err, const char *path) {
+  size_t counts[3];
+  sd_sim_count_kinds(sim, counts);
+  cJSON *s = cJSON_CreateObject();
+  cJSON_AddStringToObject(s, "status", res->status);
+  cJSON_AddStringToObject(s, "message", err && err->code ? err->msg : "");
+  cJSON_AddStringToObject(s, "case", sim->case_path);
+  cJSON_AddStringToObject(s, "name", sim->name);
+  cJSON_AddStringToObject(s, "sphdem_version", SD_VERSION);
+  cJSON_AddNumberToObject(s, "dim", sim->dim);
+  cJSON_AddNumberToObject(s, "dp", sim->dp);
+  cJSON_AddNumberToObject(s, "h", sim->h);
+  cJSON_AddNumberToObject(s, "steps", (double)sim->step);
+  cJSON_AddNumberToObject(s, "steps_this_run", (double)res->steps);
+  cJSON_AddNumberToObject(s, "t_end", sim->t);
+  cJSON_AddNumberToObject(s, "wall_s", res->wall_s);
+  cJSON_AddNumberToObject(s, "threads", sim->threads);
+  cJSON_AddNumberToObject(s, "n_fluid", (double)counts[0]);
+  cJSON_AddNumberToObject(s, "n_boundary", (double)(counts[1] + counts[2]));
+  cJSON_AddNumberToObject(s, "n_bodies", (double)sim->bodies.n);
+  cJSON_AddNumberToObject(s, "n_lost", (double)sim->n_lost);
+  double ps = res->wall_s > 0 ? (double)sim->P.n * (double)res->steps / res->wall_s : 0;
+  cJSON_AddNumberToObject(s, "particle_steps_per_s", ps);
+  cJSON_AddNumberToObject(s, "peak_rss_mb", sd_peak_rss_mb());
+  if (res->steps > 0) {
+    cJSON_AddNumberToObject(s, "dt_min", res->dt_min_used);
+    cJSON_AddNumberToObject(s, "dt_max", res->dt_max_used);
+  }
+  cJSON *stages = cJSON_AddArrayToObject(s, "stages");
+  static const char *const phase_key[SD_NPHASES] = {"rates", "after_step",
+                                                    "output"};
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p]; k++) {
+      const sd_instance *in = &sim->pipe[p][k];
+      cJSON *o = cJSON_CreateObject();
+      cJSON_AddStringToObject(o, "phase", phase_key[p]);
+      cJSON_AddStringToObject(o, "stage", in->label);
+      cJSON_AddStringToObject(o, "description", in->stage->description);
+      cJSON_AddItemToArray(stages, o);
+    }
+  cJSON_AddStringToObject(s, "integrator", sim->integrator->name);
+  cJSON *bodies = cJSON_AddArrayToObject(s, "bodies");
+  for (size_t i = 0; i < sim->bodies.n; i++) {
+    const sd_body *b = &sim->bodies.b[i];
+    cJSON *o = cJSON_CreateObject();
+    cJSON_AddNumberToObject(o, "id", (double)i);
+    cJSON_AddStringToObject(o, "name", b->name);
+    cJSON_AddNumberToObject(o, "mass", b->mass);
+    cJSON_AddNumberToObject(o, "volume", b->volume);
+    cJSON_AddItemToObject(o, "inertia", vec(b->inertia, 3));
+    cJSON *bb = cJSON_CreateArray();
+    cJSON_AddItemToArray(bb, vec(b->bbox_body[0], 3));
+    cJSON_AddItemToArray(bb, vec(b->bbox_body[1], 3));
+    cJSON_AddItemToObject(o, "bbox_body", bb);
+    cJSON_AddItemToArray(bodies, o);
+  }
+  char *text = cJSON_Print(s);
+  cJSON_Delete(s);
+  char tmp[1100];
+  snprintf(tmp, sizeof tmp, "%s.tmp", path);
+  FILE *f = fopen(tmp, "w");
+  int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+  if (f)
+    ok &= fclose(f) == 0;
+  cJSON_free(text);
+  if (!ok || rename(tmp, path) != 0)
+    return SD_ERR_FAIL;
+  return SD_OK;
+}
