@@ -132,8 +132,13 @@ int sd_case_read(const char *path, cJSON **out, sd_error *err) {
         line++;
         col = 0;
       }
-    sd_error_set(err, SD_ERR_INPUT, "%s:%d:%d: invalid JSON near \"%.20s\"",
-                 path, line, col, end ? end : "");
+    char near[24] = "";
+    for (int k = 0; end && end[k] && k < 20; k++)
+      near[k] = (end[k] == '\n' || end[k] == '\t' || end[k] == '\r') ? ' ' : end[k];
+    sd_error_set(err, SD_ERR_INPUT,
+                 "%s:%d:%d: invalid JSON near \"%s\" (a missing comma or "
+                 "quote?)",
+                 path, line, col, near);
     free(text);
     return SD_ERR_INPUT;
   }

@@ -133,6 +133,19 @@ int sd_checkpoint_read_case(const char *path, cJSON **json, sd_error *err) {
   return SD_OK;
 }
 
+int sd_checkpoint_read_clock(const char *path, double *t, long *step,
+                             sd_error *err) {
+  hid_t f = open_checkpoint(path, err);
+  if (f < 0)
+    return err->code;
+  double s = 0;
+  int bad = sd_h5_attr_read_double(f, "t", t) | sd_h5_attr_read_double(f, "step", &s);
+  H5Fclose(f);
+  *step = (long)s;
+  return bad ? sd_error_set(err, SD_ERR_INPUT, "--restart %s: no clock", path)
+             : SD_OK;
+}
+
 int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   hid_t f = open_checkpoint(path, err);
   if (f < 0)

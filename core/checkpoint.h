@@ -24,6 +24,11 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
 int sd_checkpoint_read_case(const char *path, struct cJSON **json,
                             sd_error *err);
 
+/** Read only the clock of a checkpoint (before the stages init, so that
+ *  writers know where the series they continue stops). */
+int sd_checkpoint_read_clock(const char *path, double *t, long *step,
+                             sd_error *err);
+
 /** Replace sim's state by the checkpoint's (after sd_sim_allocate). */
 int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err);
 

@@ -128,6 +128,20 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
       lo[d] = -L.layers;
       hi[d] = L.n[d] + ((d == 2 && g->open_top) ? 0 : L.layers);
     }
+  if (!write) {
+    /* Closed form: a fine dp must be refusable without visiting 1e15
+     * lattice points. */
+    double outer = 1, inner = 1;
+    for (int d = 0; d < 3; d++) {
+      outer *= (double)(hi[d] - lo[d]);
+      long core = g->type == SD_GEOM_BOX_OBSTACLE && !(dim == 2 && d == 1)
+                      ? L.n[d] - 2 * L.layers
+                      : L.n[d];
+      inner *= (double)(core > 0 ? core : 0);
+    }
+    double c = g->type == SD_GEOM_FLUID_BOX ? outer : outer - inner;
+    return c < 1e18 ? (size_t)c : (size_t)1e18;
+  }
   const int kind = g->type == SD_GEOM_FLUID_BOX ? SD_KIND_FLUID : SD_KIND_WALL;
   const double vol = L.s[0] * L.s[2] * (dim == 3 ? L.s[1] : 1.0);
   size_t count = 0;
@@ -138,8 +152,6 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
         if (!keep_point(g, &L, dim, i, j, k))
           continue;
         count++;
-        if (!write)
-          continue;
         size_t m = P->n;
         sd_particles_resize(P, m + 1);
         const long idx[3] = {i, j, k};

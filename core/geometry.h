@@ -45,8 +45,8 @@ int sd_geom_check(const sd_geom *g, int n, const struct sd_sim *sim,
                   sd_error *err);
 
 /**
- * Generate the particles of one entry.  With sim->P NULL-sized (count only
- * mode, `write` = 0) it just counts.  Returns the number of particles.
+ * Generate the particles of one entry into sim->P (write = 1), or only
+ * count them, in closed form (write = 0).  Returns the number of particles.
  */
 size_t sd_geom_generate(const sd_geom *g, struct sd_sim *sim, int write);
 

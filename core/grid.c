@@ -49,19 +49,25 @@ static int bounding_box(const sd_particles *p, double lo[3], double hi[3]) {
 int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
   const size_t n = p->n;
   g->built = 0;
-  g->cell = cell;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   if (n && bounding_box(p, lo, hi))
     return -1;
-  double total = 1;
-  for (int d = 0; d < 3; d++) {
-    g->origin[d] = lo[d];
-    double span = hi[d] - lo[d];
-    g->nc[d] = (int)floor(span / cell) + 1;
-    total *= g->nc[d];
+  /* A few particles flung far away must not make a grid of billions of
+   * empty cells: cap the count near the particle count by growing the
+   * cells (any side >= the radius finds every neighbour; larger ones only
+   * add candidates). */
+  const double max_cells = 8.0 * (double)n + 4096.0;
+  double total = INFINITY;
+  for (int grow = 0; total > max_cells; grow++, cell *= 1.25) {
+    total = 1;
+    for (int d = 0; d < 3; d++) {
+      double span = hi[d] - lo[d];
+      g->origin[d] = lo[d];
+      g->nc[d] = (int)fmin(floor(span / cell) + 1, 2e9);
+      total *= g->nc[d];
+    }
   }
-  if (!(total < 2147483647.0))
-    return -1;
+  g->cell = cell;
   g->ncells = (size_t)total;
 
   const int nt = max_threads();

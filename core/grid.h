@@ -21,7 +21,9 @@
 
 typedef struct sd_grid {
   double origin[3]; /**< lower corner of cell (0,0,0) */
-  double cell;      /**< cell side (m) */
+  double cell;      /**< cell side (m): the radius asked for, or larger
+                         when the particles spread so far that the cells
+                         would outnumber them 8 to 1 */
   int nc[3];        /**< cells per axis */
   size_t ncells;
   size_t *start;     /**< ncells + 1 offsets into the sorted store */

@@ -281,11 +281,14 @@ static int cmd_run(const cli *c, sd_error *err) {
   sim.threads = 1;
 #endif
   /* A restart needs the stages' fields to exist before the state is read,
-   * and the snapshot writer must know it appends: read t first. */
+   * and the writers must know where the series they continue stops: read
+   * the clock first, the state after the stages' init. */
   if (c->restart) {
     sim.restarted = 1;
+    rc = sd_checkpoint_read_clock(c->restart, &sim.t, &sim.step, err);
   }
-  rc = sd_sim_allocate(&sim, err);
+  if (rc == SD_OK)
+    rc = sd_sim_allocate(&sim, err);
   if (rc == SD_OK && c->restart)
     rc = sd_checkpoint_read_state(&sim, c->restart, err);
   sd_run_result res = {.status = "failed"};

@@ -200,9 +200,12 @@ int sd_options_apply(const sd_option *opts, const cJSON *obj, const char *path,
       for (int j = 0; opts && opts[j].key && used + 40 < sizeof known; j++)
         used += (size_t)snprintf(known + used, sizeof known - used, "%s%s",
                                  j ? ", " : "", opts[j].key);
-      if (reserved)
-        used += (size_t)snprintf(known + used, sizeof known - used, "%s%s",
-                                 used ? ", " : "", reserved);
+      for (const char *r = reserved; r && *r && used + 40 < sizeof known;) {
+        size_t l = strcspn(r, "|");
+        used += (size_t)snprintf(known + used, sizeof known - used, "%s%.*s",
+                                 used ? ", " : "", (int)l, r);
+        r += l + (r[l] == '|');
+      }
       sd_path_key(p, sizeof p, path, it->string);
       return sd_error_set(err, SD_ERR_INPUT,
                           "%s: unknown key (allowed here: %s)", p,

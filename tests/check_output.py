@@ -1,0 +1,142 @@
+#!/usr/bin/python3
+"""Reads a run's particles.h5 / particles.xdmf / probes.csv back with
+independent readers (h5py, xml.etree) and checks them.
+
+  check_output.py xdmf OUT_DIR              the index matches the HDF5 file
+  check_output.py ballistic OUT_DIR CASE    positions and probes follow
+                                            x0 + v0 t + g t^2 / 2
+
+Prints one line per check and exits 1 on the first failure.
+"""
+import csv
+import json
+import sys
+import xml.etree.ElementTree as ET
+
+import h5py
+import numpy as np
+
+# Round-off bound for the ballistic check: 1000 steps of ~1e-16 relative
+# error on coordinates of at most ~10 m give ~1e-12 m; 1e-10 m leaves a
+# factor 100 and still fails for any error of the integrator itself
+# (first order in dt would be ~1e-3 m here).
+TOL_POS = 1e-10
+
+XDMF_DTYPES = {("Float", "8"): "float64", ("Float", "4"): "float32",
+               ("Int", "8"): "int64", ("Int", "4"): "int32", ("Char", "1"): "int8"}
+
+
+def fail(msg):
+    print("FAIL: " + msg)
+    sys.exit(1)
+
+
+def read_index(out):
+    """Steps of the XDMF index: (time, {name: (h5 path, dims, dtype)})."""
+    root = ET.parse(f"{out}/particles.xdmf").getroot()
+    coll = root.find("Domain/Grid")
+    if coll is None or coll.get("CollectionType") != "Temporal":
+        fail("no temporal collection in the index")
+    steps = []
+    for g in coll.findall("Grid"):
+        t = g.find("Time")
+        if t is None:
+            fail(f"grid {g.get('Name')} has no <Time>")
+        items = {}
+        topo = g.find("Topology")
+        if topo is None or topo.get("TopologyType") != "Polyvertex":
+            fail("topology is not Polyvertex")
+        conn = topo.find("DataItem/DataItem[@Format='HDF']")
+        if conn is None:
+            fail("Polyvertex without connectivity (ParaView's XDMF3 reader then makes no cells)")
+        items["connectivity"] = conn
+        items["position"] = g.find("Geometry/DataItem")
+        for a in g.findall("Attribute"):
+            items[a.get("Name")] = a.find("DataItem")
+        steps.append((float(t.get("Value")), int(topo.get("NumberOfElements")), items))
+    return steps
+
+
+def check_xdmf(out):
+    steps = read_index(out)
+    if not steps:
+        fail("the index has no step")
+    times = [s[0] for s in steps]
+    if any(b <= a for a, b in zip(times, times[1:])):
+        fail(f"times not strictly increasing: {times}")
+    with h5py.File(f"{out}/particles.h5", "r") as f:
+        for t, n, items in steps:
+            for name, item in items.items():
+                ref = item.text.strip()
+                path = ref.split(":", 1)[1]
+                if path not in f:
+                    fail(f"t={t}: {ref} is not in the HDF5 file")
+                ds = f[path]
+                want = XDMF_DTYPES[(item.get("NumberType"), item.get("Precision"))]
+                if ds.dtype != np.dtype(want):
+                    fail(f"{ref}: declared {want}, stored {ds.dtype}")
+                dims = tuple(int(x) for x in item.get("Dimensions").split())
+                if name == "connectivity":
+                    if ds.shape[0] < n or not np.array_equal(ds[:n], np.arange(n)):
+                        fail("connectivity is not 0..N-1")
+                elif ds.shape != dims:
+                    fail(f"{ref}: declared {dims}, stored {ds.shape}")
+            grp = f[items["position"].text.strip().split(":", 1)[1].rsplit("/", 1)[0]]
+            if abs(grp.attrs["time"] - t) > 0:
+                fail(f"{grp.name}: time attribute {grp.attrs['time']} != index {t}")
+    print(f"ok: xdmf index of {len(steps)} steps matches the HDF5 file (times {times[0]}..{times[-1]})")
+    return steps
+
+
+def check_ballistic(out, case_path):
+    case = json.load(open(case_path))
+    g = np.array(case.get("physics", {}).get("gravity", [0, 0, -9.81]), float)
+    v0 = np.array(case["particles"][0].get("velocity", [0, 0, 0]), float)
+    if case["dim"] == 2:
+        g[1] = v0[1] = 0.0
+    steps = check_xdmf(out)
+    with h5py.File(f"{out}/particles.h5", "r") as f:
+        first = None
+        worst = 0.0
+        for t, n, items in steps:
+            grp = items["position"].text.strip().split(":", 1)[1].rsplit("/", 1)[0]
+            ids = f[grp + "/id"][:]
+            order = np.argsort(ids)
+            x = f[grp + "/position"][:][order]
+            v = f[grp + "/velocity"][:][order]
+            if first is None:
+                if t != 0.0:
+                    fail(f"first snapshot at t = {t}, not 0")
+                first = x.copy()
+                if not np.all(f[grp + "/kind"][:] == 0):
+                    fail("kind is not fluid (0) everywhere")
+            xe = first + v0 * t + 0.5 * g * t * t
+            ve = v0 + g * t
+            err = max(np.abs(x - xe).max(), np.abs(v - ve).max())
+            worst = max(worst, err)
+            if err > TOL_POS:
+                fail(f"t={t}: ballistic error {err:.3e} > {TOL_POS}")
+        if steps[-1][0] != case["time"]["end"]:
+            fail(f"last snapshot at t = {steps[-1][0]}, not time.end")
+    print(f"ok: {len(steps)} snapshots follow x0 + v0 t + g t^2/2, max error {worst:.2e} (tolerance {TOL_POS})")
+    rows = list(csv.DictReader(open(f"{out}/probes.csv")))
+    z0 = float(rows[0]["z_mean"])
+    worst = 0.0
+    for r in rows:
+        t = float(r["t"])
+        worst = max(worst, abs(float(r["z_mean"]) - (z0 + v0[2] * t + 0.5 * g[2] * t * t)))
+    if worst > TOL_POS:
+        fail(f"probe z_mean off the trajectory by {worst:.3e}")
+    ts = [float(r["t"]) for r in rows]
+    if any(b <= a for a, b in zip(ts, ts[1:])):
+        fail("probes.csv times are not increasing")
+    print(f"ok: probes.csv, {len(rows)} rows, z_mean on the trajectory within {worst:.2e}")
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "xdmf":
+        check_xdmf(sys.argv[2])
+    elif sys.argv[1] == "ballistic":
+        check_ballistic(sys.argv[2], sys.argv[3])
+    else:
+        fail("unknown mode " + sys.argv[1])

@@ -1,0 +1,138 @@
+#!/bin/sh
+# All tests of `make test`: the CMocka unit tests, then the case-level
+# tests (bad cases, every shipped case checks, ballistic trajectories,
+# output read back by h5py, restart equivalence, signals, the guard).
+# Ends with the line "N passed, M failed"; exits 1 if any failed.
+# Environment: BUILD (build folder, default build), PY (python with h5py).
+set -u
+BUILD=${BUILD:-build}
+PY=${PY:-/usr/bin/python3}
+SD=$BUILD/sphdem
+PLUGIN=$(pwd)/$BUILD/tests/libsdtest.so
+TMP=$(mktemp -d "${TMPDIR:-/tmp}/sphdem-test.XXXXXX")
+trap 'rm -rf "$TMP"' EXIT
+pass=0
+failn=0
+failed=""
+
+ok() { pass=$((pass + 1)); echo "PASS $1"; }
+ko() { failn=$((failn + 1)); failed="$failed $1"; echo "FAIL $1${2:+: $2}"; }
+# run NAME CMD...: the command must exit 0
+run() {
+  name=$1; shift
+  if out=$("$@" 2>&1); then ok "$name"; else ko "$name" "$(printf '%s' "$out" | tail -n 5)"; fi
+}
+
+echo "== unit tests (CMocka)"
+for t in "$BUILD"/tests/test_*; do
+  [ -x "$t" ] || continue
+  if out=$(SD_TEST_PLUGIN=$PLUGIN "$t" 2>&1); then ok "unit/$(basename "$t")"
+  else ko "unit/$(basename "$t")" "$(printf '%s' "$out" | grep -E 'FAIL|ERROR|LINE' | head -n 5)"; fi
+done
+
+echo "== malformed cases: exit 2 and one line naming the JSON path"
+tab=$(printf '\t')
+while IFS="$tab" read -r file expect; do
+  case "$file" in \#*|"") continue ;; esac
+  err=$(cd tests/cases_bad && timeout 60 "../../$SD" check "$file" 2>&1 >/dev/null)
+  rc=$?
+  lines=$(printf '%s\n' "$err" | wc -l)
+  if [ "$rc" -eq 2 ] && [ "$lines" -eq 1 ] && printf '%s' "$err" | grep -qF -- "$expect"; then
+    ok "bad/$file"
+  else
+    ko "bad/$file" "exit $rc, $lines line(s): $err (wanted: $expect)"
+  fi
+done < tests/cases_bad/EXPECT.tsv
+# Bad command lines too.
+err=$("$SD" run cases/ballistic.json --set 'time.end' 2>&1); rc=$?
+[ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "expected KEY=VALUE" && ok "bad/--set without =" || ko "bad/--set without =" "$rc $err"
+err=$("$SD" run cases/ballistic.json --threads zero 2>&1); rc=$?
+[ $rc -eq 2 ] && printf '%s' "$err" | grep -qF -- "--threads zero" && ok "bad/--threads zero" || ko "bad/--threads zero" "$rc $err"
+err=$("$SD" run --restart "$TMP/none.h5" --out "$TMP/none" 2>&1); rc=$?
+[ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "no such file" && ok "bad/--restart missing" || ko "bad/--restart missing" "$rc $err"
+
+echo "== every shipped case passes sphdem check"
+for c in cases/*.json cases/*/*.json; do
+  [ -f "$c" ] || continue
+  run "check/$c" "$SD" check "$c"
+done
+run "plugins/lists stages" sh -c "'$SD' plugins | grep -q '^out.hdf5' && '$SD' plugins | grep -q 'axis'"
+
+echo "== ballistic trajectories (3D and 2D) and the output read back by h5py"
+run "ballistic/3d run" "$SD" run cases/ballistic.json --out "$TMP/b3" --quiet
+run "ballistic/3d check" "$PY" tests/check_output.py ballistic "$TMP/b3" cases/ballistic.json
+run "ballistic/2d run" "$SD" run cases/ballistic2d.json --out "$TMP/b2" --quiet
+run "ballistic/2d check" "$PY" tests/check_output.py ballistic "$TMP/b2" cases/ballistic2d.json
+run "summary.json contract" "$PY" - "$TMP/b3/summary.json" <<'PYEOF'
+import json, sys
+s = json.load(open(sys.argv[1]))
+need = ["status", "steps", "t_end", "wall_s", "threads", "n_fluid", "n_boundary",
+        "n_bodies", "particle_steps_per_s", "peak_rss_mb", "bodies"]
+miss = [k for k in need if k not in s]
+assert not miss, f"missing keys {miss}"
+assert s["status"] == "done" and s["steps"] == 1000 and s["t_end"] == 1.0, s
+assert s["n_fluid"] == 1000 and s["n_boundary"] == 0 and s["n_bodies"] == 0, s
+PYEOF
+
+echo "== restart equivalence (neighbour interactions from the dlopen'd test plugin)"
+REP="tests/cases/repulsion.json"
+PSET="plugins=[\"$PLUGIN\"]"
+run "restart/reference run" "$SD" run "$REP" --set "$PSET" --out "$TMP/ref" --quiet
+run "restart/stop after 37 steps" "$SD" run "$REP" --set "$PSET" --out "$TMP/rs" --max-steps 37 --quiet
+run "restart/continue" "$SD" run --restart "$TMP/rs/checkpoint.h5" --out "$TMP/rs" --quiet
+run "restart/bitwise equal" "$PY" tests/compare_runs.py "$TMP/ref" "$TMP/rs"
+run "restart/1 vs 2 threads equal" sh -c "'$SD' run '$REP' --set '$PSET' --out '$TMP/t1' --threads 1 --quiet && '$PY' tests/compare_runs.py '$TMP/ref' '$TMP/t1'"
+
+echo "== SIGINT writes a checkpoint that restarts to the same result"
+BIGDOM="--set domain.min=[-60,-60,-60] --set domain.max=[60,60,60]"
+"$SD" run "$REP" --set "$PSET" --set time.end=2 --set 'pipeline.output[0].every=0.5' $BIGDOM \
+  --out "$TMP/sig" --quiet >"$TMP/sig.log" 2>&1 &
+pid=$!
+i=0
+while [ ! -f "$TMP/sig/particles.xdmf" ] && [ $i -lt 100 ]; do sleep 0.1; i=$((i + 1)); done
+sleep 0.5
+kill -INT $pid
+wait $pid
+rc=$?
+if [ $rc -eq 1 ] && [ -f "$TMP/sig/checkpoint.h5" ] && grep -q "interrupted by signal 2" "$TMP/sig.log" &&
+  grep -q '"status":[[:space:]]*"interrupted"' "$TMP/sig/summary.json"; then
+  ok "signal/checkpoint on SIGINT"
+else
+  ko "signal/checkpoint on SIGINT" "exit $rc: $(cat "$TMP/sig.log")"
+fi
+run "signal/restart" "$SD" run --restart "$TMP/sig/checkpoint.h5" --out "$TMP/sig" --quiet
+run "signal/reference" "$SD" run "$REP" --set "$PSET" --set time.end=2 --set 'pipeline.output[0].every=0.5' $BIGDOM --out "$TMP/sigref" --quiet
+run "signal/bitwise equal" "$PY" tests/compare_runs.py "$TMP/sigref" "$TMP/sig"
+
+echo "== --checkpoint-every writes restartable checkpoints"
+run "checkpoint-every/run" "$SD" run "$REP" --set "$PSET" --checkpoint-every 0.05 --out "$TMP/ce" --quiet
+run "checkpoint-every/restartable" sh -c "test -f '$TMP/ce/checkpoint.h5' && '$SD' run --restart '$TMP/ce/checkpoint.h5' --out '$TMP/ce' --quiet && '$PY' tests/compare_runs.py '$TMP/ref' '$TMP/ce'"
+
+echo "== the guard: exit 3 with a message and the last good state"
+"$SD" run "$REP" --set "$PSET" --set 'pipeline.rates[1].poison_at=0.1' --set guard.good_every=5 \
+  --out "$TMP/nan" --quiet >"$TMP/nan.log" 2>&1
+rc=$?
+if [ $rc -eq 3 ] && grep -q "non-finite state of fluid particle" "$TMP/nan.log" &&
+  grep -q "last good state" "$TMP/nan.log" && [ -f "$TMP/nan/checkpoint.h5" ]; then
+  ok "guard/NaN gives exit 3"
+else
+  ko "guard/NaN gives exit 3" "exit $rc: $(cat "$TMP/nan.log")"
+fi
+run "guard/last good state restarts" "$PY" - "$TMP/nan/checkpoint.h5" <<'PYEOF'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r") as f:
+    t = f.attrs["t"]
+    assert 0.05 < t < 0.1 + 1e-12, t
+    for k in f["fields"]:
+        for c in f["fields"][k]:
+            a = f["fields"][k][c][:]
+            if a.dtype.kind == "f":
+                assert np.all(np.isfinite(a)), k
+PYEOF
+"$SD" run cases/ballistic.json --set 'domain.max=[2,1,10]' --out "$TMP/lost" --quiet >"$TMP/lost.log" 2>&1
+rc=$?
+[ $rc -eq 3 ] && grep -q "have left the domain" "$TMP/lost.log" && ok "guard/particles lost in bulk" || ko "guard/particles lost in bulk" "exit $rc: $(cat "$TMP/lost.log")"
+
+echo
+echo "$pass passed, $failn failed"
+[ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

@@ -1,0 +1,119 @@
+/**
+ * @file test_geometry.c
+ * @brief Lattice fills: particle counts of fluid boxes, tanks and
+ * obstacles in 2D and 3D, wall thickness for the kernel support, spacing
+ * between fluid and wall, and the overlap and domain checks.
+ */
+#include <cJSON.h>
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "case.h"
+#include "sim.h"
+#include "test_util.h"
+
+static void make_sim(sd_sim *s, int dim, double dp) {
+  memset(s, 0, sizeof *s);
+  s->dim = dim;
+  s->dp = dp;
+  s->h = 1.7320508075688772 * dp;
+  s->rho0 = 1000;
+  for (int d = 0; d < 3; d++) {
+    s->domain_min[d] = -5;
+    s->domain_max[d] = 5;
+  }
+  sd_particles_init(&s->P);
+}
+
+static size_t gen(sd_sim *s, const char *json, int write, sd_geom *g) {
+  cJSON *o = cJSON_Parse(json);
+  sd_error e = {0};
+  int rc = sd_geom_parse(o, "particles[0]", s->dim, g, &e);
+  cJSON_Delete(o);
+  if (rc)
+    fail_msg("%s", e.msg);
+  /* The closed-form count must match what the generator makes. */
+  size_t before = s->P.n, counted = sd_geom_generate(g, s, 0);
+  sd_geom_generate(g, s, 1);
+  size_t made = s->P.n - before;
+  assert_int_equal(counted, made);
+  if (!write)
+    sd_particles_resize(&s->P, before);
+  return made;
+}
+
+static void counts_3d(void **state) {
+  (void)state;
+  sd_sim s;
+  sd_geom g;
+  make_sim(&s, 3, 0.05);
+  assert_int_equal(gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0.5,0.5]}", 1, &g), 1000);
+  /* Fluid mass is rho0 dp^3; positions dp/2 inside the box. */
+  assert_true(fabs(sd_f64(&s.P, SD_MASS, 0)[0] - 1000 * 0.05 * 0.05 * 0.05) < 1e-15);
+  assert_true(fabs(sd_f64(&s.P, SD_POS, 0)[0] - 0.025) < 1e-15);
+  s.dp = 0.1;
+  s.h = 1.7320508075688772 * 0.1;
+  /* Tank 1 x 0.5 x 0.6, two layers, open top: (10+4)(5+4)(6+2) - 10*5*6. */
+  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],\"layers\":2}", 0, &g), 708);
+  /* Closed: (10+4)(5+4)(6+4) - 300. */
+  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],\"layers\":2,\"open_top\":false}", 0, &g), 960);
+  /* Default layers cover the support 2h = 3.46 dp: 4 layers. */
+  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6]}", 0, &g),
+                   18 * 13 * 10 - 300);
+  /* Obstacle 0.4^3, one layer: a shell of 4^3 - 2^3. */
+  assert_int_equal(gen(&s, "{\"type\":\"box_obstacle\",\"min\":[0,0,0],\"max\":[0.4,0.4,0.4],\"layers\":1}", 0, &g), 56);
+  sd_particles_free(&s.P);
+}
+
+static void counts_2d_and_wall_spacing(void **state) {
+  (void)state;
+  sd_sim s;
+  sd_geom g;
+  make_sim(&s, 2, 0.1);
+  size_t nf = gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0,0.3]}", 1, &g);
+  assert_int_equal(nf, 15);
+  /* 2D: per unit depth, y = 0. */
+  assert_true(fabs(sd_f64(&s.P, SD_MASS, 0)[0] - 1000 * 0.01) < 1e-12);
+  assert_true(sd_f64(&s.P, SD_POS, 1)[3] == 0.0);
+  size_t nw = gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0,0.6],\"layers\":2}", 1, &g);
+  assert_int_equal(nw, 14 * 8 - 60);
+  /* The nearest wall particle to any fluid particle is dp away. */
+  double dmin = 1e9;
+  for (size_t i = 0; i < nf; i++)
+    for (size_t j = nf; j < s.P.n; j++) {
+      double dx = sd_f64(&s.P, SD_POS, 0)[i] - sd_f64(&s.P, SD_POS, 0)[j];
+      double dz = sd_f64(&s.P, SD_POS, 2)[i] - sd_f64(&s.P, SD_POS, 2)[j];
+      dmin = fmin(dmin, sqrt(dx * dx + dz * dz));
+    }
+  assert_true(fabs(dmin - 0.1) < 1e-12);
+  sd_particles_free(&s.P);
+}
+
+static void overlaps_and_domain_are_refused(void **state) {
+  (void)state;
+  sd_sim s;
+  make_sim(&s, 3, 0.1);
+  sd_geom g[2];
+  gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[1,1,1]}", 0, &g[0]);
+  gen(&s, "{\"type\":\"box_obstacle\",\"min\":[0.5,0.5,0.5],\"max\":[2,2,2]}", 0, &g[1]);
+  snprintf(g[1].path, sizeof g[1].path, "particles[1]");
+  sd_error e = {0};
+  assert_int_equal(sd_geom_check(g, 2, &s, &e), SD_ERR_INPUT);
+  assert_non_null(strstr(e.msg, "particles[1] overlaps particles[0]"));
+  gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[6,1,1]}", 0, &g[0]);
+  memset(&e, 0, sizeof e);
+  assert_int_equal(sd_geom_check(g, 1, &s, &e), SD_ERR_INPUT);
+  assert_non_null(strstr(e.msg, "outside domain"));
+  sd_particles_free(&s.P);
+}
+
+int main(void) {
+  sd_test_trap_fp();
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(counts_3d),
+      cmocka_unit_test(counts_2d_and_wall_spacing),
+      cmocka_unit_test(overlaps_and_domain_are_refused),
+  };
+  return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);
+}

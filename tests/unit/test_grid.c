@@ -1,0 +1,168 @@
+/**
+ * @file test_grid.c
+ * @brief The cell grid against brute force, in 2D and 3D: every particle
+ * must see exactly the neighbours an O(n^2) search finds; the sort must be
+ * stable and the same for any thread count.
+ */
+#include <math.h>
+#include <omp.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "grid.h"
+#include "test_util.h"
+
+/* Random particles in a box (y = 0 in 2D), with ids 0..n-1. */
+static void fill(sd_particles *p, size_t n, int dim, uint64_t seed) {
+  sd_particles_init(p);
+  sd_particles_resize(p, n);
+  for (size_t i = 0; i < n; i++) {
+    for (int d = 0; d < 3; d++)
+      sd_f64(p, SD_POS, d)[i] =
+          (dim == 2 && d == 1) ? 0.0 : 1.7 * sd_test_rand(&seed) - 0.3;
+    sd_i64(p, SD_ID)[i] = (int64_t)i;
+  }
+}
+
+/* For each id: neighbour count and sum of neighbour ids within r. */
+static void brute(const sd_particles *p, double r, long *cnt, long *sum) {
+  const double *x = sd_f64(p, SD_POS, 0), *y = sd_f64(p, SD_POS, 1),
+               *z = sd_f64(p, SD_POS, 2);
+  const int64_t *id = sd_i64(p, SD_ID);
+  for (size_t i = 0; i < p->n; i++)
+    for (size_t j = 0; j < p->n; j++) {
+      double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+      if (i != j && dx * dx + dy * dy + dz * dz < r * r) {
+        cnt[id[i]]++;
+        sum[id[i]] += id[j];
+      }
+    }
+}
+
+static void with_grid(const sd_grid *g, const sd_particles *p, double r,
+                      long *cnt, long *sum) {
+  const double *x = sd_f64(p, SD_POS, 0), *y = sd_f64(p, SD_POS, 1),
+               *z = sd_f64(p, SD_POS, 2);
+  const int64_t *id = sd_i64(p, SD_ID);
+  for (size_t c = 0; c < g->ncells; c++) {
+    size_t adj[27];
+    int na = sd_grid_adjacent(g, c, adj);
+    for (size_t i = g->start[c]; i < g->start[c + 1]; i++)
+      for (int a = 0; a < na; a++)
+        for (size_t j = g->start[adj[a]]; j < g->start[adj[a] + 1]; j++) {
+          double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+          if (i != j && dx * dx + dy * dy + dz * dz < r * r) {
+            cnt[id[i]]++;
+            sum[id[i]] += id[j];
+          }
+        }
+  }
+}
+
+static void compare(int dim, size_t n, double r, int outlier) {
+  sd_particles p;
+  fill(&p, n, dim, 12345u + (uint64_t)dim);
+  if (outlier) /* one particle flung far away: the grid must stay small */
+    sd_f64(&p, SD_POS, 0)[7] = 1e5;
+  long *c1 = calloc(n, sizeof(long)), *s1 = calloc(n, sizeof(long));
+  long *c2 = calloc(n, sizeof(long)), *s2 = calloc(n, sizeof(long));
+  brute(&p, r, c1, s1);
+  sd_grid g;
+  sd_grid_init(&g);
+  assert_int_equal(sd_grid_build(&g, &p, r), 0);
+  assert_int_equal(g.start[g.ncells], n);
+  assert_true(g.cell >= r);
+  assert_true((double)g.ncells <= 8.0 * (double)n + 4096.0);
+  if (dim == 2)
+    assert_int_equal(g.nc[1], 1);
+  /* Every particle lies in its cell's box, and cells are in order. */
+  for (size_t i = 0; i < n; i++) {
+    size_t c = g.cell_of[i];
+    assert_true(g.start[c] <= i && i < g.start[c + 1]);
+    int ix = (int)(c % g.nc[0]);
+    double x = sd_f64(&p, SD_POS, 0)[i];
+    assert_true(x >= g.origin[0] + ix * g.cell - 1e-12);
+    assert_true(x <= g.origin[0] + (ix + 1) * g.cell + 1e-9 * g.cell);
+  }
+  with_grid(&g, &p, r, c2, s2);
+  long total = 0;
+  for (size_t i = 0; i < n; i++) {
+    assert_int_equal(c1[i], c2[i]);
+    assert_int_equal(s1[i], s2[i]);
+    total += c1[i];
+  }
+  assert_true(total > (long)n); /* the test has neighbours to find */
+  sd_grid_free(&g);
+  sd_particles_free(&p);
+  free(c1);
+  free(s1);
+  free(c2);
+  free(s2);
+}
+
+static void grid_matches_brute_force_3d(void **state) {
+  (void)state;
+  compare(3, 3000, 0.09, 0);
+}
+
+static void far_outlier_keeps_grid_small_and_correct(void **state) {
+  (void)state;
+  compare(3, 3000, 0.09, 1);
+}
+
+static void grid_matches_brute_force_2d(void **state) {
+  (void)state;
+  compare(2, 3000, 0.05, 0);
+}
+
+/* Stable and thread-independent: the order after sorting is the same for
+ * 1 and 2 threads, and within a cell ids keep their input order. */
+static void sort_is_stable_and_thread_independent(void **state) {
+  (void)state;
+  const size_t n = 20000;
+  int64_t *order[2];
+  for (int t = 0; t < 2; t++) {
+    omp_set_num_threads(t + 1);
+    sd_particles p;
+    fill(&p, n, 3, 99);
+    sd_grid g;
+    sd_grid_init(&g);
+    assert_int_equal(sd_grid_build(&g, &p, 0.1), 0);
+    order[t] = malloc(n * sizeof(int64_t));
+    memcpy(order[t], sd_i64(&p, SD_ID), n * sizeof(int64_t));
+    for (size_t c = 0; c < g.ncells; c++)
+      for (size_t i = g.start[c] + 1; i < g.start[c + 1]; i++)
+        assert_true(order[t][i - 1] < order[t][i]);
+    sd_grid_free(&g);
+    sd_particles_free(&p);
+  }
+  assert_memory_equal(order[0], order[1], n * sizeof(int64_t));
+  free(order[0]);
+  free(order[1]);
+}
+
+static void non_finite_position_is_refused(void **state) {
+  (void)state;
+  sd_particles p;
+  fill(&p, 10, 3, 1);
+  /* Written as a bit pattern: computing it would trip the FP trap. */
+  uint64_t bits = 0x7ff8000000000000ull;
+  memcpy(&sd_f64(&p, SD_POS, 2)[4], &bits, sizeof bits);
+  sd_grid g;
+  sd_grid_init(&g);
+  assert_int_equal(sd_grid_build(&g, &p, 0.1), -1);
+  sd_grid_free(&g);
+  sd_particles_free(&p);
+}
+
+int main(void) {
+  sd_test_trap_fp();
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(grid_matches_brute_force_3d),
+      cmocka_unit_test(grid_matches_brute_force_2d),
+      cmocka_unit_test(far_outlier_keeps_grid_small_and_correct),
+      cmocka_unit_test(sort_is_stable_and_thread_independent),
+      cmocka_unit_test(non_finite_position_is_refused),
+  };
+  return cmocka_run_group_tests_name("grid", tests, NULL, NULL);
+}

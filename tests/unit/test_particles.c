@@ -1,0 +1,94 @@
+/**
+ * @file test_particles.c
+ * @brief The particle store: fields by name, growth, permutation,
+ * compaction and copy keep every field consistent.
+ */
+#include <string.h>
+
+#include "particles.h"
+#include "test_util.h"
+
+static void core_fields_exist_at_their_indices(void **state) {
+  (void)state;
+  sd_particles p;
+  sd_particles_init(&p);
+  assert_int_equal(sd_particles_find(&p, "position"), SD_POS);
+  assert_int_equal(sd_particles_find(&p, "kind"), SD_KINDF);
+  assert_int_equal(sd_particles_find(&p, "id"), SD_ID);
+  assert_int_equal(p.nfields, SD_NCORE);
+  sd_particles_free(&p);
+}
+
+static void add_field_finds_or_refuses(void **state) {
+  (void)state;
+  sd_particles p;
+  sd_particles_init(&p);
+  int f = sd_particles_add_field(&p, "test.w", SD_F32, 1, 0);
+  assert_true(f >= SD_NCORE);
+  assert_int_equal(sd_particles_add_field(&p, "test.w", SD_F32, 1, 0), f);
+  assert_int_equal(sd_particles_add_field(&p, "test.w", SD_F64, 1, 0), -1);
+  assert_int_equal(sd_particles_add_field(&p, "test.v", SD_F64, 4, 0), -1);
+  sd_particles_free(&p);
+}
+
+static void resize_permute_compact_copy(void **state) {
+  (void)state;
+  sd_particles p;
+  sd_particles_init(&p);
+  int w = sd_particles_add_field(&p, "test.w", SD_F32, 1, 0);
+  const size_t n = 1000;
+  sd_particles_resize(&p, n);
+  for (size_t i = 0; i < n; i++) {
+    sd_i64(&p, SD_ID)[i] = (int64_t)i;
+    sd_f64(&p, SD_POS, 2)[i] = 0.5 * (double)i;
+    sd_f32(&p, w, 0)[i] = (float)i;
+    sd_i8(&p, SD_KINDF)[i] = (int8_t)(i % 3);
+  }
+  /* Reverse the order. */
+  size_t perm[1000];
+  for (size_t i = 0; i < n; i++)
+    perm[i] = n - 1 - i;
+  sd_particles_permute(&p, perm);
+  for (size_t i = 0; i < n; i++) {
+    int64_t id = sd_i64(&p, SD_ID)[i];
+    assert_int_equal(id, (int64_t)(n - 1 - i));
+    assert_true(sd_f64(&p, SD_POS, 2)[i] == 0.5 * (double)id);
+    assert_true(sd_f32(&p, w, 0)[i] == (float)id);
+    assert_int_equal(sd_i8(&p, SD_KINDF)[i], id % 3);
+  }
+  /* Drop every particle of kind 0. */
+  unsigned char keep[1000];
+  for (size_t i = 0; i < n; i++)
+    keep[i] = sd_i8(&p, SD_KINDF)[i] != 0;
+  size_t m = sd_particles_compact(&p, keep);
+  assert_int_equal(m, n - 334);
+  for (size_t i = 0; i < m; i++) {
+    int64_t id = sd_i64(&p, SD_ID)[i];
+    assert_true(id % 3 != 0);
+    assert_true(sd_f32(&p, w, 0)[i] == (float)id);
+    if (i)
+      assert_true(id < sd_i64(&p, SD_ID)[i - 1]); /* order kept */
+  }
+  sd_particles q;
+  memset(&q, 0, sizeof q);
+  sd_particles_copy(&q, &p);
+  assert_int_equal(q.n, m);
+  assert_int_equal(q.nfields, p.nfields);
+  assert_memory_equal(sd_f32(&q, w, 0), sd_f32(&p, w, 0), m * sizeof(float));
+  assert_memory_equal(sd_i64(&q, SD_ID), sd_i64(&p, SD_ID), m * sizeof(int64_t));
+  /* Growing again zero-fills: no stale values come back. */
+  sd_particles_resize(&p, n);
+  assert_true(sd_f32(&p, w, 0)[n - 1] == 0.0f);
+  sd_particles_free(&p);
+  sd_particles_free(&q);
+}
+
+int main(void) {
+  sd_test_trap_fp();
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(core_fields_exist_at_their_indices),
+      cmocka_unit_test(add_field_finds_or_refuses),
+      cmocka_unit_test(resize_permute_compact_copy),
+  };
+  return cmocka_run_group_tests_name("particles", tests, NULL, NULL);
+}
