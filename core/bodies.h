@@ -15,14 +15,14 @@
 
 typedef struct sd_body {
   char name[SD_BODY_NAME_MAX];
-  double mass;          /**< kg */
-  double volume;        /**< m^3 */
-  double inertia[3];    /**< principal moments (kg m^2) */
+  double mass;            /**< kg */
+  double volume;          /**< m^3 */
+  double inertia[3];      /**< principal moments (kg m^2) */
   double bbox_body[2][3]; /**< extent in the body frame (m) */
-  double x[3];          /**< centre of mass, world (m) */
-  double q[4];          /**< orientation (w, x, y, z) */
-  double v[3];          /**< velocity of the centre of mass (m/s) */
-  double w[3];          /**< angular velocity, world (rad/s) */
+  double x[3];            /**< centre of mass, world (m) */
+  double q[4];            /**< orientation (w, x, y, z) */
+  double v[3];            /**< velocity of the centre of mass (m/s) */
+  double w[3];            /**< angular velocity, world (rad/s) */
 } sd_body;
 
 typedef struct sd_bodies {

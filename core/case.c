@@ -23,14 +23,50 @@ typedef struct top_opts {
 } top_opts;
 
 static const sd_option top_table[] = {
-    {"name", "case name", "", SD_OPT_STRING, offsetof(top_opts, name), 0, 0, 0,
-     0, "", {0}},
-    {"description", "one line on what the case is", "", SD_OPT_STRING,
-     offsetof(top_opts, description), 0, 0, 0, 0, "", {0}},
-    {"dim", "2 (x-z plane) or 3", "1", SD_OPT_INT, offsetof(top_opts, dim), 3,
-     2, 3, 1, NULL, {0}},
-    {"dp", "particle spacing", "m", SD_OPT_DOUBLE, offsetof(top_opts, dp), 0,
-     1e-6, 100, 1, NULL, {0}},
+    {"name",
+     "case name",
+     "",
+     SD_OPT_STRING,
+     offsetof(top_opts, name),
+     0,
+     0,
+     0,
+     0,
+     "",
+     {0}},
+    {"description",
+     "one line on what the case is",
+     "",
+     SD_OPT_STRING,
+     offsetof(top_opts, description),
+     0,
+     0,
+     0,
+     0,
+     "",
+     {0}},
+    {"dim",
+     "2 (x-z plane) or 3",
+     "1",
+     SD_OPT_INT,
+     offsetof(top_opts, dim),
+     3,
+     2,
+     3,
+     1,
+     NULL,
+     {0}},
+    {"dp",
+     "particle spacing",
+     "m",
+     SD_OPT_DOUBLE,
+     offsetof(top_opts, dp),
+     0,
+     1e-6,
+     100,
+     1,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 static const char top_sections[] =
     "time|physics|domain|particles|integrator|pipeline|output|guard|plugins";
@@ -39,12 +75,39 @@ typedef struct time_opts {
   double end, dt_max, dt_min;
 } time_opts;
 static const sd_option time_table[] = {
-    {"end", "end time of the run", "s", SD_OPT_DOUBLE,
-     offsetof(time_opts, end), 0, 0, 1e9, 1, NULL, {0}},
-    {"dt_max", "largest time step", "s", SD_OPT_DOUBLE,
-     offsetof(time_opts, dt_max), 1e-3, 1e-12, 1e6, 0, NULL, {0}},
-    {"dt_min", "a step below this means the run has collapsed (exit 3)", "s",
-     SD_OPT_DOUBLE, offsetof(time_opts, dt_min), 1e-12, 0, 1e6, 0, NULL, {0}},
+    {"end",
+     "end time of the run",
+     "s",
+     SD_OPT_DOUBLE,
+     offsetof(time_opts, end),
+     0,
+     0,
+     1e9,
+     1,
+     NULL,
+     {0}},
+    {"dt_max",
+     "largest time step",
+     "s",
+     SD_OPT_DOUBLE,
+     offsetof(time_opts, dt_max),
+     1e-3,
+     1e-12,
+     1e6,
+     0,
+     NULL,
+     {0}},
+    {"dt_min",
+     "a step below this means the run has collapsed (exit 3)",
+     "s",
+     SD_OPT_DOUBLE,
+     offsetof(time_opts, dt_min),
+     1e-12,
+     0,
+     1e6,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 typedef struct physics_opts {
@@ -52,31 +115,84 @@ typedef struct physics_opts {
   double rho0, h_over_dp;
 } physics_opts;
 static const sd_option physics_table[] = {
-    {"gravity", "gravitational acceleration", "m/s^2", SD_OPT_VEC3,
-     offsetof(physics_opts, gravity), 0, -1e6, 1e6, 0, NULL, {0, 0, -9.81}},
-    {"rho0", "reference density of the fluid", "kg/m^3", SD_OPT_DOUBLE,
-     offsetof(physics_opts, rho0), 1000, 1e-6, 1e6, 0, NULL, {0}},
-    {"h_over_dp", "smoothing length over dp (kernel support is 2h)", "1",
-     SD_OPT_DOUBLE, offsetof(physics_opts, h_over_dp), 1.7320508075688772,
-     0.5, 4, 0, NULL, {0}},
+    {"gravity",
+     "gravitational acceleration",
+     "m/s^2",
+     SD_OPT_VEC3,
+     offsetof(physics_opts, gravity),
+     0,
+     -1e6,
+     1e6,
+     0,
+     NULL,
+     {0, 0, -9.81}},
+    {"rho0",
+     "reference density of the fluid",
+     "kg/m^3",
+     SD_OPT_DOUBLE,
+     offsetof(physics_opts, rho0),
+     1000,
+     1e-6,
+     1e6,
+     0,
+     NULL,
+     {0}},
+    {"h_over_dp",
+     "smoothing length over dp (kernel support is 2h)",
+     "1",
+     SD_OPT_DOUBLE,
+     offsetof(physics_opts, h_over_dp),
+     1.7320508075688772,
+     0.5,
+     4,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 typedef struct domain_opts {
   double min[3], max[3];
 } domain_opts;
 static const sd_option domain_table[] = {
-    {"min", "lower corner of the domain: particles beyond it are lost", "m",
-     SD_OPT_VEC3, offsetof(domain_opts, min), 0, -BIG, BIG, 1, NULL, {0}},
-    {"max", "upper corner of the domain", "m", SD_OPT_VEC3,
-     offsetof(domain_opts, max), 0, -BIG, BIG, 1, NULL, {0}},
+    {"min",
+     "lower corner of the domain: particles beyond it are lost",
+     "m",
+     SD_OPT_VEC3,
+     offsetof(domain_opts, min),
+     0,
+     -BIG,
+     BIG,
+     1,
+     NULL,
+     {0}},
+    {"max",
+     "upper corner of the domain",
+     "m",
+     SD_OPT_VEC3,
+     offsetof(domain_opts, max),
+     0,
+     -BIG,
+     BIG,
+     1,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 typedef struct output_opts {
   double every;
 } output_opts;
 static const sd_option output_table[] = {
-    {"every", "default interval of the output pipeline", "s", SD_OPT_DOUBLE,
-     offsetof(output_opts, every), 0.01, 1e-9, 1e9, 0, NULL, {0}},
+    {"every",
+     "default interval of the output pipeline",
+     "s",
+     SD_OPT_DOUBLE,
+     offsetof(output_opts, every),
+     0.01,
+     1e-9,
+     1e9,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 typedef struct guard_opts {
@@ -84,23 +200,50 @@ typedef struct guard_opts {
   double max_lost;
 } guard_opts;
 static const sd_option guard_table[] = {
-    {"check_every", "steps between checks for NaN and lost particles", "1",
-     SD_OPT_INT, offsetof(guard_opts, check_every), 1, 1, 1000000, 0, NULL,
+    {"check_every",
+     "steps between checks for NaN and lost particles",
+     "1",
+     SD_OPT_INT,
+     offsetof(guard_opts, check_every),
+     1,
+     1,
+     1000000,
+     0,
+     NULL,
      {0}},
-    {"good_every", "steps between in-memory copies of the last good state",
-     "1", SD_OPT_INT, offsetof(guard_opts, good_every), 100, 1, 100000000, 0,
-     NULL, {0}},
-    {"max_lost_fraction", "fraction of fluid particles that may leave the "
-     "domain before the run is called unphysical", "1", SD_OPT_DOUBLE,
-     offsetof(guard_opts, max_lost), 0.01, 0, 1, 0, NULL, {0}},
+    {"good_every",
+     "steps between in-memory copies of the last good state",
+     "1",
+     SD_OPT_INT,
+     offsetof(guard_opts, good_every),
+     100,
+     1,
+     100000000,
+     0,
+     NULL,
+     {0}},
+    {"max_lost_fraction",
+     "fraction of fluid particles that may leave the "
+     "domain before the run is called unphysical",
+     "1",
+     SD_OPT_DOUBLE,
+     offsetof(guard_opts, max_lost),
+     0.01,
+     0,
+     1,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 /* The tables, for `sphdem plugins --markdown` (docs/options.md). */
-const sd_case_section sd_case_sections[] = {
-    {"(top level)", top_table}, {"time", time_table},
-    {"physics", physics_table}, {"domain", domain_table},
-    {"output", output_table},   {"guard", guard_table},
-    {NULL, NULL}};
+const sd_case_section sd_case_sections[] = {{"(top level)", top_table},
+                                            {"time", time_table},
+                                            {"physics", physics_table},
+                                            {"domain", domain_table},
+                                            {"output", output_table},
+                                            {"guard", guard_table},
+                                            {NULL, NULL}};
 
 /* ---- Reading and overriding ---- */
 
@@ -134,7 +277,8 @@ int sd_case_read(const char *path, cJSON **out, sd_error *err) {
       }
     char near[24] = "";
     for (int k = 0; end && end[k] && k < 20; k++)
-      near[k] = (end[k] == '\n' || end[k] == '\t' || end[k] == '\r') ? ' ' : end[k];
+      near[k] =
+          (end[k] == '\n' || end[k] == '\t' || end[k] == '\r') ? ' ' : end[k];
     sd_error_set(err, SD_ERR_INPUT,
                  "%s:%d:%d: invalid JSON near \"%s\" (a missing comma or "
                  "quote?)",
@@ -199,8 +343,7 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
         return sd_error_set(err, SD_ERR_INPUT,
                             "--set %s: %s[%s] does not exist (%s)", assignment,
                             *done ? done : "(top level)", tok,
-                            size < 0 ? "not an array"
-                                     : "index out of range");
+                            size < 0 ? "not an array" : "index out of range");
       }
       if (last) {
         cJSON_ReplaceItemInArray(node, (int)k, value);
@@ -305,11 +448,12 @@ static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
       in->priv = sd_calloc(1, st->priv_size ? st->priv_size : 1);
       const char *reserved =
           phase == SD_PHASE_OUTPUT ? "stage|name|every" : "stage|name";
-      int rc = sd_options_apply(st->options, obj, in->path, reserved, in->priv,
-                                err);
+      int rc =
+          sd_options_apply(st->options, obj, in->path, reserved, in->priv, err);
       if (rc)
         return rc;
-      const cJSON *nm = obj ? cJSON_GetObjectItemCaseSensitive(obj, "name") : NULL;
+      const cJSON *nm =
+          obj ? cJSON_GetObjectItemCaseSensitive(obj, "name") : NULL;
       if (nm) {
         sd_path_key(p, sizeof p, in->path, "name");
         if (!cJSON_IsString(nm) || !*nm->valuestring ||
@@ -324,14 +468,15 @@ static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
                             "in probes.csv",
                             in->path);
       }
-      const cJSON *ev = obj ? cJSON_GetObjectItemCaseSensitive(obj, "every") : NULL;
+      const cJSON *ev =
+          obj ? cJSON_GetObjectItemCaseSensitive(obj, "every") : NULL;
       if (ev) {
         sd_path_key(p, sizeof p, in->path, "every");
         if (!cJSON_IsNumber(ev) || !(ev->valuedouble > 0) ||
             !isfinite(ev->valuedouble))
           return sd_error_set(err, SD_ERR_INPUT,
-                              "%s = %s must be a positive number of seconds",
-                              p, sd_json_brief(ev, b, sizeof b));
+                              "%s = %s must be a positive number of seconds", p,
+                              sd_json_brief(ev, b, sizeof b));
         in->every = ev->valuedouble;
       }
       if (*in->name)
@@ -493,8 +638,8 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
                         "`sphdem plugins`)",
                         iname);
   sim->integrator_priv = sd_calloc(1, sim->integrator->priv_size + 1);
-  if ((rc = sd_options_apply(sim->integrator->options, ig, "integrator",
-                             "type", sim->integrator_priv, err)))
+  if ((rc = sd_options_apply(sim->integrator->options, ig, "integrator", "type",
+                             sim->integrator_priv, err)))
     return rc;
 
   /* Pipeline: every name first, all unknown ones in one message. */

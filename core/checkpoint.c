@@ -95,8 +95,7 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   }
   /* rename() is atomic: a reader sees the old checkpoint or the new one. */
   if (rename(tmp, path) != 0)
-    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot rename to %s", tmp,
-                        path);
+    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot rename to %s", tmp, path);
   return SD_OK;
 }
 
@@ -128,8 +127,8 @@ int sd_checkpoint_read_case(const char *path, cJSON **json, sd_error *err) {
   *json = text ? cJSON_Parse(text) : NULL;
   free(text);
   if (!*json)
-    return sd_error_set(err, SD_ERR_INPUT, "--restart %s: stored case unreadable",
-                        path);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: stored case unreadable", path);
   return SD_OK;
 }
 
@@ -139,7 +138,8 @@ int sd_checkpoint_read_clock(const char *path, double *t, long *step,
   if (f < 0)
     return err->code;
   double s = 0;
-  int bad = sd_h5_attr_read_double(f, "t", t) | sd_h5_attr_read_double(f, "step", &s);
+  int bad =
+      sd_h5_attr_read_double(f, "t", t) | sd_h5_attr_read_double(f, "step", &s);
   H5Fclose(f);
   *step = (long)s;
   return bad ? sd_error_set(err, SD_ERR_INPUT, "--restart %s: no clock", path)
@@ -193,8 +193,10 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   }
   H5Fclose(f);
   if (bad)
-    return sd_error_set(err, SD_ERR_INPUT, "--restart %s: unreadable or does "
-                        "not match the case", path);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: unreadable or does "
+                        "not match the case",
+                        path);
   sim->t = t;
   sim->step = (long)step;
   sim->n_lost = (size_t)lost;

@@ -3,8 +3,8 @@
 
 #include <cJSON.h>
 #include <math.h>
-#include <stdio.h>
 #include <stddef.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "case.h"
@@ -14,20 +14,83 @@
 #define BIG 1e12
 
 static const sd_option geom_options[] = {
-    {"type", "what to build", "", SD_OPT_CHOICE, offsetof(sd_geom, type), 0, 0,
-     0, 1, "fluid_box|tank|box_obstacle", {0}},
-    {"name", "label in messages and output", "", SD_OPT_STRING,
-     offsetof(sd_geom, name), 0, 0, 0, 0, "", {0}},
-    {"min", "lower corner (inner corner for a tank)", "m", SD_OPT_VEC3,
-     offsetof(sd_geom, min), 0, -BIG, BIG, 1, NULL, {0}},
-    {"max", "upper corner (inner corner for a tank)", "m", SD_OPT_VEC3,
-     offsetof(sd_geom, max), 0, -BIG, BIG, 1, NULL, {0}},
-    {"velocity", "initial velocity (fluid_box)", "m/s", SD_OPT_VEC3,
-     offsetof(sd_geom, velocity), 0, -BIG, BIG, 0, NULL, {0, 0, 0}},
-    {"open_top", "tank without a lid (tank)", "", SD_OPT_BOOL,
-     offsetof(sd_geom, open_top), 1, 0, 1, 0, NULL, {0}},
-    {"layers", "boundary particle layers; 0: ceil(2h/dp), the kernel support",
-     "1", SD_OPT_INT, offsetof(sd_geom, layers), 0, 0, 64, 0, NULL, {0}},
+    {"type",
+     "what to build",
+     "",
+     SD_OPT_CHOICE,
+     offsetof(sd_geom, type),
+     0,
+     0,
+     0,
+     1,
+     "fluid_box|tank|box_obstacle",
+     {0}},
+    {"name",
+     "label in messages and output",
+     "",
+     SD_OPT_STRING,
+     offsetof(sd_geom, name),
+     0,
+     0,
+     0,
+     0,
+     "",
+     {0}},
+    {"min",
+     "lower corner (inner corner for a tank)",
+     "m",
+     SD_OPT_VEC3,
+     offsetof(sd_geom, min),
+     0,
+     -BIG,
+     BIG,
+     1,
+     NULL,
+     {0}},
+    {"max",
+     "upper corner (inner corner for a tank)",
+     "m",
+     SD_OPT_VEC3,
+     offsetof(sd_geom, max),
+     0,
+     -BIG,
+     BIG,
+     1,
+     NULL,
+     {0}},
+    {"velocity",
+     "initial velocity (fluid_box)",
+     "m/s",
+     SD_OPT_VEC3,
+     offsetof(sd_geom, velocity),
+     0,
+     -BIG,
+     BIG,
+     0,
+     NULL,
+     {0, 0, 0}},
+    {"open_top",
+     "tank without a lid (tank)",
+     "",
+     SD_OPT_BOOL,
+     offsetof(sd_geom, open_top),
+     1,
+     0,
+     1,
+     0,
+     NULL,
+     {0}},
+    {"layers",
+     "boundary particle layers; 0: ceil(2h/dp), the kernel support",
+     "1",
+     SD_OPT_INT,
+     offsetof(sd_geom, layers),
+     0,
+     0,
+     64,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 const sd_option *sd_geom_options(void) { return geom_options; }
@@ -70,9 +133,9 @@ int sd_geom_parse(const cJSON *obj, const char *path, int dim, sd_geom *g,
 
 /* Lattice counts and spacings of an entry; see the file comment. */
 typedef struct lattice {
-  long n[3];     /* points along each axis inside [min, max] */
-  double s[3];   /* spacing along each axis */
-  int layers;    /* wall layers */
+  long n[3];   /* points along each axis inside [min, max] */
+  double s[3]; /* spacing along each axis */
+  int layers;  /* wall layers */
 } lattice;
 
 static void make_lattice(const sd_geom *g, const sd_sim *sim, lattice *L) {
@@ -157,8 +220,9 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
         const long idx[3] = {i, j, k};
         for (int d = 0; d < 3; d++) {
           sd_f64(P, SD_POS, d)[m] =
-              (dim == 2 && d == 1) ? 0.0
-                                   : g->min[d] + ((double)idx[d] + 0.5) * L.s[d];
+              (dim == 2 && d == 1)
+                  ? 0.0
+                  : g->min[d] + ((double)idx[d] + 0.5) * L.s[d];
           sd_f64(P, SD_VEL, d)[m] = kind == SD_KIND_FLUID ? g->velocity[d] : 0;
         }
         sd_f64(P, SD_RHO, 0)[m] = sim->rho0;
@@ -180,7 +244,8 @@ static void outer_box(const sd_geom *g, const sd_sim *sim, double lo[3],
     if (sim->dim == 2 && d == 1)
       pad = 0;
     lo[d] = g->min[d] - pad;
-    hi[d] = g->max[d] + ((d == 2 && g->type == SD_GEOM_TANK && g->open_top) ? 0 : pad);
+    hi[d] = g->max[d] +
+            ((d == 2 && g->type == SD_GEOM_TANK && g->open_top) ? 0 : pad);
   }
 }
 
@@ -211,7 +276,7 @@ int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
                             "%s: its particles reach %c = [%g, %g], outside "
                             "domain [%g, %g]",
                             g[a].path, "xyz"[d], lo[d], hi[d],
-                            sim->domain_min[d], sim->domain_max[d]);
+                            sim -> domain_min[d], sim -> domain_max[d]);
     for (int b = 0; b < a; b++) {
       const sd_geom *A = &g[a], *B = &g[b];
       if (A->type == SD_GEOM_TANK && B->type == SD_GEOM_TANK)
@@ -231,8 +296,8 @@ int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
             return sd_error_set(err, SD_ERR_INPUT,
                                 "%s overlaps the tank wall of %s along %c: "
                                 "[%g, %g] is not inside [%g, %g]",
-                                O->path, T->path, "xyz"[d], O->min[d],
-                                O->max[d], T->min[d], T->max[d]);
+                                O->path, T->path, "xyz"[d], O -> min[d],
+                                O -> max[d], T -> min[d], T -> max[d]);
         }
         continue;
       }

@@ -27,13 +27,13 @@ typedef enum sd_geom_type {
 } sd_geom_type;
 
 typedef struct sd_geom {
-  int type;            /**< sd_geom_type, as a choice index */
+  int type; /**< sd_geom_type, as a choice index */
   char name[256];
   double min[3], max[3];
-  double velocity[3];  /**< fluid_box: initial velocity */
-  int open_top;        /**< tank: no lid */
-  int layers;          /**< walls: particle layers (0: enough for 2h) */
-  char path[128];      /**< JSON path of this entry */
+  double velocity[3]; /**< fluid_box: initial velocity */
+  int open_top;       /**< tank: no lid */
+  int layers;         /**< walls: particle layers (0: enough for 2h) */
+  char path[128];     /**< JSON path of this entry */
 } sd_geom;
 
 /** Read entry `obj` (at `path`) of the "particles" list. */

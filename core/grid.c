@@ -34,7 +34,10 @@ static int bounding_box(const sd_particles *p, double lo[3], double hi[3]) {
   for (int d = 0; d < 3; d++) {
     const double *restrict x = sd_f64(p, SD_POS, d);
     double a = INFINITY, b = -INFINITY;
-#pragma omp parallel for reduction(min : a) reduction(max : b) reduction(| : bad)
+#pragma omp parallel for reduction(min                                         \
+                                   : a) reduction(max                          \
+                                                  : b) reduction(|             \
+                                                                 : bad)
     for (size_t i = 0; i < p->n; i++) {
       a = fmin(a, x[i]);
       b = fmax(b, x[i]);

@@ -48,8 +48,7 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double cell);
  * The cells adjacent to cell c, c itself included, in increasing index
  * order (so a pair loop visits j in storage order).  Returns the count.
  */
-static inline int sd_grid_adjacent(const sd_grid *g, size_t c,
-                                   size_t out[27]) {
+static inline int sd_grid_adjacent(const sd_grid *g, size_t c, size_t out[27]) {
   const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
   const int iz = (int)(c / ((size_t)nx * ny));
   const int iy = (int)((c / nx) % ny);

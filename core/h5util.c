@@ -71,8 +71,8 @@ long sd_h5_read(hid_t loc, const char *name, sd_dtype t, void *data,
 
 int sd_h5_attr_write_double(hid_t loc, const char *name, double v) {
   hid_t sp = H5Screate(H5S_SCALAR);
-  hid_t a = H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT,
-                       H5P_DEFAULT);
+  hid_t a =
+      H5Acreate2(loc, name, H5T_NATIVE_DOUBLE, sp, H5P_DEFAULT, H5P_DEFAULT);
   herr_t st = a >= 0 ? H5Awrite(a, H5T_NATIVE_DOUBLE, &v) : -1;
   if (a >= 0)
     H5Aclose(a);

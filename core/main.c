@@ -47,8 +47,9 @@ static int parse_number(const char *flag, const char *s, double lo, double hi,
   errno = 0;
   double v = s ? strtod(s, &end) : 0;
   if (!s || *end || errno || !(v >= lo && v <= hi))
-    return sd_error_set(err, SD_ERR_INPUT, "%s %s: expected a number in [%g, %g]",
-                        flag, s ? s : "(missing)", lo, hi);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s %s: expected a number in [%g, %g]", flag,
+                        s ? s : "(missing)", lo, hi);
   *out = v;
   return SD_OK;
 }
@@ -96,8 +97,8 @@ static int parse_cli(int argc, char **argv, cli *c, sd_error *err) {
     } else if (a[0] != '-' && !c->case_path) {
       c->case_path = a;
     } else {
-      return sd_error_set(err, SD_ERR_INPUT, "%s: unknown option or missing value",
-                          a);
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: unknown option or missing value", a);
     }
   }
   return SD_OK;
@@ -143,7 +144,6 @@ static void print_integrator(const sd_integrator *s, void *ctx) {
     sd_options_print(s->options, 0, "      ");
   }
 }
-
 
 static int cmd_plugins(const cli *c) {
   int md = c->markdown;

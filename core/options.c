@@ -146,8 +146,8 @@ static int apply_one(const sd_option *o, const cJSON *v, const char *path,
   case SD_OPT_CHOICE: {
     int k = cJSON_IsString(v) ? choice_index(o->choices, v->valuestring) : -1;
     if (k < 0)
-      return sd_error_set(err, SD_ERR_INPUT, "%s = %s must be one of: %s",
-                          path, sd_json_brief(v, b, sizeof b), o->choices);
+      return sd_error_set(err, SD_ERR_INPUT, "%s = %s must be one of: %s", path,
+                          sd_json_brief(v, b, sizeof b), o->choices);
     *(int *)slot = k;
     return SD_OK;
   }
@@ -247,7 +247,8 @@ static void format_default(const sd_option *o, char *buf, size_t n) {
     snprintf(buf, n, "\"%s\"", o->choices ? o->choices : "");
     break;
   case SD_OPT_CHOICE:
-    snprintf(buf, n, "\"%s\"", sd_choice_name(o->choices, (int)o->def, c, sizeof c));
+    snprintf(buf, n, "\"%s\"",
+             sd_choice_name(o->choices, (int)o->def, c, sizeof c));
     break;
   case SD_OPT_VEC3:
     snprintf(buf, n, "[%g, %g, %g]", o->def_vec[0], o->def_vec[1],
@@ -257,8 +258,8 @@ static void format_default(const sd_option *o, char *buf, size_t n) {
 }
 
 static const char *type_name(const sd_option *o) {
-  static const char *const names[] = {"number",  "integer", "bool",
-                                      "string",  "[x,y,z]", "choice"};
+  static const char *const names[] = {"number", "integer", "bool",
+                                      "string", "[x,y,z]", "choice"};
   return names[o->type];
 }
 

@@ -30,8 +30,8 @@ typedef enum sd_opt_type {
 
 typedef struct sd_option {
   const char *key;
-  const char *help;    /**< one line */
-  const char *units;   /**< SI units, "1" for dimensionless, "" if none */
+  const char *help;  /**< one line */
+  const char *units; /**< SI units, "1" for dimensionless, "" if none */
   sd_opt_type type;
   size_t offset;       /**< where the value goes in the target struct */
   double def;          /**< default (number, bool, choice index) */

@@ -23,7 +23,8 @@ typedef enum sd_dtype { SD_F64, SD_F32, SD_I64, SD_I32, SD_I8 } sd_dtype;
 
 /** Field flags. */
 enum {
-  SD_FIELD_CHECKPOINT = 1u << 0, /**< saved in checkpoints (state, not scratch) */
+  SD_FIELD_CHECKPOINT =
+      1u << 0, /**< saved in checkpoints (state, not scratch) */
 };
 
 /** Particle kinds (stored in the int8 field "kind"). */
@@ -31,16 +32,16 @@ enum sd_kind { SD_KIND_FLUID = 0, SD_KIND_WALL = 1, SD_KIND_BODY = 2 };
 
 /** Fields that exist in every store, at these indices. */
 enum sd_core_field {
-  SD_POS = 0,   /**< position (m), double[3] */
-  SD_VEL,       /**< velocity (m/s), double[3] */
-  SD_ACC,       /**< acceleration (m/s^2), double[3]: rates are summed here */
-  SD_RHO,       /**< density (kg/m^3) */
-  SD_DRHO,      /**< density rate (kg/m^3/s) */
-  SD_PRESS,     /**< pressure (Pa) */
-  SD_MASS,      /**< mass (kg) */
-  SD_KINDF,     /**< particle kind, int8 (enum sd_kind) */
-  SD_BODY,      /**< body id, int32 (-1: none) */
-  SD_ID,        /**< id given at creation, int64: stable across sorts */
+  SD_POS = 0, /**< position (m), double[3] */
+  SD_VEL,     /**< velocity (m/s), double[3] */
+  SD_ACC,     /**< acceleration (m/s^2), double[3]: rates are summed here */
+  SD_RHO,     /**< density (kg/m^3) */
+  SD_DRHO,    /**< density rate (kg/m^3/s) */
+  SD_PRESS,   /**< pressure (Pa) */
+  SD_MASS,    /**< mass (kg) */
+  SD_KINDF,   /**< particle kind, int8 (enum sd_kind) */
+  SD_BODY,    /**< body id, int32 (-1: none) */
+  SD_ID,      /**< id given at creation, int64: stable across sorts */
   SD_NCORE
 };
 

@@ -2,10 +2,10 @@
 #include "run.h"
 
 #include <math.h>
-#include <stdlib.h>
 #include <signal.h>
 #include <stdarg.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <time.h>
 #include <unistd.h>
@@ -183,7 +183,8 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
     for (size_t i = 0; i < P->n; i++) {
       int inside = 1;
       for (int d = 0; d < 3; d++)
-        inside &= x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
+        inside &=
+            x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
       keep[i] = inside || kind[i] != SD_KIND_FLUID;
     }
     sd_particles_compact(P, keep);
@@ -193,15 +194,14 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
                "removed (%zu in all)",
                sim->t, out, sim->n_lost);
     if ((double)sim->n_lost > sim->guard_max_lost * (double)n_fluid0)
-      return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
-                         "%zu of %zu fluid particles have left the domain "
-                         "[%g,%g]x[%g,%g]x[%g,%g] by t = %.9g s (step %ld), "
-                         "more than guard.max_lost_fraction = %g",
-                         sim->n_lost, n_fluid0, sim->domain_min[0],
-                         sim->domain_max[0], sim->domain_min[1],
-                         sim->domain_max[1], sim->domain_min[2],
-                         sim->domain_max[2], sim->t, sim->step,
-                         sim->guard_max_lost);
+      return sd_sim_fail(
+          sim, SD_ERR_UNPHYSICAL,
+          "%zu of %zu fluid particles have left the domain "
+          "[%g,%g]x[%g,%g]x[%g,%g] by t = %.9g s (step %ld), "
+          "more than guard.max_lost_fraction = %g",
+          sim->n_lost, n_fluid0, sim->domain_min[0], sim->domain_max[0],
+          sim->domain_min[1], sim->domain_max[1], sim->domain_min[2],
+          sim->domain_max[2], sim->t, sim->step, sim->guard_max_lost);
   }
   return SD_OK;
 }
@@ -274,7 +274,8 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
    * written before it was taken. */
   for (int k = 0; k < sim->npipe[SD_PHASE_OUTPUT]; k++) {
     sd_instance *in = &sim->pipe[SD_PHASE_OUTPUT][k];
-    in->next_k = sim->restarted ? (long)floor(sim->t / in->every + 1e-9) + 1 : 0;
+    in->next_k =
+        sim->restarted ? (long)floor(sim->t / in->every + 1e-9) + 1 : 0;
   }
   int rc = sim->restarted ? SD_OK : sd_sim_run_outputs(sim, 0);
   keep_good(sim);

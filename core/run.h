@@ -19,7 +19,7 @@ typedef struct sd_run_result {
   const char *status; /**< "done", "interrupted", "stopped", "unphysical",
                            "failed" */
   double wall_s;
-  long steps;         /**< steps taken by this invocation */
+  long steps; /**< steps taken by this invocation */
   double dt_min_used, dt_max_used;
 } sd_run_result;
 

@@ -30,8 +30,7 @@ void sd_log_set_file(const char *path) {
   log_file = path ? fopen(path, "a") : NULL;
 }
 
-static void log_line(int always, const char *tag, const char *fmt,
-                     va_list ap) {
+static void log_line(int always, const char *tag, const char *fmt, va_list ap) {
   va_list copy;
   va_copy(copy, ap);
   if (always || !log_quiet) {
@@ -62,8 +61,8 @@ void sd_warning(const char *fmt, ...) {
   va_end(ap);
 }
 
-void sd_fatal_at(const char *file, int line, const char *func,
-                 const char *fmt, ...) {
+void sd_fatal_at(const char *file, int line, const char *func, const char *fmt,
+                 ...) {
   va_list ap;
   va_start(ap, fmt);
   fprintf(stderr, "sphdem: internal error in %s (%s:%d): ", func, file, line);

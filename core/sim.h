@@ -20,11 +20,11 @@ struct cJSON;
 typedef struct sd_instance {
   const sd_stage *stage;
   void *priv;
-  char label[96];  /**< "stage@name" or "stage" */
-  char name[64];   /**< the case's "name" (probe column), or "" */
-  char path[128];  /**< JSON path, for messages */
-  double every;    /**< output phase: interval in sim time (s) */
-  long next_k;     /**< output phase: next output is at next_k * every */
+  char label[96]; /**< "stage@name" or "stage" */
+  char name[64];  /**< the case's "name" (probe column), or "" */
+  char path[128]; /**< JSON path, for messages */
+  double every;   /**< output phase: interval in sim time (s) */
+  long next_k;    /**< output phase: next output is at next_k * every */
   int inited;
 } sd_instance;
 
@@ -32,29 +32,29 @@ typedef struct sd_instance {
 
 typedef struct sd_sim {
   /* Scene (read from the case, constant during a run). */
-  int dim;               /**< 2 (x-z plane) or 3 */
-  double dp;             /**< particle spacing (m) */
-  double h;              /**< smoothing length (m) */
-  double rho0;           /**< reference density (kg/m^3) */
-  double gravity[3];     /**< m/s^2 */
+  int dim;           /**< 2 (x-z plane) or 3 */
+  double dp;         /**< particle spacing (m) */
+  double h;          /**< smoothing length (m) */
+  double rho0;       /**< reference density (kg/m^3) */
+  double gravity[3]; /**< m/s^2 */
   double domain_min[3], domain_max[3];
   char name[128];
 
   /* Clock. */
   double t, t_end;
-  double dt;             /**< the step being taken (s) */
+  double dt; /**< the step being taken (s) */
   double dt_max, dt_min;
   long step;
-  double dt_limit;       /**< min of the limits reported this step */
-  char dt_reason[32];    /**< which limit set dt_limit */
+  double dt_limit;    /**< min of the limits reported this step */
+  char dt_reason[32]; /**< which limit set dt_limit */
   char dt_reason_used[32];
 
   /* State. */
   sd_particles P;
   sd_grid grid;
-  double radius;         /**< neighbour radius asked by stages (0: none) */
+  double radius; /**< neighbour radius asked by stages (0: none) */
   sd_bodies bodies;
-  size_t n_lost;         /**< particles removed for leaving the domain */
+  size_t n_lost; /**< particles removed for leaving the domain */
 
   /* Pipeline. */
   const sd_integrator *integrator;
@@ -70,21 +70,21 @@ typedef struct sd_sim {
   /* Geometry of the case (particles are generated from it). */
   sd_geom *geom;
   int ngeom;
-  size_t n_planned;      /**< particles the geometry will make */
+  size_t n_planned; /**< particles the geometry will make */
 
   /* Guard against unphysical states (exit status 3). */
-  int guard_check_every;     /**< steps between checks */
-  int guard_good_every;      /**< steps between in-memory good copies */
-  double guard_max_lost;     /**< fraction of fluid allowed to leave */
-  sd_particles good;         /**< last state that passed the check */
+  int guard_check_every; /**< steps between checks */
+  int guard_good_every;  /**< steps between in-memory good copies */
+  double guard_max_lost; /**< fraction of fluid allowed to leave */
+  sd_particles good;     /**< last state that passed the check */
   double good_t;
   long good_step;
 
   /* Run. */
-  int restarted;         /**< 1 when continued from a checkpoint */
+  int restarted; /**< 1 when continued from a checkpoint */
   char out_dir[1024];
   int threads;
-  sd_error err;          /**< first failure of a stage during the run */
+  sd_error err;            /**< first failure of a stage during the run */
   struct cJSON *case_json; /**< the resolved case (after --set) */
   char case_path[1024];
 } sd_sim;

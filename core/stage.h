@@ -50,12 +50,12 @@ enum {
 };
 
 typedef struct sd_stage {
-  int version;             /**< SD_STAGE_V1 */
-  const char *name;        /**< "group.name", lowercase, stable */
-  const char *description; /**< one line: what and from where (eq., paper) */
-  const sd_option *options;/**< NULL-key terminated, or NULL */
-  size_t priv_size;        /**< bytes of private state, options included */
-  unsigned phases;         /**< bit (1u << phase) for each allowed phase */
+  int version;              /**< SD_STAGE_V1 */
+  const char *name;         /**< "group.name", lowercase, stable */
+  const char *description;  /**< one line: what and from where (eq., paper) */
+  const sd_option *options; /**< NULL-key terminated, or NULL */
+  size_t priv_size;         /**< bytes of private state, options included */
+  unsigned phases;          /**< bit (1u << phase) for each allowed phase */
   unsigned flags;
   int (*init)(struct sd_sim *sim, void *priv, sd_error *err);
   int (*run)(struct sd_sim *sim, void *priv);
@@ -81,7 +81,7 @@ typedef struct sd_integrator {
 
 /** What a plugin shared object exports under the symbol "sd_plugin". */
 typedef struct sd_plugin_table {
-  int version; /**< SD_STAGE_V1 */
+  int version;                             /**< SD_STAGE_V1 */
   const sd_stage *const *stages;           /**< NULL-terminated */
   const sd_integrator *const *integrators; /**< NULL-terminated or NULL */
 } sd_plugin_table;
@@ -104,7 +104,6 @@ void sd_plugins_unload(void);
 
 /** Call f for every known stage, plugins first, in list order. */
 void sd_stage_foreach(void (*f)(const sd_stage *, void *), void *ctx);
-void sd_integrator_foreach(void (*f)(const sd_integrator *, void *),
-                           void *ctx);
+void sd_integrator_foreach(void (*f)(const sd_integrator *, void *), void *ctx);
 
 #endif

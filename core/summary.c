@@ -40,7 +40,8 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   cJSON_AddNumberToObject(s, "n_boundary", (double)(counts[1] + counts[2]));
   cJSON_AddNumberToObject(s, "n_bodies", (double)sim->bodies.n);
   cJSON_AddNumberToObject(s, "n_lost", (double)sim->n_lost);
-  double ps = res->wall_s > 0 ? (double)sim->P.n * (double)res->steps / res->wall_s : 0;
+  double ps =
+      res->wall_s > 0 ? (double)sim->P.n * (double)res->steps / res->wall_s : 0;
   cJSON_AddNumberToObject(s, "particle_steps_per_s", ps);
   cJSON_AddNumberToObject(s, "peak_rss_mb", sd_peak_rss_mb());
   if (res->steps > 0) {

@@ -44,8 +44,10 @@ static int symplectic_step(sd_sim *sim, void *priv) {
   double *restrict r0 = sd_f64(P, s->f_rho0, 0);
   const double *restrict drho = sd_f64(P, SD_DRHO, 0);
   for (int d = 0; d < 3; d++) {
-    double *restrict x = sd_f64(P, SD_POS, d), *restrict v = sd_f64(P, SD_VEL, d);
-    double *restrict x0 = sd_f64(P, s->f_x0, d), *restrict v0 = sd_f64(P, s->f_v0, d);
+    double *restrict x = sd_f64(P, SD_POS, d), *restrict v =
+                                                   sd_f64(P, SD_VEL, d);
+    double *restrict x0 = sd_f64(P, s->f_x0, d), *restrict v0 =
+                                                     sd_f64(P, s->f_v0, d);
     const double *restrict a = sd_f64(P, SD_ACC, d);
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < n; i++) {
@@ -74,7 +76,8 @@ static int symplectic_step(sd_sim *sim, void *priv) {
   r0 = sd_f64(P, s->f_rho0, 0);
   drho = sd_f64(P, SD_DRHO, 0);
   for (int d = 0; d < 3; d++) {
-    double *restrict x = sd_f64(P, SD_POS, d), *restrict v = sd_f64(P, SD_VEL, d);
+    double *restrict x = sd_f64(P, SD_POS, d), *restrict v =
+                                                   sd_f64(P, SD_VEL, d);
     const double *restrict x0 = sd_f64(P, s->f_x0, d);
     const double *restrict v0 = sd_f64(P, s->f_v0, d);
     const double *restrict a = sd_f64(P, SD_ACC, d);

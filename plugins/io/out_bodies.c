@@ -40,8 +40,9 @@ static int out_bodies_run(sd_sim *sim, void *priv) {
             sim->t, i, b->x[0], b->x[1], b->x[2], b->q[0], b->q[1], b->q[2],
             b->q[3], b->v[0], b->v[1], b->v[2], b->w[0], b->w[1], b->w[2]);
   }
-  return fflush(o->f) == 0 ? SD_OK
-                           : sd_sim_fail(sim, SD_ERR_FAIL, "bodies.csv: write failed");
+  return fflush(o->f) == 0
+             ? SD_OK
+             : sd_sim_fail(sim, SD_ERR_FAIL, "bodies.csv: write failed");
 }
 
 static void out_bodies_uninit(sd_sim *sim, void *priv) {

@@ -40,8 +40,9 @@ static int out_probes_run(sd_sim *sim, void *priv) {
     fprintf(o->f, ",%.17g", sim->probe_value[k]);
   fputc('\n', o->f);
   /* Flushed each row: a crash loses nothing already computed. */
-  return fflush(o->f) == 0 ? SD_OK
-                           : sd_sim_fail(sim, SD_ERR_FAIL, "probes.csv: write failed");
+  return fflush(o->f) == 0
+             ? SD_OK
+             : sd_sim_fail(sim, SD_ERR_FAIL, "probes.csv: write failed");
 }
 
 static void out_probes_uninit(sd_sim *sim, void *priv) {

@@ -30,34 +30,37 @@ int sd_xdmf_write(const char *path, const char *h5name,
     snprintf(g, sizeof g, "step_%06d", s->index);
     fprintf(f, "   <Grid Name=\"%s\" GridType=\"Uniform\">\n", g);
     fprintf(f, "    <Time Value=\"%.17g\"/>\n", s->t);
-    fprintf(f,
-            "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
-            "NodesPerElement=\"1\">\n"
-            "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu\" "
-            "Type=\"HyperSlab\">\n"
-            "      <DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 %zu</DataItem>\n"
-            "      <DataItem Dimensions=\"%zu\" NumberType=\"Int\" Precision=\"4\" "
-            "Format=\"HDF\">%s:/connectivity</DataItem>\n"
-            "     </DataItem>\n    </Topology>\n",
-            s->n, s->n, s->n, nmax, h5name);
-    fprintf(f,
-            "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"%zu "
-            "3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s/"
-            "position</DataItem>\n    </Geometry>\n",
-            s->n, h5name, g);
+    fprintf(
+        f,
+        "    <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"%zu\" "
+        "NodesPerElement=\"1\">\n"
+        "     <DataItem ItemType=\"HyperSlab\" Dimensions=\"%zu\" "
+        "Type=\"HyperSlab\">\n"
+        "      <DataItem Dimensions=\"3 1\" Format=\"XML\">0 1 %zu</DataItem>\n"
+        "      <DataItem Dimensions=\"%zu\" NumberType=\"Int\" Precision=\"4\" "
+        "Format=\"HDF\">%s:/connectivity</DataItem>\n"
+        "     </DataItem>\n    </Topology>\n",
+        s->n, s->n, s->n, nmax, h5name);
+    fprintf(
+        f,
+        "    <Geometry GeometryType=\"XYZ\">\n     <DataItem Dimensions=\"%zu "
+        "3\" NumberType=\"Float\" Precision=\"8\" Format=\"HDF\">%s:/%s/"
+        "position</DataItem>\n    </Geometry>\n",
+        s->n, h5name, g);
     for (size_t a = 0; a < sizeof attrs / sizeof attrs[0]; a++) {
       char dims[48];
       if (attrs[a].ncomp == 3)
         snprintf(dims, sizeof dims, "%zu 3", s->n);
       else
         snprintf(dims, sizeof dims, "%zu", s->n);
-      fprintf(f,
-              "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n"
-              "     <DataItem Dimensions=\"%s\" NumberType=\"%s\" "
-              "Precision=\"%d\" Format=\"HDF\">%s:/%s/%s</DataItem>\n"
-              "    </Attribute>\n",
-              attrs[a].name, attrs[a].ncomp == 3 ? "Vector" : "Scalar", dims,
-              attrs[a].type, attrs[a].prec, h5name, g, attrs[a].name);
+      fprintf(
+          f,
+          "    <Attribute Name=\"%s\" AttributeType=\"%s\" Center=\"Node\">\n"
+          "     <DataItem Dimensions=\"%s\" NumberType=\"%s\" "
+          "Precision=\"%d\" Format=\"HDF\">%s:/%s/%s</DataItem>\n"
+          "    </Attribute>\n",
+          attrs[a].name, attrs[a].ncomp == 3 ? "Vector" : "Scalar", dims,
+          attrs[a].type, attrs[a].prec, h5name, g, attrs[a].name);
     }
     fprintf(f, "   </Grid>\n");
   }

@@ -14,19 +14,46 @@
 #include "sim.h"
 
 typedef struct repulsion {
-  double k;      /* strength (m^4/(kg s^2)) */
-  double r_over_h; /* R / h */
+  double k;         /* strength (m^4/(kg s^2)) */
+  double r_over_h;  /* R / h */
   double poison_at; /* from this time on, particle 0 gets a NaN force */
 } repulsion;
 
 static const sd_option repulsion_options[] = {
-    {"k", "strength", "m^4/(kg s^2)", SD_OPT_DOUBLE, offsetof(repulsion, k), 1.0,
-     0, 1e12, 0, NULL, {0}},
-    {"r_over_h", "cut-off radius over h", "1", SD_OPT_DOUBLE,
-     offsetof(repulsion, r_over_h), 2.0, 0.1, 4, 0, NULL, {0}},
-    {"poison_at", "time from which particle 0 gets a NaN force (tests the "
-     "guard); negative: never", "s", SD_OPT_DOUBLE,
-     offsetof(repulsion, poison_at), -1, -1, 1e9, 0, NULL, {0}},
+    {"k",
+     "strength",
+     "m^4/(kg s^2)",
+     SD_OPT_DOUBLE,
+     offsetof(repulsion, k),
+     1.0,
+     0,
+     1e12,
+     0,
+     NULL,
+     {0}},
+    {"r_over_h",
+     "cut-off radius over h",
+     "1",
+     SD_OPT_DOUBLE,
+     offsetof(repulsion, r_over_h),
+     2.0,
+     0.1,
+     4,
+     0,
+     NULL,
+     {0}},
+    {"poison_at",
+     "time from which particle 0 gets a NaN force (tests the "
+     "guard); negative: never",
+     "s",
+     SD_OPT_DOUBLE,
+     offsetof(repulsion, poison_at),
+     -1,
+     -1,
+     1e9,
+     0,
+     NULL,
+     {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 static int repulsion_init(sd_sim *sim, void *priv, sd_error *err) {
@@ -41,10 +68,13 @@ static int repulsion_run(sd_sim *sim, void *priv) {
   const sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const double R = rp->r_over_h * sim->h, R2 = R * R, k = rp->k;
-  const double *restrict x = sd_f64(P, SD_POS, 0), *restrict y = sd_f64(P, SD_POS, 1),
-               *restrict z = sd_f64(P, SD_POS, 2), *restrict m = sd_f64(P, SD_MASS, 0);
-  double *restrict ax = sd_f64(P, SD_ACC, 0), *restrict ay = sd_f64(P, SD_ACC, 1),
-         *restrict az = sd_f64(P, SD_ACC, 2);
+  const double *restrict x = sd_f64(P, SD_POS, 0),
+                         *restrict y = sd_f64(P, SD_POS, 1),
+                         *restrict z = sd_f64(P, SD_POS, 2),
+                         *restrict m = sd_f64(P, SD_MASS, 0);
+  double *restrict ax = sd_f64(P, SD_ACC, 0),
+                   *restrict ay = sd_f64(P, SD_ACC, 1),
+                   *restrict az = sd_f64(P, SD_ACC, 2);
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double amax = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(max : amax)

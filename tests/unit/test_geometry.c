@@ -48,21 +48,38 @@ static void counts_3d(void **state) {
   sd_sim s;
   sd_geom g;
   make_sim(&s, 3, 0.05);
-  assert_int_equal(gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0.5,0.5]}", 1, &g), 1000);
+  assert_int_equal(
+      gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0.5,0.5]}",
+          1, &g),
+      1000);
   /* Fluid mass is rho0 dp^3; positions dp/2 inside the box. */
-  assert_true(fabs(sd_f64(&s.P, SD_MASS, 0)[0] - 1000 * 0.05 * 0.05 * 0.05) < 1e-15);
+  assert_true(fabs(sd_f64(&s.P, SD_MASS, 0)[0] - 1000 * 0.05 * 0.05 * 0.05) <
+              1e-15);
   assert_true(fabs(sd_f64(&s.P, SD_POS, 0)[0] - 0.025) < 1e-15);
   s.dp = 0.1;
   s.h = 1.7320508075688772 * 0.1;
   /* Tank 1 x 0.5 x 0.6, two layers, open top: (10+4)(5+4)(6+2) - 10*5*6. */
-  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],\"layers\":2}", 0, &g), 708);
+  assert_int_equal(gen(&s,
+                       "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],"
+                       "\"layers\":2}",
+                       0, &g),
+                   708);
   /* Closed: (10+4)(5+4)(6+4) - 300. */
-  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],\"layers\":2,\"open_top\":false}", 0, &g), 960);
+  assert_int_equal(gen(&s,
+                       "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6],"
+                       "\"layers\":2,\"open_top\":false}",
+                       0, &g),
+                   960);
   /* Default layers cover the support 2h = 3.46 dp: 4 layers. */
-  assert_int_equal(gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6]}", 0, &g),
-                   18 * 13 * 10 - 300);
+  assert_int_equal(
+      gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0.5,0.6]}", 0, &g),
+      18 * 13 * 10 - 300);
   /* Obstacle 0.4^3, one layer: a shell of 4^3 - 2^3. */
-  assert_int_equal(gen(&s, "{\"type\":\"box_obstacle\",\"min\":[0,0,0],\"max\":[0.4,0.4,0.4],\"layers\":1}", 0, &g), 56);
+  assert_int_equal(gen(&s,
+                       "{\"type\":\"box_obstacle\",\"min\":[0,0,0],\"max\":[0."
+                       "4,0.4,0.4],\"layers\":1}",
+                       0, &g),
+                   56);
   sd_particles_free(&s.P);
 }
 
@@ -71,12 +88,16 @@ static void counts_2d_and_wall_spacing(void **state) {
   sd_sim s;
   sd_geom g;
   make_sim(&s, 2, 0.1);
-  size_t nf = gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0,0.3]}", 1, &g);
+  size_t nf =
+      gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[0.5,0,0.3]}", 1,
+          &g);
   assert_int_equal(nf, 15);
   /* 2D: per unit depth, y = 0. */
   assert_true(fabs(sd_f64(&s.P, SD_MASS, 0)[0] - 1000 * 0.01) < 1e-12);
   assert_true(sd_f64(&s.P, SD_POS, 1)[3] == 0.0);
-  size_t nw = gen(&s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0,0.6],\"layers\":2}", 1, &g);
+  size_t nw = gen(
+      &s, "{\"type\":\"tank\",\"min\":[0,0,0],\"max\":[1,0,0.6],\"layers\":2}",
+      1, &g);
   assert_int_equal(nw, 14 * 8 - 60);
   /* The nearest wall particle to any fluid particle is dp away. */
   double dmin = 1e9;
@@ -96,7 +117,8 @@ static void overlaps_and_domain_are_refused(void **state) {
   make_sim(&s, 3, 0.1);
   sd_geom g[2];
   gen(&s, "{\"type\":\"fluid_box\",\"min\":[0,0,0],\"max\":[1,1,1]}", 0, &g[0]);
-  gen(&s, "{\"type\":\"box_obstacle\",\"min\":[0.5,0.5,0.5],\"max\":[2,2,2]}", 0, &g[1]);
+  gen(&s, "{\"type\":\"box_obstacle\",\"min\":[0.5,0.5,0.5],\"max\":[2,2,2]}",
+      0, &g[1]);
   snprintf(g[1].path, sizeof g[1].path, "particles[1]");
   sd_error e = {0};
   assert_int_equal(sd_geom_check(g, 2, &s, &e), SD_ERR_INPUT);

@@ -18,17 +18,71 @@ typedef struct demo {
 } demo;
 
 static const sd_option demo_opts[] = {
-    {"alpha", "viscosity", "1", SD_OPT_DOUBLE, offsetof(demo, alpha), 0.1, 0, 2,
-     0, NULL, {0}},
-    {"n", "every n steps", "1", SD_OPT_INT, offsetof(demo, n), 30, 1, 1000, 0,
-     NULL, {0}},
-    {"flag", "on or off", "", SD_OPT_BOOL, offsetof(demo, flag), 1, 0, 1, 0,
-     NULL, {0}},
-    {"which", "kernel", "", SD_OPT_CHOICE, offsetof(demo, which), 1, 0, 0, 0,
-     "cubic|wendland", {0}},
-    {"v", "vector", "m", SD_OPT_VEC3, offsetof(demo, v), 0, -10, 10, 0, NULL,
+    {"alpha",
+     "viscosity",
+     "1",
+     SD_OPT_DOUBLE,
+     offsetof(demo, alpha),
+     0.1,
+     0,
+     2,
+     0,
+     NULL,
+     {0}},
+    {"n",
+     "every n steps",
+     "1",
+     SD_OPT_INT,
+     offsetof(demo, n),
+     30,
+     1,
+     1000,
+     0,
+     NULL,
+     {0}},
+    {"flag",
+     "on or off",
+     "",
+     SD_OPT_BOOL,
+     offsetof(demo, flag),
+     1,
+     0,
+     1,
+     0,
+     NULL,
+     {0}},
+    {"which",
+     "kernel",
+     "",
+     SD_OPT_CHOICE,
+     offsetof(demo, which),
+     1,
+     0,
+     0,
+     0,
+     "cubic|wendland",
+     {0}},
+    {"v",
+     "vector",
+     "m",
+     SD_OPT_VEC3,
+     offsetof(demo, v),
+     0,
+     -10,
+     10,
+     0,
+     NULL,
      {1, 2, 3}},
-    {"s", "label", "", SD_OPT_STRING, offsetof(demo, s), 0, 0, 0, 0, "dflt",
+    {"s",
+     "label",
+     "",
+     SD_OPT_STRING,
+     offsetof(demo, s),
+     0,
+     0,
+     0,
+     0,
+     "dflt",
      {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
@@ -57,11 +111,12 @@ static void values_are_read(void **state) {
   (void)state;
   demo d;
   sd_error e;
-  assert_int_equal(apply("{\"stage\": \"x\", \"alpha\": 0.5, \"n\": 7, \"flag\": "
-                         "false, \"which\": \"cubic\", \"v\": [0, -1, 2.5], "
-                         "\"s\": \"abc\"}",
-                         &d, &e),
-                   SD_OK);
+  assert_int_equal(
+      apply("{\"stage\": \"x\", \"alpha\": 0.5, \"n\": 7, \"flag\": "
+            "false, \"which\": \"cubic\", \"v\": [0, -1, 2.5], "
+            "\"s\": \"abc\"}",
+            &d, &e),
+      SD_OK);
   assert_true(d.alpha == 0.5);
   assert_int_equal(d.n, 7);
   assert_int_equal(d.flag, 0);
@@ -78,9 +133,11 @@ static void errors_name_path_and_value(void **state) {
       {"{\"alpha\": 3.5}", "pipeline.rates[0].alpha = 3.5 is outside [0, 2]"},
       {"{\"alfa\": 0.5}", "pipeline.rates[0].alfa: unknown key"},
       {"{\"n\": 2.5}", "pipeline.rates[0].n = 2.5 must be an integer"},
-      {"{\"alpha\": \"big\"}", "pipeline.rates[0].alpha = \"big\" must be a number"},
+      {"{\"alpha\": \"big\"}",
+       "pipeline.rates[0].alpha = \"big\" must be a number"},
       {"{\"flag\": 1}", "pipeline.rates[0].flag = 1 must be true or false"},
-      {"{\"which\": \"quintic\"}", "pipeline.rates[0].which = \"quintic\" must be one of"},
+      {"{\"which\": \"quintic\"}",
+       "pipeline.rates[0].which = \"quintic\" must be one of"},
       {"{\"v\": [1, 2]}", "pipeline.rates[0].v = [1,2] must be an array of 3"},
       {"{\"v\": [1, 2, 30]}", "pipeline.rates[0].v[2] = 30 is outside"},
       {"[1]", "pipeline.rates[0] = [1] must be an object"},
@@ -108,7 +165,8 @@ static void set_overrides_by_dotted_path(void **state) {
   cJSON *t = cJSON_GetObjectItem(root, "time");
   assert_true(cJSON_GetObjectItem(t, "end")->valuedouble == 0.5);
   cJSON *p0 = cJSON_GetArrayItem(cJSON_GetObjectItem(root, "particles"), 0);
-  assert_true(cJSON_GetArrayItem(cJSON_GetObjectItem(p0, "min"), 2)->valuedouble == 3);
+  assert_true(
+      cJSON_GetArrayItem(cJSON_GetObjectItem(p0, "min"), 2)->valuedouble == 3);
   assert_string_equal(cJSON_GetObjectItem(p0, "name")->valuestring, "block");
   cJSON *ph = cJSON_GetObjectItem(root, "physics");
   assert_true(cJSON_GetObjectItem(ph, "rho0")->valuedouble == 998);

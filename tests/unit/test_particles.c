@@ -75,7 +75,8 @@ static void resize_permute_compact_copy(void **state) {
   assert_int_equal(q.n, m);
   assert_int_equal(q.nfields, p.nfields);
   assert_memory_equal(sd_f32(&q, w, 0), sd_f32(&p, w, 0), m * sizeof(float));
-  assert_memory_equal(sd_i64(&q, SD_ID), sd_i64(&p, SD_ID), m * sizeof(int64_t));
+  assert_memory_equal(sd_i64(&q, SD_ID), sd_i64(&p, SD_ID),
+                      m * sizeof(int64_t));
   /* Growing again zero-fills: no stale values come back. */
   sd_particles_resize(&p, n);
   assert_true(sd_f32(&p, w, 0)[n - 1] == 0.0f);

@@ -51,7 +51,8 @@ int main(int argc, char **argv) {
   for (size_t i = 0; i < n; i++)
     for (int d = 0; d < 3; d++) {
       s ^= s >> 12, s ^= s << 25, s ^= s >> 27;
-      sd_f64(&p, SD_POS, d)[i] = (double)((s * 2685821657736338717ull) >> 11) * 0x1.0p-53;
+      sd_f64(&p, SD_POS, d)[i] =
+          (double)((s * 2685821657736338717ull) >> 11) * 0x1.0p-53;
     }
   double tb[64], tv[64], tt[64];
   long pairs = 0;
