@@ -69,25 +69,32 @@ void sd_integrator_foreach(void (*f)(const sd_integrator *, void *),
     f(*s, ctx);
 }
 
+/* First match in foreach order: plugins (newest first) shadow built-ins. */
+typedef struct find_ctx {
+  const char *name;
+  const void *found;
+} find_ctx;
+
+static void match_stage(const sd_stage *s, void *ctx) {
+  find_ctx *f = ctx;
+  if (!f->found && strcmp(s->name, f->name) == 0)
+    f->found = s;
+}
+
+static void match_integrator(const sd_integrator *s, void *ctx) {
+  find_ctx *f = ctx;
+  if (!f->found && strcmp(s->name, f->name) == 0)
+    f->found = s;
+}
+
 const sd_stage *sd_stage_find(const char *name) {
-  for (int k = nplugins - 1; k >= 0; k--)
-    for (const sd_stage *const *s = plugins[k].table->stages; *s; s++)
-      if (strcmp((*s)->name, name) == 0)
-        return *s;
-  for (const sd_stage *const *s = sd_builtin_stages; *s; s++)
-    if (strcmp((*s)->name, name) == 0)
-      return *s;
-  return NULL;
+  find_ctx f = {name, NULL};
+  sd_stage_foreach(match_stage, &f);
+  return f.found;
 }
 
 const sd_integrator *sd_integrator_find(const char *name) {
-  for (int k = nplugins - 1; k >= 0; k--)
-    for (const sd_integrator *const *s = plugins[k].table->integrators; s && *s;
-         s++)
-      if (strcmp((*s)->name, name) == 0)
-        return *s;
-  for (const sd_integrator *const *s = sd_builtin_integrators; *s; s++)
-    if (strcmp((*s)->name, name) == 0)
-      return *s;
-  return NULL;
+  find_ctx f = {name, NULL};
+  sd_integrator_foreach(match_integrator, &f);
+  return f.found;
 }

@@ -50,3 +50,23 @@ FILE *sd_csv_open(const char *path, const char *header, int restart,
     return NULL;
   return fopen(path, "a");
 }
+
+int sd_csv_stage_open(const sd_sim *sim, const char *name, const char *header,
+                      FILE **f, sd_error *err) {
+  *f = NULL;
+  if (!*sim->out_dir)
+    return SD_OK;
+  char path[1100];
+  snprintf(path, sizeof path, "%s/%s", sim->out_dir, name);
+  *f = sd_csv_open(path, header, sim->restarted, sim->t);
+  if (!*f)
+    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot write", path);
+  return SD_OK;
+}
+
+int sd_csv_stage_flush(sd_sim *sim, FILE *f, const char *name) {
+  if (fflush(f) == 0 && !ferror(f))
+    return SD_OK;
+  return sd_sim_fail(sim, SD_ERR_FAIL, "%s/%s: write failed", sim->out_dir,
+                     name);
+}

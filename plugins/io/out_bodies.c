@@ -18,14 +18,7 @@ static const char bodies_header[] =
 
 static int out_bodies_init(sd_sim *sim, void *priv, sd_error *err) {
   out_bodies *o = priv;
-  if (!*sim->out_dir)
-    return SD_OK;
-  char path[1100];
-  snprintf(path, sizeof path, "%s/bodies.csv", sim->out_dir);
-  o->f = sd_csv_open(path, bodies_header, sim->restarted, sim->t);
-  if (!o->f)
-    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot write", path);
-  return SD_OK;
+  return sd_csv_stage_open(sim, "bodies.csv", bodies_header, &o->f, err);
 }
 
 static int out_bodies_run(sd_sim *sim, void *priv) {
@@ -40,9 +33,7 @@ static int out_bodies_run(sd_sim *sim, void *priv) {
             sim->t, i, b->x[0], b->x[1], b->x[2], b->q[0], b->q[1], b->q[2],
             b->q[3], b->v[0], b->v[1], b->v[2], b->w[0], b->w[1], b->w[2]);
   }
-  return fflush(o->f) == 0
-             ? SD_OK
-             : sd_sim_fail(sim, SD_ERR_FAIL, "bodies.csv: write failed");
+  return sd_csv_stage_flush(sim, o->f, "bodies.csv");
 }
 
 static void out_bodies_uninit(sd_sim *sim, void *priv) {

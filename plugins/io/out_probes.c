@@ -16,19 +16,12 @@ typedef struct out_probes {
 
 static int out_probes_init(sd_sim *sim, void *priv, sd_error *err) {
   out_probes *o = priv;
-  if (!*sim->out_dir)
-    return SD_OK;
   char header[SD_MAX_PROBES * 66 + 2] = "t";
   for (int k = 0; k < sim->nprobes; k++) {
     strcat(header, ",");
     strcat(header, sim->probe_name[k]);
   }
-  char path[1100];
-  snprintf(path, sizeof path, "%s/probes.csv", sim->out_dir);
-  o->f = sd_csv_open(path, header, sim->restarted, sim->t);
-  if (!o->f)
-    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot write", path);
-  return SD_OK;
+  return sd_csv_stage_open(sim, "probes.csv", header, &o->f, err);
 }
 
 static int out_probes_run(sd_sim *sim, void *priv) {
@@ -39,10 +32,7 @@ static int out_probes_run(sd_sim *sim, void *priv) {
   for (int k = 0; k < sim->nprobes; k++)
     fprintf(o->f, ",%.17g", sim->probe_value[k]);
   fputc('\n', o->f);
-  /* Flushed each row: a crash loses nothing already computed. */
-  return fflush(o->f) == 0
-             ? SD_OK
-             : sd_sim_fail(sim, SD_ERR_FAIL, "probes.csv: write failed");
+  return sd_csv_stage_flush(sim, o->f, "probes.csv");
 }
 
 static void out_probes_uninit(sd_sim *sim, void *priv) {
