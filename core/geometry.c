@@ -198,7 +198,7 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
     for (int d = 0; d < 3; d++) {
       outer *= (double)(hi[d] - lo[d]);
       long core = g->type == SD_GEOM_BOX_OBSTACLE && !(dim == 2 && d == 1)
-                      ? L.n[d] - 2 * L.layers
+                      ? L.n[d] - 2L * L.layers
                       : L.n[d];
       inner *= (double)(core > 0 ? core : 0);
     }
