@@ -22,219 +22,91 @@ typedef struct top_opts {
   double dp;
 } top_opts;
 
+/* clang-format off */
 static const sd_option top_table[] = {
-    {"name",
-     "case name",
-     "",
-     SD_OPT_STRING,
-     offsetof(top_opts, name),
-     0,
-     0,
-     0,
-     0,
-     "",
-     {0}},
-    {"description",
-     "one line on what the case is",
-     "",
-     SD_OPT_STRING,
-     offsetof(top_opts, description),
-     0,
-     0,
-     0,
-     0,
-     "",
-     {0}},
-    {"dim",
-     "2 (x-z plane) or 3",
-     "1",
-     SD_OPT_INT,
-     offsetof(top_opts, dim),
-     3,
-     2,
-     3,
-     1,
-     NULL,
-     {0}},
-    {"dp",
-     "particle spacing",
-     "m",
-     SD_OPT_DOUBLE,
-     offsetof(top_opts, dp),
-     0,
-     1e-6,
-     100,
-     1,
-     NULL,
-     {0}},
+    {"name", "case name", "", SD_OPT_STRING, offsetof(top_opts, name), 0, 0, 0, 0, "", {0}},
+    {"description", "one line on what the case is", "", SD_OPT_STRING,
+      offsetof(top_opts, description), 0, 0, 0, 0, "", {0}},
+    {"dim", "2 (x-z plane) or 3", "1", SD_OPT_INT, offsetof(top_opts, dim), 3, 2, 3, 1, NULL, {0}},
+    {"dp", "particle spacing", "m", SD_OPT_DOUBLE, offsetof(top_opts, dp), 0, 1e-6, 100, 1, NULL,
+      {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 static const char top_sections[] =
     "time|physics|domain|particles|integrator|pipeline|output|guard|plugins";
 
 typedef struct time_opts {
   double end, dt_max, dt_min;
 } time_opts;
+/* clang-format off */
 static const sd_option time_table[] = {
-    {"end",
-     "end time of the run",
-     "s",
-     SD_OPT_DOUBLE,
-     offsetof(time_opts, end),
-     0,
-     0,
-     1e9,
-     1,
-     NULL,
-     {0}},
-    {"dt_max",
-     "largest time step",
-     "s",
-     SD_OPT_DOUBLE,
-     offsetof(time_opts, dt_max),
-     1e-3,
-     1e-12,
-     1e6,
-     0,
-     NULL,
-     {0}},
-    {"dt_min",
-     "a step below this means the run has collapsed (exit 3)",
-     "s",
-     SD_OPT_DOUBLE,
-     offsetof(time_opts, dt_min),
-     1e-12,
-     0,
-     1e6,
-     0,
-     NULL,
-     {0}},
+    {"end", "end time of the run", "s", SD_OPT_DOUBLE, offsetof(time_opts, end), 0, 0, 1e9, 1, NULL,
+      {0}},
+    {"dt_max", "largest time step", "s", SD_OPT_DOUBLE, offsetof(time_opts, dt_max), 1e-3, 1e-12,
+      1e6, 0, NULL, {0}},
+    {"dt_min", "a step below this means the run has collapsed (exit 3)", "s", SD_OPT_DOUBLE,
+      offsetof(time_opts, dt_min), 1e-12, 0, 1e6, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 typedef struct physics_opts {
   double gravity[3];
-  double rho0, h_over_dp;
+  double rho0, h_over_dp, c0, coef_sound, gamma;
 } physics_opts;
+/* clang-format off */
 static const sd_option physics_table[] = {
-    {"gravity",
-     "gravitational acceleration",
-     "m/s^2",
-     SD_OPT_VEC3,
-     offsetof(physics_opts, gravity),
-     0,
-     -1e6,
-     1e6,
-     0,
-     NULL,
-     {0, 0, -9.81}},
-    {"rho0",
-     "reference density of the fluid",
-     "kg/m^3",
-     SD_OPT_DOUBLE,
-     offsetof(physics_opts, rho0),
-     1000,
-     1e-6,
-     1e6,
-     0,
-     NULL,
-     {0}},
-    {"h_over_dp",
-     "smoothing length over dp (kernel support is 2h)",
-     "1",
-     SD_OPT_DOUBLE,
-     offsetof(physics_opts, h_over_dp),
-     1.7320508075688772,
-     0.5,
-     4,
-     0,
-     NULL,
-     {0}},
+    {"gravity", "gravitational acceleration", "m/s^2", SD_OPT_VEC3, offsetof(physics_opts, gravity),
+      0, -1e6, 1e6, 0, NULL, {0, 0, -9.81}},
+    {"rho0", "reference density of the fluid", "kg/m^3", SD_OPT_DOUBLE,
+      offsetof(physics_opts, rho0), 1000, 1e-6, 1e6, 0, NULL, {0}},
+    {"h_over_dp", "smoothing length over dp (kernel support is 2h)", "1", SD_OPT_DOUBLE,
+      offsetof(physics_opts, h_over_dp), 1.7320508075688772, 0.5, 4, 0, NULL, {0}},
+    {"c0", "numerical speed of sound; 0: coef_sound sqrt(|g| H), H the height of the initial fluid",
+      "m/s", SD_OPT_DOUBLE, offsetof(physics_opts, c0), 0, 0, 1e6, 0, NULL, {0}},
+    {"coef_sound", "c0 over sqrt(|g| H) when c0 is 0 (DualSPHysics' coefsound)", "1",
+      SD_OPT_DOUBLE, offsetof(physics_opts, coef_sound), 20, 1, 1000, 0, NULL, {0}},
+    {"gamma", "exponent of the Tait equation of state", "1", SD_OPT_DOUBLE,
+      offsetof(physics_opts, gamma), 7, 1, 10, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 typedef struct domain_opts {
   double min[3], max[3];
 } domain_opts;
+/* clang-format off */
 static const sd_option domain_table[] = {
-    {"min",
-     "lower corner of the domain: particles beyond it are lost",
-     "m",
-     SD_OPT_VEC3,
-     offsetof(domain_opts, min),
-     0,
-     -BIG,
-     BIG,
-     1,
-     NULL,
-     {0}},
-    {"max",
-     "upper corner of the domain",
-     "m",
-     SD_OPT_VEC3,
-     offsetof(domain_opts, max),
-     0,
-     -BIG,
-     BIG,
-     1,
-     NULL,
-     {0}},
+    {"min", "lower corner of the domain: particles beyond it are lost", "m", SD_OPT_VEC3,
+      offsetof(domain_opts, min), 0, -BIG, BIG, 1, NULL, {0}},
+    {"max", "upper corner of the domain", "m", SD_OPT_VEC3, offsetof(domain_opts, max), 0, -BIG,
+      BIG, 1, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 typedef struct output_opts {
   double every;
 } output_opts;
+/* clang-format off */
 static const sd_option output_table[] = {
-    {"every",
-     "default interval of the output pipeline",
-     "s",
-     SD_OPT_DOUBLE,
-     offsetof(output_opts, every),
-     0.01,
-     1e-9,
-     1e9,
-     0,
-     NULL,
-     {0}},
+    {"every", "default interval of the output pipeline", "s", SD_OPT_DOUBLE,
+      offsetof(output_opts, every), 0.01, 1e-9, 1e9, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 typedef struct guard_opts {
   int check_every, good_every;
   double max_lost;
 } guard_opts;
+/* clang-format off */
 static const sd_option guard_table[] = {
-    {"check_every",
-     "steps between checks for NaN and lost particles",
-     "1",
-     SD_OPT_INT,
-     offsetof(guard_opts, check_every),
-     1,
-     1,
-     1000000,
-     0,
-     NULL,
-     {0}},
-    {"good_every",
-     "steps between in-memory copies of the last good state",
-     "1",
-     SD_OPT_INT,
-     offsetof(guard_opts, good_every),
-     100,
-     1,
-     100000000,
-     0,
-     NULL,
-     {0}},
+    {"check_every", "steps between checks for NaN and lost particles", "1", SD_OPT_INT,
+      offsetof(guard_opts, check_every), 1, 1, 1000000, 0, NULL, {0}},
+    {"good_every", "steps between in-memory copies of the last good state", "1", SD_OPT_INT,
+      offsetof(guard_opts, good_every), 100, 1, 100000000, 0, NULL, {0}},
     {"max_lost_fraction",
-     "fraction of fluid particles that may leave the "
-     "domain before the run is called unphysical",
-     "1",
-     SD_OPT_DOUBLE,
-     offsetof(guard_opts, max_lost),
-     0.01,
-     0,
-     1,
-     0,
-     NULL,
-     {0}},
+      "fraction of fluid particles that may leave the ""domain before the run is called unphysical",
+      "1", SD_OPT_DOUBLE, offsetof(guard_opts, max_lost), 0.01, 0, 1, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 /* The tables, for `sphdem plugins --markdown` (docs/options.md). */
 const sd_case_section sd_case_sections[] = {{"(top level)", top_table},
@@ -613,6 +485,22 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
   sim->n_planned = 0;
   for (int k = 0; k < sim->ngeom; k++)
     sim->n_planned += sd_geom_generate(&sim->geom[k], sim, 0);
+
+  /* Speed of sound: given, or from the still-water height (NOTES.md sec. 2:
+   * c0 = coefsound sqrt(g H_swl), ten times the dam-break front speed). */
+  double zlo = INFINITY, zhi = -INFINITY;
+  for (int k = 0; k < sim->ngeom; k++)
+    if (sim->geom[k].type == SD_GEOM_FLUID_BOX) {
+      zlo = fmin(zlo, sim->geom[k].min[2]);
+      zhi = fmax(zhi, sim->geom[k].max[2]);
+    }
+  sim->h_swl = zhi > zlo ? zhi - zlo : 0;
+  const double gnorm =
+      sqrt(ph.gravity[0] * ph.gravity[0] + ph.gravity[1] * ph.gravity[1] +
+           ph.gravity[2] * ph.gravity[2]);
+  sim->gamma = ph.gamma;
+  sim->c0 = ph.c0 > 0 ? ph.c0 : ph.coef_sound * sqrt(gnorm * sim->h_swl);
+  sim->B = sim->rho0 * sim->c0 * sim->c0 / sim->gamma;
 
   /* Plugins before names: a case may name stages its plugin brings. */
   if ((rc = read_plugins(cJSON_GetObjectItemCaseSensitive(json, "plugins"),

@@ -71,16 +71,23 @@ void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
   count[2] = c;
 }
 
+int sd_sim_sort(sd_sim *sim) {
+  if (sim->radius > 0 && sd_grid_build(&sim->grid, &sim->P, sim->radius) != 0)
+    return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                       "a particle position is not finite at t = %.9g s "
+                       "(step %ld): cannot sort into cells",
+                       sim->t, sim->step);
+  return SD_OK;
+}
+
 int sd_sim_eval_rates(sd_sim *sim) {
   sd_particles *P = &sim->P;
   for (int d = 0; d < 3; d++)
     memset(sd_f64(P, SD_ACC, d), 0, P->n * sizeof(double));
   memset(sd_f64(P, SD_DRHO, 0), 0, P->n * sizeof(double));
-  if (sim->radius > 0 && sd_grid_build(&sim->grid, P, sim->radius) != 0)
-    return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
-                       "a particle position is not finite at t = %.9g s "
-                       "(step %ld): cannot sort into cells",
-                       sim->t, sim->step);
+  int rc = sd_sim_sort(sim);
+  if (rc)
+    return rc;
   for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
     sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
     int rc = in->stage->run(sim, in->priv);

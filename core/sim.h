@@ -36,6 +36,10 @@ typedef struct sd_sim {
   double dp;         /**< particle spacing (m) */
   double h;          /**< smoothing length (m) */
   double rho0;       /**< reference density (kg/m^3) */
+  double c0;         /**< numerical speed of sound (m/s) */
+  double gamma;      /**< Tait exponent */
+  double B;          /**< Tait stiffness rho0 c0^2 / gamma (Pa) */
+  double h_swl;      /**< height of the initial fluid column (m) */
   double gravity[3]; /**< m/s^2 */
   double domain_min[3], domain_max[3];
   char name[128];
@@ -111,6 +115,10 @@ int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
  * cells if any stage asked for neighbours, run the rates pipeline.
  */
 int sd_sim_eval_rates(sd_sim *sim);
+
+/** Re-sort the cells now (stages that need neighbours outside the rates
+ *  phase: filters, probes).  No-op when no stage asked for a radius. */
+int sd_sim_sort(sd_sim *sim);
 
 /** Number of particles of each kind (fluid, wall, body). */
 void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]);

@@ -8,8 +8,9 @@
  *              rho1 = rho (2 - e)/(2 + e),  e = -(D'/rho') dt
  * Only fluid particles move; wall particles keep their position and get
  * the density updates clamped to rho >= rho0 (DBC, Crespo et al. 2007).
- * Body particles are placed by the body stages.  Constant accelerations
- * are integrated exactly (the ballistic test relies on it).
+ * Body particles are placed by the body stages.  With XSPH (field xsph.dv
+ * from sph.forces) the corrector adds dt times the correction to x.  Constant
+ * accelerations are integrated exactly (the ballistic test relies on it).
  */
 #include <math.h>
 #include <stddef.h>
@@ -69,6 +70,8 @@ static int symplectic_step(sd_sim *sim, void *priv) {
 
   if ((rc = sd_sim_eval_rates(sim)))
     return rc;
+  /* XSPH (eq. 2.5) moves positions in the corrector only (NOTES.md 4). */
+  const int fxs = sd_particles_find(P, "xsph.dv");
   /* The sort inside eval_rates reordered every field: re-read pointers. */
   n = P->n;
   kind = sd_i8(P, SD_KINDF);
@@ -81,11 +84,12 @@ static int symplectic_step(sd_sim *sim, void *priv) {
     const double *restrict x0 = sd_f64(P, s->f_x0, d);
     const double *restrict v0 = sd_f64(P, s->f_v0, d);
     const double *restrict a = sd_f64(P, SD_ACC, d);
+    const double *restrict xs = fxs >= 0 ? sd_f64(P, fxs, d) : NULL;
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < n; i++)
       if (kind[i] == SD_KIND_FLUID) {
         v[i] = v0[i] + dt * a[i];
-        x[i] = x0[i] + 0.5 * dt * (v0[i] + v[i]);
+        x[i] = x0[i] + 0.5 * dt * (v0[i] + v[i]) + (xs ? dt * xs[i] : 0.0);
       }
   }
 #pragma omp parallel for schedule(static)

@@ -29,19 +29,12 @@ typedef struct out_hdf5 {
   size_t nbuf;
 } out_hdf5;
 
+/* clang-format off */
 static const sd_option out_hdf5_options[] = {
-    {"file",
-     "base name of the .h5 and .xdmf files in the output folder",
-     "",
-     SD_OPT_STRING,
-     offsetof(out_hdf5, file),
-     0,
-     0,
-     0,
-     0,
-     "particles",
-     {0}},
+    {"file", "base name of the .h5 and .xdmf files in the output folder", "", SD_OPT_STRING,
+      offsetof(out_hdf5, file), 0, 0, 0, 0, "particles", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 static void add_step(out_hdf5 *o, double t, size_t n, int index) {
   if (o->nsteps == o->cap) {

@@ -16,41 +16,16 @@ typedef struct probe_position {
 
 enum { STAT_MEAN, STAT_MIN, STAT_MAX };
 
+/* clang-format off */
 static const sd_option probe_position_options[] = {
-    {"axis",
-     "coordinate to probe",
-     "",
-     SD_OPT_CHOICE,
-     offsetof(probe_position, axis),
-     0,
-     0,
-     0,
-     0,
-     "x|y|z",
-     {0}},
-    {"stat",
-     "statistic over the particles",
-     "",
-     SD_OPT_CHOICE,
-     offsetof(probe_position, stat),
-     0,
-     0,
-     0,
-     0,
-     "mean|min|max",
-     {0}},
-    {"kind",
-     "which particles",
-     "",
-     SD_OPT_CHOICE,
-     offsetof(probe_position, kind),
-     0,
-     0,
-     0,
-     0,
-     "fluid|wall|body",
-     {0}},
+    {"axis", "coordinate to probe", "", SD_OPT_CHOICE, offsetof(probe_position, axis), 0, 0, 0, 0,
+      "x|y|z", {0}},
+    {"stat", "statistic over the particles", "", SD_OPT_CHOICE, offsetof(probe_position, stat), 0,
+      0, 0, 0, "mean|min|max", {0}},
+    {"kind", "which particles", "", SD_OPT_CHOICE, offsetof(probe_position, kind), 0, 0, 0, 0,
+      "fluid|wall|body", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 static int probe_position_init(sd_sim *sim, void *priv, sd_error *err) {
   probe_position *p = priv;

@@ -19,42 +19,17 @@ typedef struct repulsion {
   double poison_at; /* from this time on, particle 0 gets a NaN force */
 } repulsion;
 
+/* clang-format off */
 static const sd_option repulsion_options[] = {
-    {"k",
-     "strength",
-     "m^4/(kg s^2)",
-     SD_OPT_DOUBLE,
-     offsetof(repulsion, k),
-     1.0,
-     0,
-     1e12,
-     0,
-     NULL,
-     {0}},
-    {"r_over_h",
-     "cut-off radius over h",
-     "1",
-     SD_OPT_DOUBLE,
-     offsetof(repulsion, r_over_h),
-     2.0,
-     0.1,
-     4,
-     0,
-     NULL,
-     {0}},
+    {"k", "strength", "m^4/(kg s^2)", SD_OPT_DOUBLE, offsetof(repulsion, k), 1.0, 0, 1e12, 0, NULL,
+      {0}},
+    {"r_over_h", "cut-off radius over h", "1", SD_OPT_DOUBLE, offsetof(repulsion, r_over_h), 2.0,
+      0.1, 4, 0, NULL, {0}},
     {"poison_at",
-     "time from which particle 0 gets a NaN force (tests the "
-     "guard); negative: never",
-     "s",
-     SD_OPT_DOUBLE,
-     offsetof(repulsion, poison_at),
-     -1,
-     -1,
-     1e9,
-     0,
-     NULL,
-     {0}},
+      "time from which particle 0 gets a NaN force (tests the ""guard); negative: never", "s",
+      SD_OPT_DOUBLE, offsetof(repulsion, poison_at), -1, -1, 1e9, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
 
 static int repulsion_init(sd_sim *sim, void *priv, sd_error *err) {
   (void)err;

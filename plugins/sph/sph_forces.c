@@ -1,0 +1,246 @@
+/**
+ * @file sph_forces.c
+ * @brief Stage sph.forces: the weakly compressible SPH pair loop, with
+ * dynamic boundary particles (DBC, Crespo et al. 2007).
+ *
+ * One pass over the neighbours of each particle computes, for fluid i
+ * (paper sec. 2; NOTES.md secs. 1-4):
+ *   continuity (2.3)   D_i  = sum_j m_j v_ij . grad_i W_ij
+ *   momentum (2.4)     a_i -= sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij)
+ *                             grad_i W_ij   (symmetric form: the paper's
+ *                             p_i/rho_j^2 misprint corrected)
+ *   viscosity          Pi_ij = (-alpha c0 mu + beta mu^2) / rho_ij,
+ *                      mu = h v.r/(r^2 + 0.01 h^2) for v.r < 0 (Monaghan
+ *                      1992); alpha x visc_boundary for wall neighbours
+ *   diffusion          Molteni & Colagrossi 2009, or Fourtakas et al. 2019
+ *                      (hydrostatic part removed), over fluid pairs only
+ *   XSPH (2.5)         dx_i/dt += eps sum_j m_j/rho_ij (v_j - v_i) W_ij
+ *                      (stored in field xsph.dv for the integrator)
+ * and for boundary particle b: D_b = sum_fluid m_f v_bf . grad_b W_bf; the
+ * integrator keeps rho_b >= rho0 and sph.eos gives p_b (DBC).
+ * Time step (DualSPHysics' variable dt): CFL min(sqrt(h/|a|max),
+ * h/(max(c0, 10 v_max) + h max|v.r/(r^2+eta^2)|)).
+ *
+ * The loop is written once (forces_loop) and instantiated per kernel;
+ * each particle is updated by the one thread that owns its cell, so no
+ * atomics are needed and the sums are in a fixed order.
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "../../core/kernel.h"
+#include "../../core/sim.h"
+
+enum { DIFF_NONE, DIFF_MOLTENI, DIFF_FOURTAKAS };
+
+typedef struct sph_forces {
+  int kernel;
+  double alpha, beta, visc_boundary;
+  int diffusion;
+  double delta;
+  double xsph;
+  double cfl;
+  sd_kernel k;
+  int f_prho2, f_xsph;
+} sph_forces;
+
+/* clang-format off */
+static const sd_option sph_forces_options[] = {
+    {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(sph_forces, kernel), 0, 0, 0, 0,
+      SD_KERNEL_CHOICES, {0}},
+    {"alpha", "artificial viscosity alpha (Monaghan 1992)", "1", SD_OPT_DOUBLE,
+      offsetof(sph_forces, alpha), 0.1, 0, 10, 0, NULL, {0}},
+    {"beta", "artificial viscosity beta", "1", SD_OPT_DOUBLE, offsetof(sph_forces, beta), 0, 0, 10,
+      0, NULL, {0}},
+    {"visc_boundary", "factor on alpha for fluid-wall pairs", "1", SD_OPT_DOUBLE,
+      offsetof(sph_forces, visc_boundary), 1, 0, 100, 0, NULL, {0}},
+    {"diffusion", "density diffusion term", "", SD_OPT_CHOICE, offsetof(sph_forces, diffusion), 0,
+      0, 0, 0, "none|molteni|fourtakas", {0}},
+    {"delta", "density diffusion coefficient delta", "1", SD_OPT_DOUBLE,
+      offsetof(sph_forces, delta), 0.1, 0, 1, 0, NULL, {0}},
+    {"xsph", "XSPH epsilon (eq. 2.5); 0: off", "1", SD_OPT_DOUBLE, offsetof(sph_forces, xsph), 0, 0,
+      1, 0, NULL, {0}},
+    {"cfl", "Courant number of the variable time step", "1", SD_OPT_DOUBLE,
+      offsetof(sph_forces, cfl), 0.2, 1e-3, 1, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
+  sph_forces *f = priv;
+  sd_kernel_init(&f->k, f->kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, f->k.support);
+  f->f_prho2 = sd_particles_add_field(&sim->P, "sph.p_over_rho2", SD_F64, 1, 0);
+  f->f_xsph = f->xsph > 0
+                  ? sd_particles_add_field(&sim->P, "xsph.dv", SD_F64, 3, 0)
+                  : -1;
+  if (f->f_prho2 < 0 || (f->xsph > 0 && f->f_xsph < 0))
+    return sd_error_set(err, SD_ERR_FAIL, "sph.forces: cannot add fields");
+  if (!(sim->c0 > 0))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "sph.forces: physics.c0 is 0: set it or add fluid");
+  return SD_OK;
+}
+
+/* (1 + x)^a to third order: x = rho0 |g| dz / B is below 1e-2 within a
+ * kernel support, so the error (~x^4) is far below round-off of rho. */
+static inline double pow_series(double x, double a) {
+  return 1.0 + x * (a + x * (0.5 * a * (a - 1.0) +
+                             x * (a * (a - 1.0) * (a - 2.0) / 6.0)));
+}
+
+typedef struct loop_out {
+  double amax2, vmax2, visc_max;
+} loop_out;
+
+static inline __attribute__((always_inline)) void
+forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
+  const sd_particles *P = &sim->P;
+  const sd_grid *g = &sim->grid;
+  const double h = f->k.h, alpha_k = f->k.alpha, inv_h = f->k.inv_h;
+  const double inv_h2 = inv_h * inv_h, r2max = 4.0 * h * h;
+  const double eta2 = 0.01 * h * h, c0 = sim->c0;
+  const double dcoef = 2.0 * f->delta * h * c0;
+  const double hyd = sim->rho0 * fabs(sim->gravity[2]) / sim->B;
+  const double inv_gamma = 1.0 / sim->gamma, rho0 = sim->rho0;
+  const int diffusion = f->diffusion;
+  const double xs = f->xsph, alpha = f->alpha, beta = f->beta,
+               alpha_b = f->alpha * f->visc_boundary;
+  const double *restrict x = sd_f64(P, SD_POS, 0),
+                         *restrict y = sd_f64(P, SD_POS, 1),
+                         *restrict z = sd_f64(P, SD_POS, 2);
+  const double *restrict vx = sd_f64(P, SD_VEL, 0),
+                         *restrict vy = sd_f64(P, SD_VEL, 1),
+                         *restrict vz = sd_f64(P, SD_VEL, 2);
+  const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict m =
+                                                         sd_f64(P, SD_MASS, 0);
+  const double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
+  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
+  double *restrict ax = sd_f64(P, SD_ACC, 0),
+                   *restrict ay = sd_f64(P, SD_ACC, 1),
+                   *restrict az = sd_f64(P, SD_ACC, 2),
+                   *restrict drho = sd_f64(P, SD_DRHO, 0);
+  double *restrict xsx = xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL;
+  double *restrict xsy = xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL;
+  double *restrict xsz = xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL;
+  double amax2 = 0, vmax2 = 0, visc_max = 0;
+
+#pragma omp parallel for schedule(dynamic, 8)                                  \
+    reduction(max                                                              \
+              : amax2, vmax2, visc_max)
+  for (size_t c = 0; c < g->ncells; c++) {
+    if (g->start[c] == g->start[c + 1])
+      continue;
+    size_t adj[27];
+    const int na = sd_grid_adjacent(g, c, adj);
+    for (size_t i = g->start[c]; i < g->start[c + 1]; i++) {
+      const double xi = x[i], yi = y[i], zi = z[i];
+      const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
+      const int fluid_i = kind[i] == SD_KIND_FLUID;
+      double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0;
+      const double pi2 = prho2[i];
+      for (int a = 0; a < na; a++) {
+        const size_t j1 = g->start[adj[a] + 1];
+        for (size_t j = g->start[adj[a]]; j < j1; j++) {
+          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          if (r2 >= r2max || r2 <= 1e-24 * r2max)
+            continue;
+          const int fluid_j = kind[j] == SD_KIND_FLUID;
+          if (!fluid_i && !fluid_j) /* boundary-boundary: no interaction */
+            continue;
+          const double r = sqrt(r2), q = r * inv_h;
+          const double F = sd_kernel_f_t(KT, alpha_k, inv_h2, q);
+          const double dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
+          const double vr = dvx * dx + dvy * dy + dvz * dz;
+          const double mj = m[j];
+          D += mj * vr * F; /* eq. (2.3) */
+          if (!fluid_i)
+            continue;
+          double Pi = 0.0;
+          if (vr < 0.0) { /* Monaghan artificial viscosity */
+            const double mu = h * vr / (r2 + eta2);
+            const double al = fluid_j ? alpha : alpha_b;
+            Pi = (-al * c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
+            visc_max = fmax(visc_max, -vr / (r2 + eta2));
+          }
+          const double s = -mj * (pi2 + prho2[j] + Pi) * F; /* eq. (2.4) */
+          fx += s * dx;
+          fy += s * dy;
+          fz += s * dz;
+          if (!fluid_j)
+            continue;
+          if (diffusion != DIFF_NONE) {
+            double drh = rhoi - rho[j];
+            if (diffusion == DIFF_FOURTAKAS) /* + rho^H_ji */
+              drh += rho0 * (pow_series(hyd * (zi - z[j]), inv_gamma) - 1.0);
+            D += dcoef * drh * (mj / rho[j]) * F * r2 / (r2 + eta2);
+          }
+          if (xs > 0) {
+            const double w =
+                sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rho[j]));
+            sx -= w * dvx;
+            sy -= w * dvy;
+            sz -= w * dvz;
+          }
+        }
+      }
+      drho[i] += D;
+      if (fluid_i) {
+        ax[i] += fx;
+        ay[i] += fy;
+        az[i] += fz;
+        amax2 = fmax(amax2, fx * fx + fy * fy + fz * fz);
+        vmax2 = fmax(vmax2, vxi * vxi + vyi * vyi + vzi * vzi);
+        if (xs > 0) {
+          xsx[i] = xs * sx;
+          xsy[i] = xs * sy;
+          xsz[i] = xs * sz;
+        }
+      } else if (xs > 0) {
+        xsx[i] = xsy[i] = xsz[i] = 0;
+      }
+    }
+  }
+  out->amax2 = amax2;
+  out->vmax2 = vmax2;
+  out->visc_max = visc_max;
+}
+
+static int sph_forces_run(sd_sim *sim, void *priv) {
+  sph_forces *f = priv;
+  sd_particles *P = &sim->P;
+  const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict p =
+                                                         sd_f64(P, SD_PRESS, 0);
+  double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < P->n; i++)
+    prho2[i] = p[i] / (rho[i] * rho[i]);
+  loop_out o;
+  if (f->kernel == SD_KERNEL_CUBIC)
+    forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
+  else
+    forces_loop(sim, f, SD_KERNEL_WENDLAND, &o);
+  const double h = sim->h;
+  const double dt_f = o.amax2 > 0 ? sqrt(h / sqrt(o.amax2)) : INFINITY;
+  const double cs = fmax(sim->c0, 10.0 * sqrt(o.vmax2)), vis = h * o.visc_max;
+  const double dt_cv = h / (cs + vis);
+  if (dt_f < dt_cv)
+    sd_sim_limit_dt(sim, f->cfl * dt_f, "cfl.force");
+  else
+    sd_sim_limit_dt(sim, f->cfl * dt_cv,
+                    vis > cs ? "cfl.viscous" : "cfl.acoustic");
+  return SD_OK;
+}
+
+const sd_stage sd_stage_sph_forces = {
+    .version = SD_STAGE_V1,
+    .name = "sph.forces",
+    .description = "WCSPH pair loop: continuity (2.3), symmetric momentum "
+                   "(2.4) with Monaghan viscosity, density diffusion "
+                   "(Molteni/Fourtakas), XSPH (2.5), DBC walls; CFL time step",
+    .options = sph_forces_options,
+    .priv_size = sizeof(sph_forces),
+    .phases = 1u << SD_PHASE_RATES,
+    .init = sph_forces_init,
+    .run = sph_forces_run,
+};
