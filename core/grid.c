@@ -17,6 +17,7 @@ void sd_grid_free(sd_grid *g) {
   free(g->cell_of);
   free(g->perm);
   free(g->hist);
+  free(g->key);
   memset(g, 0, sizeof *g);
 }
 
@@ -49,9 +50,11 @@ static int bounding_box(const sd_particles *p, double lo[3], double hi[3]) {
   return bad ? -1 : 0;
 }
 
-int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
+int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
   const size_t n = p->n;
   g->built = 0;
+  g->reach = reach;
+  double cell = radius / reach;
   double lo[3] = {0, 0, 0}, hi[3] = {0, 0, 0};
   if (n && bounding_box(p, lo, hi))
     return -1;
@@ -77,17 +80,20 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
   if (n > g->cap_n) {
     g->cap_n = n + n / 4;
     g->cell_of = sd_realloc(g->cell_of, g->cap_n * sizeof *g->cell_of);
+    g->key = sd_realloc(g->key, g->cap_n * sizeof *g->key);
     g->perm = sd_realloc(g->perm, g->cap_n * sizeof *g->perm);
   }
-  if (g->ncells + 1 > g->cap_cells) {
-    g->cap_cells = g->ncells + 1;
+  /* Keys: 2 per cell, fluid (even) before the other kinds (odd). */
+  const size_t nkeys = 2 * g->ncells;
+  if (nkeys + 1 > g->cap_cells) {
+    g->cap_cells = nkeys + 1;
     g->start = sd_realloc(g->start, g->cap_cells * sizeof *g->start);
   }
   /* Per-thread histograms make the scatter both parallel and stable; when
    * cells far outnumber particles one histogram is cheaper. */
-  const int nh = (g->ncells > 4 * n + 1024) ? 1 : nt;
-  if ((size_t)nh * g->ncells > g->cap_hist) {
-    g->cap_hist = (size_t)nh * g->ncells;
+  const int nh = (nkeys > 4 * n + 1024) ? 1 : nt;
+  if ((size_t)nh * nkeys > g->cap_hist) {
+    g->cap_hist = (size_t)nh * nkeys;
     g->hist = sd_realloc(g->hist, g->cap_hist * sizeof *g->hist);
   }
 
@@ -96,10 +102,11 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
   const double *restrict px = sd_f64(p, SD_POS, 0);
   const double *restrict py = sd_f64(p, SD_POS, 1);
   const double *restrict pz = sd_f64(p, SD_POS, 2);
-  uint32_t *restrict key = g->cell_of;
+  const int8_t *restrict kind = sd_i8(p, SD_KINDF);
+  uint32_t *restrict key = g->key;
   size_t *restrict hist = g->hist;
   size_t *restrict perm = g->perm;
-  const size_t ncells = g->ncells;
+  const size_t ncells = nkeys; /* histogram bins */
 
 #pragma omp parallel num_threads(nh)
   {
@@ -119,9 +126,10 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
       ix = ix < nx ? ix : nx - 1; /* guard the top face against round-off */
       iy = iy < ny ? iy : ny - 1;
       iz = iz < nz ? iz : nz - 1;
-      uint32_t c = (uint32_t)(((size_t)iz * ny + iy) * nx + ix);
-      key[i] = c;
-      h[c]++;
+      size_t c = ((size_t)iz * ny + iy) * nx + ix;
+      uint32_t k = (uint32_t)(2 * c + (kind[i] != SD_KIND_FLUID));
+      key[i] = k;
+      h[k]++;
     }
 #pragma omp barrier
     /* Exclusive prefix sum, cell-major then thread: the scatter below then
@@ -145,11 +153,13 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double cell) {
   }
 
   sd_particles_permute(p, perm);
-  /* Sorted keys: cell c owns [start[c], start[c+1]). */
+  /* Sorted: cell c owns [start[2c], start[2c+2]). */
+  uint32_t *restrict cell_of = g->cell_of;
+  const size_t nc = g->ncells;
 #pragma omp parallel for schedule(static)
-  for (size_t c = 0; c < ncells; c++)
-    for (size_t i = g->start[c]; i < g->start[c + 1]; i++)
-      key[i] = (uint32_t)c;
+  for (size_t c = 0; c < nc; c++)
+    for (size_t i = g->start[2 * c]; i < g->start[2 * c + 2]; i++)
+      cell_of[i] = (uint32_t)c;
   g->built = 1;
   return 0;
 }

@@ -2,14 +2,22 @@
  * @file grid.h
  * @brief Uniform cell grid with a stable, OpenMP-parallel counting sort.
  *
- * sd_grid_build() bins the particles into cubic cells of side >= the
- * interaction radius and reorders the whole particle store by cell, so that
- * each cell's particles are the contiguous range [start[c], start[c+1]) and
- * neighbours are near in memory.  Every stage that needs neighbours walks
- * the same cells: for each particle in cell c, the candidates are the
- * particles of the (at most 27) cells adjacent to c.  The sort is stable,
- * so a run is reproducible for any thread count (restart equivalence rests
- * on this).  In 2D (x-z) the y extent is one cell.
+ * sd_grid_build() bins the particles into cubic cells of side radius/reach
+ * and reorders the whole particle store by (cell, fluid first), so that
+ *   cell c, fluid particles:     [start[2c],     start[2c + 1])
+ *   cell c, all other kinds:     [start[2c + 1], start[2c + 2])
+ * Every neighbour within `radius` of a particle in cell c lies in the
+ * cells within `reach` cells of c along each axis.  Those cells form rows
+ * along x whose particles are contiguous in memory: sd_grid_rows() gives
+ * each row's first and last cell, so a pair loop runs over at most
+ * (2 reach + 1)^2 contiguous ranges.  With reach 2 (cells of half the
+ * radius) a particle tests 125 h^3 of candidates instead of 216 h^3 for
+ * cells of the full radius.  Keeping fluid first in each cell lets a
+ * boundary particle, which only sees fluid, skip its boundary neighbours.
+ *
+ * The sort is stable, so a run is reproducible for any thread count
+ * (restart equivalence rests on this).  In 2D (x-z) the y extent is one
+ * cell.
  */
 #ifndef SD_GRID_H
 #define SD_GRID_H
@@ -19,17 +27,22 @@
 
 #include "particles.h"
 
+/** Cells per radius used by the core (sd_sim_eval_rates). */
+#define SD_GRID_REACH 2
+
 typedef struct sd_grid {
   double origin[3]; /**< lower corner of cell (0,0,0) */
-  double cell;      /**< cell side (m): the radius asked for, or larger
-                         when the particles spread so far that the cells
-                         would outnumber them 8 to 1 */
+  double cell;      /**< cell side (m): radius/reach, or larger when the
+                         particles spread so far that the cells would
+                         outnumber them 8 to 1 */
+  int reach;        /**< cells to search on each side */
   int nc[3];        /**< cells per axis */
   size_t ncells;
-  size_t *start;     /**< ncells + 1 offsets into the sorted store */
+  size_t *start;     /**< 2 ncells + 1 offsets into the sorted store */
   uint32_t *cell_of; /**< cell index of each particle (sorted order) */
   size_t *perm;      /**< scratch: the permutation of the last sort */
   size_t *hist;      /**< scratch: per-thread histograms */
+  uint32_t *key;     /**< scratch: sort keys */
   size_t cap_n, cap_cells, cap_hist;
   int built; /**< 1 after a successful build */
 } sd_grid;
@@ -38,36 +51,67 @@ void sd_grid_init(sd_grid *g);
 void sd_grid_free(sd_grid *g);
 
 /**
- * Sort the store by cell of side `cell` over the particles' bounding box
- * and record the cell ranges.  Reorders every field of p.  Returns 0, or -1
- * when a position is not finite or the grid would exceed 2^31 cells.
+ * Sort the store by cell (fluid first in each) for neighbours within
+ * `radius`, with cells of side radius/reach over the particles' bounding
+ * box.  Reorders every field of p.  Returns 0, or -1 when a position is
+ * not finite.
  */
-int sd_grid_build(sd_grid *g, sd_particles *p, double cell);
+int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach);
+
+/** Particles of cell c: all kinds, or fluid only. */
+static inline size_t sd_grid_begin(const sd_grid *g, size_t c) {
+  return g->start[2 * c];
+}
+static inline size_t sd_grid_end(const sd_grid *g, size_t c) {
+  return g->start[2 * c + 2];
+}
+static inline size_t sd_grid_fluid_end(const sd_grid *g, size_t c) {
+  return g->start[2 * c + 1];
+}
+
+/** Most rows sd_grid_rows() can return (reach up to 4). */
+#define SD_GRID_MAX_ROWS 81
 
 /**
- * The cells adjacent to cell c, c itself included, in increasing index
- * order (so a pair loop visits j in storage order).  Returns the count.
+ * The rows of cells within reach of cell c, as first[k]..last[k] (cell
+ * indices, contiguous in x), in increasing order.  The particles of row k
+ * are [sd_grid_begin(first[k]), sd_grid_end(last[k])).  Returns the count.
  */
-static inline int sd_grid_adjacent(const sd_grid *g, size_t c, size_t out[27]) {
-  const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
+static inline int sd_grid_rows(const sd_grid *g, size_t c,
+                               size_t first[SD_GRID_MAX_ROWS],
+                               size_t last[SD_GRID_MAX_ROWS]) {
+  const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2], R = g->reach;
   const int iz = (int)(c / ((size_t)nx * ny));
   const int iy = (int)((c / nx) % ny);
   const int ix = (int)(c % nx);
+  const int x0 = ix - R < 0 ? 0 : ix - R;
+  const int x1 = ix + R >= nx ? nx - 1 : ix + R;
   int k = 0;
-  for (int z = iz - 1; z <= iz + 1; z++) {
+  for (int z = iz - R; z <= iz + R; z++) {
     if (z < 0 || z >= nz)
       continue;
-    for (int y = iy - 1; y <= iy + 1; y++) {
+    for (int y = iy - R; y <= iy + R; y++) {
       if (y < 0 || y >= ny)
         continue;
-      for (int x = ix - 1; x <= ix + 1; x++) {
-        if (x < 0 || x >= nx)
-          continue;
-        out[k++] = ((size_t)z * ny + y) * nx + x;
-      }
+      const size_t row = ((size_t)z * ny + y) * nx;
+      first[k] = row + x0;
+      last[k] = row + x1;
+      k++;
     }
   }
   return k;
+}
+
+/** Cell holding point x, clamped to the grid (probes at any point). */
+static inline size_t sd_grid_cell_of_point(const sd_grid *g,
+                                           const double x[3]) {
+  size_t idx[3];
+  for (int d = 0; d < 3; d++) {
+    double f = (x[d] - g->origin[d]) / g->cell;
+    long i = f < 0 ? 0 : (long)f;
+    idx[d] = (size_t)(i >= g->nc[d] ? g->nc[d] - 1 : i);
+  }
+  return (idx[2] * (size_t)g->nc[1] + idx[1]) * (size_t)g->nc[0] + idx[0];
 }
 
 #endif

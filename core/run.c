@@ -72,7 +72,8 @@ void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
 }
 
 int sd_sim_sort(sd_sim *sim) {
-  if (sim->radius > 0 && sd_grid_build(&sim->grid, &sim->P, sim->radius) != 0)
+  if (sim->radius > 0 &&
+      sd_grid_build(&sim->grid, &sim->P, sim->radius, SD_GRID_REACH) != 0)
     return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
                        "a particle position is not finite at t = %.9g s "
                        "(step %ld): cannot sort into cells",

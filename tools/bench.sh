@@ -26,9 +26,9 @@ done
   echo "## Neighbour search (cell grid)"
   echo
   echo "$N particles uniformly at random in the unit cube (dp = N^(-1/3)), radius 2h with"
-  echo "h = sqrt(3) dp (about 168 neighbours each). *Build*: bounding box, binning, stable"
-  echo "counting sort and reordering of every core field. *Visit*: every particle loops over"
-  echo "the 27 adjacent cells and tests each candidate, as an SPH pair stage does."
+  echo "h = sqrt(3) dp (about 168 neighbours each), cells of half the radius (reach 2, as the solver uses). *Build*: bounding box, binning, stable"
+  echo "counting sort (fluid first in each cell) and reordering of every core field. *Visit*: every particle loops over"
+  echo "the 25 contiguous rows of the 5x5x5 cells around it and tests each candidate, as an SPH pair stage does."
   echo
   echo "| threads | build (s) | visit (s) | build + visit (s) | ordered pairs | command |"
   echo "|---|---|---|---|---|---|"

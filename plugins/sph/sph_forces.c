@@ -124,38 +124,57 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
   double *restrict xsz = xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL;
   double amax2 = 0, vmax2 = 0, visc_max = 0;
 
-#pragma omp parallel for schedule(dynamic, 8)                                  \
+#pragma omp parallel for schedule(dynamic, 16)                                 \
     reduction(max                                                              \
               : amax2, vmax2, visc_max)
   for (size_t c = 0; c < g->ncells; c++) {
-    if (g->start[c] == g->start[c + 1])
+    if (sd_grid_begin(g, c) == sd_grid_end(g, c))
       continue;
-    size_t adj[27];
-    const int na = sd_grid_adjacent(g, c, adj);
-    for (size_t i = g->start[c]; i < g->start[c + 1]; i++) {
+    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+    const int nr = sd_grid_rows(g, c, rf, rl);
+    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
       const double xi = x[i], yi = y[i], zi = z[i];
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
-      const int fluid_i = kind[i] == SD_KIND_FLUID;
+      if (kind[i] != SD_KIND_FLUID) {
+        /* DBC: a boundary particle's density follows continuity over its
+         * fluid neighbours only (the first part of each cell). */
+        double D = 0;
+        for (int k = 0; k < nr; k++)
+          for (size_t cc = rf[k]; cc <= rl[k]; cc++) {
+            const size_t j1 = sd_grid_fluid_end(g, cc);
+            for (size_t j = sd_grid_begin(g, cc); j < j1; j++) {
+              const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+              const double r2 = dx * dx + dy * dy + dz * dz;
+              if (r2 >= r2max)
+                continue;
+              const double F =
+                  sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
+              D += m[j] * F *
+                   ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
+                    (vzi - vz[j]) * dz);
+            }
+          }
+        drho[i] += D; /* eq. (2.3) */
+        if (xs > 0)
+          xsx[i] = xsy[i] = xsz[i] = 0;
+        continue;
+      }
       double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0;
       const double pi2 = prho2[i];
-      for (int a = 0; a < na; a++) {
-        const size_t j1 = g->start[adj[a] + 1];
-        for (size_t j = g->start[adj[a]]; j < j1; j++) {
+      for (int k = 0; k < nr; k++) {
+        const size_t j1 = sd_grid_end(g, rl[k]);
+        for (size_t j = sd_grid_begin(g, rf[k]); j < j1; j++) {
           const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
           const double r2 = dx * dx + dy * dy + dz * dz;
           if (r2 >= r2max || r2 <= 1e-24 * r2max)
             continue;
           const int fluid_j = kind[j] == SD_KIND_FLUID;
-          if (!fluid_i && !fluid_j) /* boundary-boundary: no interaction */
-            continue;
           const double r = sqrt(r2), q = r * inv_h;
           const double F = sd_kernel_f_t(KT, alpha_k, inv_h2, q);
           const double dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
           const double vr = dvx * dx + dvy * dy + dvz * dz;
           const double mj = m[j];
           D += mj * vr * F; /* eq. (2.3) */
-          if (!fluid_i)
-            continue;
           double Pi = 0.0;
           if (vr < 0.0) { /* Monaghan artificial viscosity */
             const double mu = h * vr / (r2 + eta2);
@@ -185,19 +204,15 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
         }
       }
       drho[i] += D;
-      if (fluid_i) {
-        ax[i] += fx;
-        ay[i] += fy;
-        az[i] += fz;
-        amax2 = fmax(amax2, fx * fx + fy * fy + fz * fz);
-        vmax2 = fmax(vmax2, vxi * vxi + vyi * vyi + vzi * vzi);
-        if (xs > 0) {
-          xsx[i] = xs * sx;
-          xsy[i] = xs * sy;
-          xsz[i] = xs * sz;
-        }
-      } else if (xs > 0) {
-        xsx[i] = xsy[i] = xsz[i] = 0;
+      ax[i] += fx;
+      ay[i] += fy;
+      az[i] += fz;
+      amax2 = fmax(amax2, fx * fx + fy * fy + fz * fz);
+      vmax2 = fmax(vmax2, vxi * vxi + vyi * vyi + vzi * vzi);
+      if (xs > 0) {
+        xsx[i] = xs * sx;
+        xsy[i] = xs * sy;
+        xsz[i] = xs * sz;
       }
     }
   }

@@ -54,14 +54,15 @@ static int repulsion_run(sd_sim *sim, void *priv) {
   double amax = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(max : amax)
   for (size_t c = 0; c < g->ncells; c++) {
-    size_t adj[27];
-    int na = sd_grid_adjacent(g, c, adj);
-    for (size_t i = g->start[c]; i < g->start[c + 1]; i++) {
+    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+    int nr = sd_grid_rows(g, c, rf, rl);
+    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
       if (kind[i] != SD_KIND_FLUID)
         continue;
       double fx = 0, fy = 0, fz = 0;
-      for (int a = 0; a < na; a++)
-        for (size_t j = g->start[adj[a]]; j < g->start[adj[a] + 1]; j++) {
+      for (int a = 0; a < nr; a++)
+        for (size_t j = sd_grid_begin(g, rf[a]); j < sd_grid_end(g, rl[a]);
+             j++) {
           double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
           double r2 = dx * dx + dy * dy + dz * dz;
           if (j == i || r2 >= R2 || kind[j] != SD_KIND_FLUID)

@@ -45,11 +45,12 @@ static void with_grid(const sd_grid *g, const sd_particles *p, double r,
                *z = sd_f64(p, SD_POS, 2);
   const int64_t *id = sd_i64(p, SD_ID);
   for (size_t c = 0; c < g->ncells; c++) {
-    size_t adj[27];
-    int na = sd_grid_adjacent(g, c, adj);
-    for (size_t i = g->start[c]; i < g->start[c + 1]; i++)
-      for (int a = 0; a < na; a++)
-        for (size_t j = g->start[adj[a]]; j < g->start[adj[a] + 1]; j++) {
+    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+    int nr = sd_grid_rows(g, c, rf, rl);
+    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++)
+      for (int a = 0; a < nr; a++)
+        for (size_t j = sd_grid_begin(g, rf[a]); j < sd_grid_end(g, rl[a]);
+             j++) {
           double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
           if (i != j && dx * dx + dy * dy + dz * dz < r * r) {
             cnt[id[i]]++;
@@ -59,7 +60,7 @@ static void with_grid(const sd_grid *g, const sd_particles *p, double r,
   }
 }
 
-static void compare(int dim, size_t n, double r, int outlier) {
+static void compare(int dim, size_t n, double r, int outlier, int reach) {
   sd_particles p;
   fill(&p, n, dim, 12345u + (uint64_t)dim);
   if (outlier) /* one particle flung far away: the grid must stay small */
@@ -69,16 +70,22 @@ static void compare(int dim, size_t n, double r, int outlier) {
   brute(&p, r, c1, s1);
   sd_grid g;
   sd_grid_init(&g);
-  assert_int_equal(sd_grid_build(&g, &p, r), 0);
-  assert_int_equal(g.start[g.ncells], n);
-  assert_true(g.cell >= r);
+  /* A third of the particles are walls: they must sort after the fluid
+   * of their cell, and be found like any other neighbour. */
+  for (size_t i = 0; i < n; i += 3)
+    sd_i8(&p, SD_KINDF)[i] = SD_KIND_WALL;
+  assert_int_equal(sd_grid_build(&g, &p, r, reach), 0);
+  assert_int_equal(g.start[2 * g.ncells], n);
+  assert_true(g.cell * reach >= r * (1 - 1e-12));
   assert_true((double)g.ncells <= 8.0 * (double)n + 4096.0);
   if (dim == 2)
     assert_int_equal(g.nc[1], 1);
   /* Every particle lies in its cell's box, and cells are in order. */
   for (size_t i = 0; i < n; i++) {
     size_t c = g.cell_of[i];
-    assert_true(g.start[c] <= i && i < g.start[c + 1]);
+    assert_true(sd_grid_begin(&g, c) <= i && i < sd_grid_end(&g, c));
+    int fluid = sd_i8(&p, SD_KINDF)[i] == SD_KIND_FLUID;
+    assert_int_equal(fluid, i < sd_grid_fluid_end(&g, c));
     int ix = (int)(c % g.nc[0]);
     double x = sd_f64(&p, SD_POS, 0)[i];
     assert_true(x >= g.origin[0] + ix * g.cell - 1e-12);
@@ -102,17 +109,19 @@ static void compare(int dim, size_t n, double r, int outlier) {
 
 static void grid_matches_brute_force_3d(void **state) {
   (void)state;
-  compare(3, 3000, 0.09, 0);
+  compare(3, 3000, 0.09, 0, 2);
+  compare(3, 3000, 0.09, 0, 1);
 }
 
 static void far_outlier_keeps_grid_small_and_correct(void **state) {
   (void)state;
-  compare(3, 3000, 0.09, 1);
+  compare(3, 3000, 0.09, 1, 2);
 }
 
 static void grid_matches_brute_force_2d(void **state) {
   (void)state;
-  compare(2, 3000, 0.05, 0);
+  compare(2, 3000, 0.05, 0, 2);
+  compare(2, 3000, 0.05, 0, 3);
 }
 
 /* Stable and thread-independent: the order after sorting is the same for
@@ -127,11 +136,11 @@ static void sort_is_stable_and_thread_independent(void **state) {
     fill(&p, n, 3, 99);
     sd_grid g;
     sd_grid_init(&g);
-    assert_int_equal(sd_grid_build(&g, &p, 0.1), 0);
+    assert_int_equal(sd_grid_build(&g, &p, 0.1, 2), 0);
     order[t] = malloc(n * sizeof(int64_t));
     memcpy(order[t], sd_i64(&p, SD_ID), n * sizeof(int64_t));
     for (size_t c = 0; c < g.ncells; c++)
-      for (size_t i = g.start[c] + 1; i < g.start[c + 1]; i++)
+      for (size_t i = sd_grid_begin(&g, c) + 1; i < sd_grid_end(&g, c); i++)
         assert_true(order[t][i - 1] < order[t][i]);
     sd_grid_free(&g);
     sd_particles_free(&p);
@@ -150,7 +159,7 @@ static void non_finite_position_is_refused(void **state) {
   memcpy(&sd_f64(&p, SD_POS, 2)[4], &bits, sizeof bits);
   sd_grid g;
   sd_grid_init(&g);
-  assert_int_equal(sd_grid_build(&g, &p, 0.1), -1);
+  assert_int_equal(sd_grid_build(&g, &p, 0.1, 2), -1);
   sd_grid_free(&g);
   sd_particles_free(&p);
 }

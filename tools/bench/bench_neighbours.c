@@ -4,7 +4,8 @@
  * stable counting sort, reorder every core field) and visit every pair
  * closer than the radius, for N random particles in a unit cube.
  *
- * usage: bench_neighbours N RADIUS_OVER_DP THREADS REPS
+ * usage: bench_neighbours N RADIUS_OVER_DP THREADS REPS [REACH]
+ * (REACH: cells per radius, default SD_GRID_REACH as in the solver)
  * Prints one JSON line: medians (s) of the build, the visit and their
  * sum per repetition, and the number of ordered pairs found.
  */
@@ -34,10 +35,12 @@ static double median(double *v, int n) {
 }
 
 int main(int argc, char **argv) {
-  if (argc != 5) {
-    fprintf(stderr, "usage: %s N RADIUS_OVER_DP THREADS REPS\n", argv[0]);
+  if (argc != 5 && argc != 6) {
+    fprintf(stderr, "usage: %s N RADIUS_OVER_DP THREADS REPS [REACH]\n",
+            argv[0]);
     return 2;
   }
+  const int reach = argc == 6 ? atoi(argv[5]) : SD_GRID_REACH;
   const size_t n = (size_t)atol(argv[1]);
   const double r_over_dp = atof(argv[2]);
   const int threads = atoi(argv[3]), reps = atoi(argv[4]);
@@ -70,7 +73,7 @@ int main(int argc, char **argv) {
       }
     }
     double t0 = now();
-    if (sd_grid_build(&g, &p, r) != 0)
+    if (sd_grid_build(&g, &p, r, reach) != 0)
       return 1;
     double t1 = now();
     const double *x = sd_f64(&p, SD_POS, 0), *y = sd_f64(&p, SD_POS, 1),
@@ -81,12 +84,13 @@ int main(int argc, char **argv) {
      * the adjacent cells; a kernel-like weight so the work is not elided. */
 #pragma omp parallel for schedule(dynamic, 64) reduction(+ : np)
     for (size_t c = 0; c < g.ncells; c++) {
-      size_t adj[27];
-      int na = sd_grid_adjacent(&g, c, adj);
-      for (size_t i = g.start[c]; i < g.start[c + 1]; i++) {
+      size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+      const int nr = sd_grid_rows(&g, c, rf, rl);
+      for (size_t i = sd_grid_begin(&g, c); i < sd_grid_end(&g, c); i++) {
         double w = 0;
-        for (int a = 0; a < na; a++)
-          for (size_t j = g.start[adj[a]]; j < g.start[adj[a] + 1]; j++) {
+        for (int a = 0; a < nr; a++) {
+          const size_t j1 = sd_grid_end(&g, rl[a]);
+          for (size_t j = sd_grid_begin(&g, rf[a]); j < j1; j++) {
             double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
             double q2 = dx * dx + dy * dy + dz * dz;
             if (q2 < r2 && j != i) {
@@ -95,6 +99,7 @@ int main(int argc, char **argv) {
               w += u * u * u;
             }
           }
+        }
         acc[i] = w;
       }
     }
@@ -106,9 +111,10 @@ int main(int argc, char **argv) {
   }
   printf("{\"n\": %zu, \"radius_over_dp\": %g, \"threads\": %d, \"reps\": %d, "
          "\"build_s\": %.6f, \"visit_s\": %.6f, \"total_s\": %.6f, "
-         "\"ordered_pairs\": %ld, \"neighbours_per_particle\": %.1f}\n",
+         "\"ordered_pairs\": %ld, \"neighbours_per_particle\": %.1f, "
+         "\"reach\": %d}\n",
          n, r_over_dp, threads, reps, median(tb, reps), median(tv, reps),
-         median(tt, reps), pairs, (double)pairs / (double)n);
+         median(tt, reps), pairs, (double)pairs / (double)n, reach);
   sd_grid_free(&g);
   sd_particles_free(&p);
   return 0;
