@@ -1,0 +1,87 @@
+/**
+ * @file probe_gauge.c
+ * @brief Probe probe.gauge: water height at (x, y), the highest point of
+ * the vertical segment [z_min, z_max] where the kernel-interpolated fluid
+ * volume fraction sum_f V_f W reaches `threshold` (0.5: half a kernel of
+ * water, the free surface); z_min when dry.  It reads the z coordinate
+ * (the depth above a floor at z = 0, as SPHERIC Test 2's gauges do).
+ */
+#include <math.h>
+#include <stddef.h>
+
+#include "../../core/sim.h"
+#include "sph_interp.h"
+
+typedef struct probe_gauge {
+  double x, y, z_min, z_max, threshold;
+  int kernel;
+  sd_kernel k;
+  int column;
+} probe_gauge;
+
+/* clang-format off */
+static const sd_option probe_gauge_options[] = {
+    {"x", "x of the gauge", "m", SD_OPT_DOUBLE, offsetof(probe_gauge, x), 0, -1e9, 1e9, 1, NULL,
+      {0}},
+    {"y", "y of the gauge (ignored in 2D)", "m", SD_OPT_DOUBLE, offsetof(probe_gauge, y), 0, -1e9,
+      1e9, 0, NULL, {0}},
+    {"z_min", "bottom of the scanned segment", "m", SD_OPT_DOUBLE, offsetof(probe_gauge, z_min),
+      0, -1e9, 1e9, 0, NULL, {0}},
+    {"z_max", "top of the scanned segment", "m", SD_OPT_DOUBLE, offsetof(probe_gauge, z_max), 1,
+      -1e9, 1e9, 0, NULL, {0}},
+    {"threshold", "volume fraction sum V W that counts as water", "1", SD_OPT_DOUBLE,
+      offsetof(probe_gauge, threshold), 0.5, 0.01, 0.99, 0, NULL, {0}},
+    {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(probe_gauge, kernel), 0, 0, 0, 0,
+      SD_KERNEL_CHOICES, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+static int probe_gauge_init(sd_sim *sim, void *priv, sd_error *err) {
+  probe_gauge *p = priv;
+  if (!(p->z_max > p->z_min))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "probe.gauge@%s: z_max = %g is not above z_min = %g",
+                        sd_sim_instance_name(sim, priv), p->z_max, p->z_min);
+  sd_kernel_init(&p->k, p->kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, p->k.support);
+  p->column = sd_sim_add_probe(sim, sd_sim_instance_name(sim, priv));
+  if (p->column < 0)
+    return sd_error_set(err, SD_ERR_INPUT, "probe name \"%s\" is used twice",
+                        sd_sim_instance_name(sim, priv));
+  return SD_OK;
+}
+
+static int probe_gauge_run(sd_sim *sim, void *priv) {
+  probe_gauge *p = priv;
+  int rc = sd_sim_sort(sim);
+  if (rc)
+    return rc;
+  const double step = 0.25 * sim->dp;
+  const int n = (int)ceil((p->z_max - p->z_min) / step);
+  double height = p->z_min;
+  /* Scan down from the top: the first wet point is the surface. */
+  for (int k = n; k >= 0; k--) {
+    const double X[3] = {p->x, sim->dim == 2 ? 0.0 : p->y, p->z_min + k * step};
+    double s0, sp;
+    sph_point_sums(sim, &p->k, X, &s0, &sp);
+    if (s0 >= p->threshold) {
+      height = X[2];
+      break;
+    }
+  }
+  sim->probe_value[p->column] = height;
+  return SD_OK;
+}
+
+const sd_stage sd_stage_probe_gauge = {
+    .version = SD_STAGE_V1,
+    .name = "probe.gauge",
+    .description = "probe: water height at (x, y), the top of the column "
+                   "where the interpolated volume fraction sum V W >= 0.5",
+    .options = probe_gauge_options,
+    .priv_size = sizeof(probe_gauge),
+    .phases = 1u << SD_PHASE_OUTPUT,
+    .flags = SD_STAGE_PROBE,
+    .init = probe_gauge_init,
+    .run = probe_gauge_run,
+};

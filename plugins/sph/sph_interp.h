@@ -1,0 +1,43 @@
+/**
+ * @file sph_interp.h
+ * @brief Kernel interpolation of the fluid at an arbitrary point (probes):
+ * S0 = sum_f V_f W(X - x_f) and Sp = sum_f V_f p_f W(X - x_f) over fluid
+ * particles f within 2h of X, V_f = m_f/rho_f.  Needs a fresh cell grid
+ * (call sd_sim_sort first).
+ */
+#ifndef SD_SPH_INTERP_H
+#define SD_SPH_INTERP_H
+
+#include "../../core/kernel.h"
+#include "../../core/sim.h"
+
+static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
+                                  const double X[3], double *S0, double *Sp) {
+  const sd_particles *P = &sim->P;
+  const sd_grid *g = &sim->grid;
+  const double *x = sd_f64(P, SD_POS, 0), *y = sd_f64(P, SD_POS, 1),
+               *z = sd_f64(P, SD_POS, 2);
+  const double *rho = sd_f64(P, SD_RHO, 0), *m = sd_f64(P, SD_MASS, 0),
+               *p = sd_f64(P, SD_PRESS, 0);
+  double s0 = 0, sp = 0;
+  if (g->built && P->n) {
+    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+    const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
+    const double r2max = k->support * k->support;
+    for (int a = 0; a < nr; a++)
+      for (size_t c = rf[a]; c <= rl[a]; c++)
+        for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
+          const double dx = X[0] - x[j], dy = X[1] - y[j], dz = X[2] - z[j];
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          if (r2 >= r2max)
+            continue;
+          const double vw = m[j] / rho[j] * sd_kernel_w(k, sqrt(r2));
+          s0 += vw;
+          sp += vw * p[j];
+        }
+  }
+  *S0 = s0;
+  *Sp = sp;
+}
+
+#endif
