@@ -71,22 +71,27 @@ void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
   count[2] = c;
 }
 
-int sd_sim_sort(sd_sim *sim) {
+static int sort_now(sd_sim *sim) {
+  sim->grid_fresh = 0;
   if (sim->radius > 0 &&
       sd_grid_build(&sim->grid, &sim->P, sim->radius, SD_GRID_REACH) != 0)
     return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
                        "a particle position is not finite at t = %.9g s "
                        "(step %ld): cannot sort into cells",
                        sim->t, sim->step);
+  sim->grid_fresh = 1;
   return SD_OK;
 }
+
+int sd_sim_sort(sd_sim *sim) { return sim->grid_fresh ? SD_OK : sort_now(sim); }
 
 int sd_sim_eval_rates(sd_sim *sim) {
   sd_particles *P = &sim->P;
   for (int d = 0; d < 3; d++)
     memset(sd_f64(P, SD_ACC, d), 0, P->n * sizeof(double));
   memset(sd_f64(P, SD_DRHO, 0), 0, P->n * sizeof(double));
-  int rc = sd_sim_sort(sim);
+  /* Always: the integrator may have moved particles since. */
+  int rc = sort_now(sim);
   if (rc)
     return rc;
   for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
@@ -197,6 +202,7 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
     }
     sd_particles_compact(P, keep);
     free(keep);
+    sim->grid_fresh = 0;
     sim->n_lost += out;
     sd_warning("t = %.6g s: %zu fluid particle(s) left the domain and were "
                "removed (%zu in all)",
@@ -311,6 +317,7 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
     sim->dt_limit = INFINITY;
     snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
     rc = sim->integrator->step(sim, sim->integrator_priv);
+    sim->grid_fresh = 0; /* the integrator moved the particles */
     if (rc == SD_OK && sim->err.code)
       rc = sim->err.code;
     if (rc)

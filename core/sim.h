@@ -56,7 +56,8 @@ typedef struct sd_sim {
   /* State. */
   sd_particles P;
   sd_grid grid;
-  double radius; /**< neighbour radius asked by stages (0: none) */
+  double radius;  /**< neighbour radius asked by stages (0: none) */
+  int grid_fresh; /**< 1 while no particle moved since the last sort */
   sd_bodies bodies;
   size_t n_lost; /**< particles removed for leaving the domain */
 
@@ -116,8 +117,9 @@ int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
  */
 int sd_sim_eval_rates(sd_sim *sim);
 
-/** Re-sort the cells now (stages that need neighbours outside the rates
- *  phase: filters, probes).  No-op when no stage asked for a radius. */
+/** Sort the cells unless no particle moved since the last sort (stages
+ *  that need neighbours outside the rates phase: filters, probes).  No-op
+ *  when no stage asked for a radius. */
 int sd_sim_sort(sd_sim *sim);
 
 /** Number of particles of each kind (fluid, wall, body). */

@@ -133,6 +133,21 @@ PYEOF
 rc=$?
 [ $rc -eq 3 ] && grep -q "have left the domain" "$TMP/lost.log" && ok "guard/particles lost in bulk" || ko "guard/particles lost in bulk" "exit $rc: $(cat "$TMP/lost.log")"
 
+
+echo "== the fluid: a coarse tank at rest and a coarse dam break"
+# Hydrostatic criteria of the fluid issue (interior layer pressure within 2%
+# of rho0 g H, surface within dp, nothing through the walls, KE/(m g H) <
+# 1e-4), on a 2D tank 20 particles deep, 1 s.
+run "fluid/hydrostatic2d run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --out "$TMP/hs" --quiet
+run "fluid/hydrostatic2d criteria" "$PY" - "$TMP/hs" <<'PYEOF'
+import json, subprocess, sys
+r = json.loads(subprocess.check_output(["/usr/bin/python3", "tools/check_hydrostatic.py", sys.argv[1], "cases/hydrostatic2d.json"]))
+assert r["p_layer_err"] < 0.02, r
+assert r["surface_err"] < 1.0, r
+assert r["escaped"] == 0, r
+assert r["ke_ratio"] < 1e-4, r
+PYEOF
+
 echo
 echo "$pass passed, $failn failed"
 [ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

@@ -16,6 +16,21 @@ for t in 1 2; do
   echo "  $line"
   echo "$t|$cmd|$line" >>"$tmp"
 done
+echo "dam break 3D (cases/bench_dambreak3d.json, dp = 0.02 m, to t = 0.5 s, 2 threads), median of 3"
+for k in 1 2 3; do
+  cmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k"
+  $cmd
+  s=out/bench/dambreak3d_$k/summary.json
+  w=$(sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' $s)
+  st=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' $s)
+  ps=$(sed -n 's/.*"particle_steps_per_s":[[:space:]]*\([0-9.e+]*\).*/\1/p' $s)
+  n=$(awk -F: '/"n_fluid"|"n_boundary"/{gsub(/[ ,]/,"",$2); s+=$2} END{print s}' $s)
+  echo "  run $k: $w s wall, $st steps, $n particles, $ps particle-steps/s"
+  echo "$w $st $n $ps" >>"$tmp.db"
+done
+dbcmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out DIR"
+db_med=$(sort -n "$tmp.db" | sed -n 2p)
+rm -f "$tmp.db"
 {
   echo "# Benchmarks"
   echo
@@ -39,5 +54,18 @@ done
     p=$(printf '%s' "$line" | sed 's/.*"ordered_pairs": \([0-9]*\).*/\1/')
     echo "| $t | $b | $v | $s | $p | \`$cmd\` |"
   done <"$tmp"
+  set -- $db_med
+  echo
+  echo "## Dam break 3D (the DualSPHysics comparison case)"
+  echo
+  echo "\`cases/bench_dambreak3d.json\`: tank 1.6 x 0.67 x 0.4 m, water 0.4 x 0.67 x 0.3 m, a square"
+  echo "column; cubic spline, h = sqrt(3) dp, CFL 0.2, alpha 0.1, Fourtakas delta 0.1, Verlet 40, DBC"
+  echo "with one wall layer; dp = 0.02 m to t = 0.5 s on 2 threads. Median of 3 runs (by wall time)."
+  echo "For scale (issue text, not measured here): DualSPHysics 5.0 takes about 100 s on a 2-core"
+  echo "machine (about 0.44 M particle-steps/s); the target is at most 50 s."
+  echo
+  echo "| wall (s) | steps | particles | particle-steps/s | command |"
+  echo "|---|---|---|---|---|"
+  echo "| $1 | $2 | $3 | $4 | \`$dbcmd\` |"
 } >"$out"
 echo "wrote $out"

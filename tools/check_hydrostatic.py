@@ -23,8 +23,8 @@ import numpy as np
 
 out, case_path = sys.argv[1], sys.argv[2]
 case = json.load(open(case_path))
-dim, dp = case["dim"], case["dp"]
-h = case.get("physics", {}).get("h_over_dp", 3 ** 0.5) * dp
+summary = json.load(open(f"{out}/summary.json"))  # the run's dp, after --set
+dim, dp, h = case["dim"], summary["dp"], summary["h"]
 g = abs(case.get("physics", {}).get("gravity", [0, 0, -9.81])[2])
 rho0 = case.get("physics", {}).get("rho0", 1000.0)
 tank = next(p for p in case["particles"] if p["type"] == "tank")
