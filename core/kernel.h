@@ -80,6 +80,23 @@ sd_kernel_f_t(const int type, const double alpha, const double inv_h2,
   return -5.0 * alpha * inv_h2 * u * u * u;
 }
 
+/** F as above, given also inv_q = 1/q (hot loops that have 1/r anyway:
+ *  the cubic spline's outer branch then needs no division). */
+static inline __attribute__((always_inline)) double
+sd_kernel_f_q_t(const int type, const double alpha, const double inv_h2,
+                const double q, const double inv_q) {
+  if (q >= 2.0)
+    return 0.0;
+  if (type == SD_KERNEL_CUBIC) {
+    if (q < 1.0)
+      return alpha * inv_h2 * (-3.0 + 2.25 * q);
+    const double u = 2.0 - q;
+    return -0.75 * alpha * inv_h2 * u * u * inv_q;
+  }
+  const double u = 1.0 - 0.5 * q;
+  return -5.0 * alpha * inv_h2 * u * u * u;
+}
+
 /** Run-time dispatch, for code outside hot loops (probes, tests). */
 static inline double sd_kernel_w(const sd_kernel *k, double r) {
   return k->type == SD_KERNEL_CUBIC

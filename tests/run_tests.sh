@@ -148,6 +148,20 @@ assert r["escaped"] == 0, r
 assert r["ke_ratio"] < 1e-4, r
 PYEOF
 
+# The 2D dam break at dp = 0.04 m: front RMS against Koshizuka & Oka. The
+# convergence study (docs/validation.md) measured 7.6% at 0.04 m and 10.0%
+# at 0.02 m; a change of more than half that resolution effect (1.2 points)
+# is a regression. Nothing may cross the walls.
+run "fluid/dambreak2d run" "$SD" run cases/dambreak2d_koshizuka.json --set dp=0.04 --out "$TMP/db" --quiet
+run "fluid/dambreak2d front" sh -c "'$PY' tools/compare_front.py tests/data/koshizuka_oka_1996_front.csv 1 1 '$TMP/db.png' dp0.04='$TMP/db' > '$TMP/db.json'"
+run "fluid/dambreak2d criteria" "$PY" - "$TMP/db" <<'PYEOF'
+import json, sys
+r = json.load(open(sys.argv[1] + ".json"))
+assert abs(r["rms_rel"] - 0.076) <= 0.012, r
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["status"] == "done" and s["n_lost"] == 0 and s["n_fluid"] == 1250, s
+PYEOF
+
 echo
 echo "$pass passed, $failn failed"
 [ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

@@ -41,7 +41,7 @@ typedef struct sph_forces {
   double xsph;
   double cfl;
   sd_kernel k;
-  int f_prho2, f_xsph;
+  int f_prho2, f_vol, f_xsph;
 } sph_forces;
 
 /* clang-format off */
@@ -70,10 +70,11 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
   sd_kernel_init(&f->k, f->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, f->k.support);
   f->f_prho2 = sd_particles_add_field(&sim->P, "sph.p_over_rho2", SD_F64, 1, 0);
+  f->f_vol = sd_particles_add_field(&sim->P, "sph.volume", SD_F64, 1, 0);
   f->f_xsph = f->xsph > 0
                   ? sd_particles_add_field(&sim->P, "xsph.dv", SD_F64, 3, 0)
                   : -1;
-  if (f->f_prho2 < 0 || (f->xsph > 0 && f->f_xsph < 0))
+  if (f->f_prho2 < 0 || f->f_vol < 0 || (f->xsph > 0 && f->f_xsph < 0))
     return sd_error_set(err, SD_ERR_FAIL, "sph.forces: cannot add fields");
   if (!(sim->c0 > 0))
     return sd_error_set(err, SD_ERR_INPUT,
@@ -87,6 +88,8 @@ static inline double pow_series(double x, double a) {
   return 1.0 + x * (a + x * (0.5 * a * (a - 1.0) +
                              x * (a * (a - 1.0) * (a - 2.0) / 6.0)));
 }
+
+#define CHUNK 128 /* candidates filtered at a time */
 
 typedef struct loop_out {
   double amax2, vmax2, visc_max;
@@ -114,6 +117,7 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
   const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict m =
                                                          sd_f64(P, SD_MASS, 0);
   const double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
+  const double *restrict vol = sd_f64(P, f->f_vol, 0);
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double *restrict ax = sd_f64(P, SD_ACC, 0),
                    *restrict ay = sd_f64(P, SD_ACC, 1),
@@ -162,44 +166,63 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
       double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0;
       const double pi2 = prho2[i];
       for (int k = 0; k < nr; k++) {
-        const size_t j1 = sd_grid_end(g, rl[k]);
-        for (size_t j = sd_grid_begin(g, rf[k]); j < j1; j++) {
-          const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= r2max || r2 <= 1e-24 * r2max)
-            continue;
-          const int fluid_j = kind[j] == SD_KIND_FLUID;
-          const double r = sqrt(r2), q = r * inv_h;
-          const double F = sd_kernel_f_t(KT, alpha_k, inv_h2, q);
-          const double dvx = vxi - vx[j], dvy = vyi - vy[j], dvz = vzi - vz[j];
-          const double vr = dvx * dx + dvy * dy + dvz * dz;
-          const double mj = m[j];
-          D += mj * vr * F; /* eq. (2.3) */
-          double Pi = 0.0;
-          if (vr < 0.0) { /* Monaghan artificial viscosity */
-            const double mu = h * vr / (r2 + eta2);
-            const double al = fluid_j ? alpha : alpha_b;
-            Pi = (-al * c0 * mu + beta * mu * mu) / (0.5 * (rhoi + rho[j]));
-            visc_max = fmax(visc_max, -vr / (r2 + eta2));
+        const size_t jend = sd_grid_end(g, rl[k]);
+        for (size_t jb = sd_grid_begin(g, rf[k]); jb < jend; jb += CHUNK) {
+          /* Filter the row first: the distance loop vectorises, and the
+           * pair loop below then runs without rejections (branch misses
+           * dominated the single loop: 3 of 4 candidates are rejected). */
+          const int nc = (int)(jend - jb < CHUNK ? jend - jb : CHUNK);
+          double r2b[CHUNK];
+          int hit[CHUNK], nh = 0;
+          for (int t = 0; t < nc; t++) {
+            const double dx = xi - x[jb + t], dy = yi - y[jb + t],
+                         dz = zi - z[jb + t];
+            r2b[t] = dx * dx + dy * dy + dz * dz;
           }
-          const double s = -mj * (pi2 + prho2[j] + Pi) * F; /* eq. (2.4) */
-          fx += s * dx;
-          fy += s * dy;
-          fz += s * dz;
-          if (!fluid_j)
-            continue;
-          if (diffusion != DIFF_NONE) {
-            double drh = rhoi - rho[j];
-            if (diffusion == DIFF_FOURTAKAS) /* + rho^H_ji */
-              drh += rho0 * (pow_series(hyd * (zi - z[j]), inv_gamma) - 1.0);
-            D += dcoef * drh * (mj / rho[j]) * F * r2 / (r2 + eta2);
+          for (int t = 0; t < nc; t++) {
+            hit[nh] = t;
+            nh += (r2b[t] < r2max) & (r2b[t] > 1e-24 * r2max);
           }
-          if (xs > 0) {
-            const double w =
-                sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rho[j]));
-            sx -= w * dvx;
-            sy -= w * dvy;
-            sz -= w * dvz;
+          for (int u = 0; u < nh; u++) {
+            const size_t j = jb + (size_t)hit[u];
+            const double r2 = r2b[hit[u]];
+            const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+            const int fluid_j = kind[j] == SD_KIND_FLUID;
+            /* Divisions are the dear part: one for 1/r, one for
+             * 1/(r^2 + eta^2), volumes m/rho precomputed. */
+            const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
+            const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
+            const double dvx = vxi - vx[j], dvy = vyi - vy[j],
+                         dvz = vzi - vz[j];
+            const double vr = dvx * dx + dvy * dy + dvz * dz;
+            const double mj = m[j], ieta = 1.0 / (r2 + eta2);
+            D += mj * vr * F; /* eq. (2.3) */
+            double Pi = 0.0;
+            if (vr < 0.0) { /* Monaghan artificial viscosity */
+              const double mu = h * vr * ieta;
+              const double al = fluid_j ? alpha : alpha_b;
+              Pi = (-al * c0 * mu + beta * mu * mu) * 2.0 / (rhoi + rho[j]);
+              visc_max = -vr * ieta > visc_max ? -vr * ieta : visc_max;
+            }
+            const double s = -mj * (pi2 + prho2[j] + Pi) * F; /* eq. (2.4) */
+            fx += s * dx;
+            fy += s * dy;
+            fz += s * dz;
+            if (!fluid_j)
+              continue;
+            if (diffusion != DIFF_NONE) {
+              double drh = rhoi - rho[j];
+              if (diffusion == DIFF_FOURTAKAS) /* + rho^H_ji */
+                drh += rho0 * (pow_series(hyd * (zi - z[j]), inv_gamma) - 1.0);
+              D += dcoef * drh * vol[j] * F * r2 * ieta;
+            }
+            if (xs > 0) {
+              const double w =
+                  sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rho[j]));
+              sx -= w * dvx;
+              sy -= w * dvy;
+              sz -= w * dvz;
+            }
           }
         }
       }
@@ -207,8 +230,10 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
       ax[i] += fx;
       ay[i] += fy;
       az[i] += fz;
-      amax2 = fmax(amax2, fx * fx + fy * fy + fz * fz);
-      vmax2 = fmax(vmax2, vxi * vxi + vyi * vyi + vzi * vzi);
+      const double a2 = fx * fx + fy * fy + fz * fz;
+      const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
+      amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
+      vmax2 = v2 > vmax2 ? v2 : vmax2;
       if (xs > 0) {
         xsx[i] = xs * sx;
         xsy[i] = xs * sy;
@@ -226,10 +251,15 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
   sd_particles *P = &sim->P;
   const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict p =
                                                          sd_f64(P, SD_PRESS, 0);
+  const double *restrict m = sd_f64(P, SD_MASS, 0);
   double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
+  double *restrict vol = sd_f64(P, f->f_vol, 0);
 #pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < P->n; i++)
-    prho2[i] = p[i] / (rho[i] * rho[i]);
+  for (size_t i = 0; i < P->n; i++) {
+    const double ir = 1.0 / rho[i];
+    prho2[i] = p[i] * ir * ir;
+    vol[i] = m[i] * ir;
+  }
   loop_out o;
   if (f->kernel == SD_KERNEL_CUBIC)
     forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
