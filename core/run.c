@@ -38,6 +38,16 @@ int sd_sim_add_probe(sd_sim *sim, const char *name) {
   return sim->nprobes++;
 }
 
+int sd_sim_probe_column(sd_sim *sim, const void *priv, sd_error *err) {
+  const char *name = sd_sim_instance_name(sim, priv);
+  int col = sd_sim_add_probe(sim, name);
+  if (col < 0)
+    sd_error_set(err, SD_ERR_INPUT,
+                 "probe name \"%s\" is used twice (or more than %d probes)",
+                 name, SD_MAX_PROBES);
+  return col;
+}
+
 const char *sd_sim_instance_name(const sd_sim *sim, const void *priv) {
   for (int p = 0; p < SD_NPHASES; p++)
     for (int k = 0; k < sim->npipe[p]; k++)
@@ -341,6 +351,10 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
       res->dt_max_used = sim->dt;
     sim->step++;
     res->steps++;
+    /* The log keeps the time step and what limited it (every 100 steps). */
+    if (sim->step % 100 == 1)
+      sd_log_detail("step %ld t = %.9g s dt = %.4g s (%s)", sim->step, sim->t,
+                    sim->dt, sim->dt_reason_used);
     for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
       sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
       if ((rc = in->stage->run(sim, in->priv)))

@@ -54,6 +54,17 @@ void sd_message(const char *fmt, ...) {
   va_end(ap);
 }
 
+void sd_log_detail(const char *fmt, ...) {
+  if (!log_file)
+    return;
+  va_list ap;
+  va_start(ap, fmt);
+  vfprintf(log_file, fmt, ap);
+  va_end(ap);
+  fputc('\n', log_file);
+  fflush(log_file);
+}
+
 void sd_warning(const char *fmt, ...) {
   va_list ap;
   va_start(ap, fmt);

@@ -38,6 +38,9 @@ void sd_log_set_file(const char *path);
 
 /** An informational line on stderr (and the log file). */
 void sd_message(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+/** A line for the log file only (per-step detail: dt and its limit). */
+void sd_log_detail(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
+
 /** A warning: always printed. */
 void sd_warning(const char *fmt, ...) __attribute__((format(printf, 1, 2)));
 

@@ -104,6 +104,10 @@ void sd_sim_limit_dt(sd_sim *sim, double dt, const char *reason);
 /** Register a probe column; returns its index or -1 (table full / dup). */
 int sd_sim_add_probe(sd_sim *sim, const char *name);
 
+/** For probe stages at init: the column named by the instance's "name".
+ *  Returns it, or -1 with err set (name used twice, table full). */
+int sd_sim_probe_column(sd_sim *sim, const void *priv, sd_error *err);
+
 /** The case's "name" of the instance owning priv ("" if none). */
 const char *sd_sim_instance_name(const sd_sim *sim, const void *priv);
 

@@ -29,14 +29,8 @@ static const sd_option probe_position_options[] = {
 
 static int probe_position_init(sd_sim *sim, void *priv, sd_error *err) {
   probe_position *p = priv;
-  const char *name = sd_sim_instance_name(sim, priv);
-  p->column = sd_sim_add_probe(sim, name);
-  if (p->column < 0)
-    return sd_error_set(err, SD_ERR_INPUT,
-                        "probe name \"%s\" is used twice (or more than %d "
-                        "probes)",
-                        name, SD_MAX_PROBES);
-  return SD_OK;
+  p->column = sd_sim_probe_column(sim, priv, err);
+  return p->column < 0 ? SD_ERR_INPUT : SD_OK;
 }
 
 static int probe_position_run(sd_sim *sim, void *priv) {

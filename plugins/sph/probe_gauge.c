@@ -1,10 +1,12 @@
 /**
  * @file probe_gauge.c
- * @brief Probe probe.gauge: water height at (x, y), the highest point of
- * the vertical segment [z_min, z_max] where the kernel-interpolated fluid
- * volume fraction sum_f V_f W reaches `threshold` (0.5: half a kernel of
- * water, the free surface); z_min when dry.  It reads the z coordinate
- * (the depth above a floor at z = 0, as SPHERIC Test 2's gauges do).
+ * @brief Probe probe.gauge: water height at (x, y): going up the vertical
+ * segment [z_min, z_max] from z_min, the height where the kernel-
+ * interpolated fluid volume fraction sum_f V_f W first falls below
+ * `threshold` (0.5: half a kernel of water, the free surface), linearly
+ * interpolated between samples dp/4 apart; z_min when dry.  It reads the
+ * z coordinate (the depth above a floor at z = 0, as SPHERIC Test 2's
+ * gauges do); start z_min a little above the floor's stand-off.
  */
 #include <math.h>
 #include <stddef.h>
@@ -44,11 +46,8 @@ static int probe_gauge_init(sd_sim *sim, void *priv, sd_error *err) {
                         sd_sim_instance_name(sim, priv), p->z_max, p->z_min);
   sd_kernel_init(&p->k, p->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, p->k.support);
-  p->column = sd_sim_add_probe(sim, sd_sim_instance_name(sim, priv));
-  if (p->column < 0)
-    return sd_error_set(err, SD_ERR_INPUT, "probe name \"%s\" is used twice",
-                        sd_sim_instance_name(sim, priv));
-  return SD_OK;
+  p->column = sd_sim_probe_column(sim, priv, err);
+  return p->column < 0 ? SD_ERR_INPUT : SD_OK;
 }
 
 static int probe_gauge_run(sd_sim *sim, void *priv) {
@@ -58,16 +57,21 @@ static int probe_gauge_run(sd_sim *sim, void *priv) {
     return rc;
   const double step = 0.25 * sim->dp;
   const int n = (int)ceil((p->z_max - p->z_min) / step);
-  double height = p->z_min;
-  /* Scan down from the top: the first wet point is the surface. */
-  for (int k = n; k >= 0; k--) {
+  /* Up from the floor: the column ends where the volume fraction first
+   * falls below the threshold (spray detached above it does not count);
+   * the crossing is interpolated linearly between the two samples. */
+  double height = p->z_min, prev = NAN;
+  for (int k = 0; k <= n; k++) {
     const double X[3] = {p->x, sim->dim == 2 ? 0.0 : p->y, p->z_min + k * step};
     double s0, sp;
     sph_point_sums(sim, &p->k, X, &s0, &sp);
-    if (s0 >= p->threshold) {
-      height = X[2];
+    if (s0 < p->threshold) {
+      if (k > 0)
+        height = X[2] - step * (p->threshold - s0) / (prev - s0);
       break;
     }
+    prev = s0;
+    height = X[2];
   }
   sim->probe_value[p->column] = height;
   return SD_OK;
@@ -76,8 +80,9 @@ static int probe_gauge_run(sd_sim *sim, void *priv) {
 const sd_stage sd_stage_probe_gauge = {
     .version = SD_STAGE_V1,
     .name = "probe.gauge",
-    .description = "probe: water height at (x, y), the top of the column "
-                   "where the interpolated volume fraction sum V W >= 0.5",
+    .description =
+        "probe: water height at (x, y), where the interpolated volume "
+        "fraction sum V W first falls below 0.5 going up",
     .options = probe_gauge_options,
     .priv_size = sizeof(probe_gauge),
     .phases = 1u << SD_PHASE_OUTPUT,

@@ -3,7 +3,9 @@
  * @brief Probe probe.pressure: the fluid pressure at a point, kernel
  * interpolated and normalised, p = sum V_f p_f W / sum V_f W over fluid
  * particles (so a sensor on a wall face sees the water beside it), clipped
- * at 0; 0 when less than `min_fraction` of a kernel of water is near.
+ * at 0; 0 when less than `min_fraction` of a kernel of water is near (a
+ * sensor on a DBC wall sees the water beyond the wall's stand-off of about
+ * h, only a few percent of a kernel: hence the low default).
  */
 #include <math.h>
 #include <stddef.h>
@@ -24,7 +26,7 @@ static const sd_option probe_pressure_options[] = {
     {"point", "sensor position", "m", SD_OPT_VEC3, offsetof(probe_pressure, point), 0, -1e9, 1e9,
       1, NULL, {0}},
     {"min_fraction", "below this sum V W the sensor is dry (reads 0)", "1", SD_OPT_DOUBLE,
-      offsetof(probe_pressure, min_fraction), 0.1, 0, 1, 0, NULL, {0}},
+      offsetof(probe_pressure, min_fraction), 0.01, 0, 1, 0, NULL, {0}},
     {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(probe_pressure, kernel), 0, 0, 0,
       0, SD_KERNEL_CHOICES, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
@@ -34,11 +36,8 @@ static int probe_pressure_init(sd_sim *sim, void *priv, sd_error *err) {
   probe_pressure *p = priv;
   sd_kernel_init(&p->k, p->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, p->k.support);
-  p->column = sd_sim_add_probe(sim, sd_sim_instance_name(sim, priv));
-  if (p->column < 0)
-    return sd_error_set(err, SD_ERR_INPUT, "probe name \"%s\" is used twice",
-                        sd_sim_instance_name(sim, priv));
-  return SD_OK;
+  p->column = sd_sim_probe_column(sim, priv, err);
+  return p->column < 0 ? SD_ERR_INPUT : SD_OK;
 }
 
 static int probe_pressure_run(sd_sim *sim, void *priv) {

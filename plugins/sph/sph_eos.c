@@ -15,6 +15,7 @@
 typedef struct sph_eos {
   int clamp;
   int hydrostatic;
+  int hydrostatic_walls;
   double surface_z;
 } sph_eos;
 
@@ -24,6 +25,9 @@ static const sd_option sph_eos_options[] = {
       "", SD_OPT_BOOL, offsetof(sph_eos, clamp), 1, 0, 1, 0, NULL, {0}},
     {"hydrostatic", "start fluid and walls at the hydrostatic density of a column at rest", "",
       SD_OPT_BOOL, offsetof(sph_eos, hydrostatic), 0, 0, 1, 0, NULL, {0}},
+    {"hydrostatic_walls", "with hydrostatic: walls start at the density of the water beside them; "
+      "false: at rho0 (DualSPHysics' way, better with a single wall layer)", "", SD_OPT_BOOL,
+      offsetof(sph_eos, hydrostatic_walls), 1, 0, 1, 0, NULL, {0}},
     {"surface_z",
       "free-surface height for the hydrostatic start; below -1e9: the top of the fluid (highest particle + dp/2)",
       "m", SD_OPT_DOUBLE, offsetof(sph_eos, surface_z), -2e9, -2e9, 1e9, 0, NULL, {0}},
@@ -51,7 +55,9 @@ static int sph_eos_init(sd_sim *sim, void *priv, sd_error *err) {
   }
   const double g = fabs(sim->gravity[2]);
   for (size_t i = 0; i < P->n; i++)
-    if ((kind[i] == SD_KIND_FLUID || kind[i] == SD_KIND_WALL) && z[i] < H)
+    if ((kind[i] == SD_KIND_FLUID ||
+         (kind[i] == SD_KIND_WALL && e->hydrostatic_walls)) &&
+        z[i] < H)
       rho[i] = sph_tait_density(sim->rho0 * g * (H - z[i]), sim->rho0, sim->B,
                                 sim->gamma);
   return SD_OK;
