@@ -3,7 +3,7 @@
 # references, checks the ParaView files with ParaView itself, and
 # regenerates docs/validation.md and its PNG plots (never edit by hand).
 # REUSE=1 keeps runs whose summary.json says done (same case and dp).
-# Takes about 40 minutes on 2 cores.
+# Takes about 70 minutes on 2 cores (SPHERIC Test 2 at dp = 0.02 m: 40).
 set -eu
 BUILD=${BUILD:-build}
 PY=${PY:-/usr/bin/python3}
@@ -114,6 +114,22 @@ $PY tools/compare_front.py $DATA/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 do
     echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/dambreak2d_koshizuka_dp$lab") |" >>"$doc"
   done
 printf '\n![Koshizuka front](img/koshizuka.png)\n' >>"$doc"
+# The same runs (a column H = 2a, a = 1 m) in Martin & Moyce's units Z = x/a,
+# T = t sqrt(2g/a): the two experiments on this geometry can be compared.
+{
+  echo
+  echo "The same runs in Martin & Moyce's units (Z = x/a, T = t sqrt(2g/a), a = 1 m), against the"
+  echo "Martin & Moyce data (martin_moyce_1952_surge_front.csv):"
+  echo
+  echo "| dp (m) | RMS relative error vs Martin & Moyce |"
+  echo "|---|---|"
+} >>"$doc"
+$PY tools/compare_front.py $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1 0.22576 docs/img/koshizuka_mm_units.png $args |
+  while read -r line; do
+    lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
+    echo "| $lab | $(pct "$(val "$line" rms_rel)")% |" >>"$doc"
+  done
+printf '\n![Koshizuka runs in Martin-Moyce units](img/koshizuka_mm_units.png)\n' >>"$doc"
 
 echo "== Martin & Moyce" >&2
 {
@@ -151,7 +167,7 @@ echo "== SPHERIC Test 2" >&2
   echo "|---|---|---|---|---|---|"
 } >>"$doc"
 args=""
-for dp in ${SPHERIC_DPS:-0.04 0.03}; do
+for dp in ${SPHERIC_DPS:-0.04 0.02}; do
   dir=$(run spheric2 $dp)
   args="$args dp$dp=$dir"
 done
