@@ -2,7 +2,8 @@
 # make validate: runs the validation cases, compares them with their
 # references, checks the ParaView files with ParaView itself, and
 # regenerates docs/validation.md and its PNG plots (never edit by hand).
-# REUSE=1 keeps runs whose summary.json says done (same case and dp).
+# REUSE=1 keeps runs whose summary.json says done (same case and dp), or
+# interrupted (a long run stopped with SIGINT: compared over its span).
 # Takes about 70 minutes on 2 cores (SPHERIC Test 2 at dp = 0.02 m: 40).
 set -eu
 BUILD=${BUILD:-build}
@@ -20,7 +21,7 @@ run() {
   c=$1 dp=$2
   shift 2
   dir="$OUT/${c}_dp$dp"
-  if [ "$REUSE" = 1 ] && grep -q '"status":[[:space:]]*"done"' "$dir/summary.json" 2>/dev/null; then
+  if [ "$REUSE" = 1 ] && grep -qE '"status":[[:space:]]*"(done|interrupted)"' "$dir/summary.json" 2>/dev/null; then
     echo "$dir"
     return
   fi
@@ -163,8 +164,8 @@ echo "== SPHERIC Test 2" >&2
   echo "Targets at dp <= 0.02 m: RMS error of H2 and H4 at most 0.02 m; first P1 peak within"
   echo "0.02 s of the experiment's time and 25% of its value."
   echo
-  echo "| dp (m) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s |"
-  echo "|---|---|---|---|---|---|"
+  echo "| dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s |"
+  echo "|---|---|---|---|---|---|---|"
 } >>"$doc"
 args=""
 for dp in ${SPHERIC_DPS:-0.04 0.02}; do
@@ -174,7 +175,7 @@ done
 $PY tools/compare_spheric2.py $DATA/spheric-test2 docs/img/spheric2.png $args |
   while read -r line; do
     lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
-    echo "| $lab | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$OUT/spheric2_dp$lab") |" >>"$doc"
+    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$OUT/spheric2_dp$lab") |" >>"$doc"
   done
 printf '\n![SPHERIC Test 2](img/spheric2.png)\n' >>"$doc"
 echo "wrote $doc" >&2
