@@ -32,6 +32,17 @@ run() {
 val() { printf '%s' "$1" | sed -n "s/.*\"$2\": \([-0-9.e+]*\).*/\1/p"; }
 pct() { awk "BEGIN{printf \"%.1f\", 100*$1}"; }
 fmt() { awk "BEGIN{printf \"%.3g\", $1}"; }
+# front_rows DATA SCALE_X SCALE_T PNG CASE RUN...: one table row per run
+# (dp, RMS front error, wall s) from tools/compare_front.py.
+front_rows() {
+  data=$1 sx=$2 st=$3 png=$4 case=$5
+  shift 5
+  $PY tools/compare_front.py "$data" "$sx" "$st" "$png" "$@" |
+    while read -r line; do
+      lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
+      echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/${case}_dp$lab") |"
+    done
+}
 wall() { sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
 
 {
@@ -109,11 +120,8 @@ for dp in 0.04 0.02 0.01; do
   dir=$(run dambreak2d_koshizuka $dp)
   args="$args dp$dp=$dir"
 done
-$PY tools/compare_front.py $DATA/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 docs/img/koshizuka.png $args |
-  while read -r line; do
-    lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
-    echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/dambreak2d_koshizuka_dp$lab") |" >>"$doc"
-  done
+front_rows $DATA/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 docs/img/koshizuka.png \
+  dambreak2d_koshizuka $args >>"$doc"
 printf '\n![Koshizuka front](img/koshizuka.png)\n' >>"$doc"
 # The same runs (a column H = 2a, a = 1 m) in Martin & Moyce's units Z = x/a,
 # T = t sqrt(2g/a): the two experiments on this geometry can be compared.
@@ -122,14 +130,11 @@ printf '\n![Koshizuka front](img/koshizuka.png)\n' >>"$doc"
   echo "The same runs in Martin & Moyce's units (Z = x/a, T = t sqrt(2g/a), a = 1 m), against the"
   echo "Martin & Moyce data (martin_moyce_1952_surge_front.csv):"
   echo
-  echo "| dp (m) | RMS relative error vs Martin & Moyce |"
-  echo "|---|---|"
+  echo "| dp (m) | RMS relative error vs Martin & Moyce | wall s |"
+  echo "|---|---|---|"
 } >>"$doc"
-$PY tools/compare_front.py $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1 0.22576 docs/img/koshizuka_mm_units.png $args |
-  while read -r line; do
-    lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
-    echo "| $lab | $(pct "$(val "$line" rms_rel)")% |" >>"$doc"
-  done
+front_rows $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1 0.22576 \
+  docs/img/koshizuka_mm_units.png dambreak2d_koshizuka $args >>"$doc"
 printf '\n![Koshizuka runs in Martin-Moyce units](img/koshizuka_mm_units.png)\n' >>"$doc"
 
 echo "== Martin & Moyce" >&2
@@ -149,11 +154,8 @@ for dp in 0.02 0.01; do
   dir=$(run dambreak2d_marrone $dp)
   args="$args dp$dp=$dir"
 done
-$PY tools/compare_front.py $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1.2 0.24730849 docs/img/martin_moyce.png $args |
-  while read -r line; do
-    lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
-    echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/dambreak2d_marrone_dp$lab") |" >>"$doc"
-  done
+front_rows $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1.2 0.24730849 \
+  docs/img/martin_moyce.png dambreak2d_marrone $args >>"$doc"
 printf '\n![Martin-Moyce front](img/martin_moyce.png)\n' >>"$doc"
 
 echo "== SPHERIC Test 2" >&2
