@@ -2,8 +2,9 @@
 # make validate: runs the validation cases, compares them with their
 # references, checks the ParaView files with ParaView itself, and
 # regenerates docs/validation.md and its PNG plots (never edit by hand).
-# REUSE=1 keeps runs whose summary.json says done (same case and dp), or
-# interrupted (a long run stopped with SIGINT: compared over its span).
+# REUSE=1 keeps runs newer than their case file whose summary.json says done,
+# or interrupted (a long run stopped with SIGINT: compared over its span).
+# It is for iterating on the comparison tools; a release runs without it.
 # Takes about 70 minutes on 2 cores (SPHERIC Test 2 at dp = 0.02 m: 40).
 set -eu
 BUILD=${BUILD:-build}
@@ -21,7 +22,8 @@ run() {
   c=$1 dp=$2
   shift 2
   dir="$OUT/${c}_dp$dp"
-  if [ "$REUSE" = 1 ] && grep -qE '"status":[[:space:]]*"(done|interrupted)"' "$dir/summary.json" 2>/dev/null; then
+  if [ "$REUSE" = 1 ] && [ "$dir/summary.json" -nt "cases/$c.json" ] &&
+    grep -qE '"status":[[:space:]]*"(done|interrupted)"' "$dir/summary.json" 2>/dev/null; then
     echo "$dir"
     return
   fi
