@@ -1,12 +1,12 @@
 /**
  * @file probe_gauge.c
  * @brief Probe probe.gauge: water height at (x, y): going up the vertical
- * segment [z_min, z_max] from z_min, the height where the kernel-
- * interpolated fluid volume fraction sum_f V_f W first falls below
+ * segment [z_min, z_max], the top of the first run of samples where the
+ * kernel-interpolated fluid volume fraction sum_f V_f W reaches
  * `threshold` (0.5: half a kernel of water, the free surface), linearly
  * interpolated between samples dp/4 apart; z_min when dry.  It reads the
  * z coordinate (the depth above a floor at z = 0, as SPHERIC Test 2's
- * gauges do); start z_min a little above the floor's stand-off.
+ * gauges do).
  */
 #include <math.h>
 #include <stddef.h>
@@ -57,21 +57,24 @@ static int probe_gauge_run(sd_sim *sim, void *priv) {
     return rc;
   const double step = 0.25 * sim->dp;
   const int n = (int)ceil((p->z_max - p->z_min) / step);
-  /* Up from the floor: the column ends where the volume fraction first
-   * falls below the threshold (spray detached above it does not count);
-   * the crossing is interpolated linearly between the two samples. */
+  /* Up from z_min: the column is the first run of wet samples (the DBC
+   * stand-off under the water reads dry and is skipped), and it ends where
+   * the volume fraction falls below the threshold; spray detached above
+   * does not count.  The crossing is interpolated between samples. */
   double height = p->z_min, prev = NAN;
+  int wet = 0;
   for (int k = 0; k <= n; k++) {
     const double X[3] = {p->x, sim->dim == 2 ? 0.0 : p->y, p->z_min + k * step};
     double s0, sp;
     sph_point_sums(sim, &p->k, X, &s0, &sp);
-    if (s0 < p->threshold) {
-      if (k > 0)
-        height = X[2] - step * (p->threshold - s0) / (prev - s0);
+    if (s0 >= p->threshold) {
+      wet = 1;
+      height = X[2];
+    } else if (wet) {
+      height = X[2] - step * (p->threshold - s0) / (prev - s0);
       break;
     }
     prev = s0;
-    height = X[2];
   }
   sim->probe_value[p->column] = height;
   return SD_OK;
@@ -81,8 +84,8 @@ const sd_stage sd_stage_probe_gauge = {
     .version = SD_STAGE_V1,
     .name = "probe.gauge",
     .description =
-        "probe: water height at (x, y), where the interpolated volume "
-        "fraction sum V W first falls below 0.5 going up",
+        "probe: water height at (x, y), the top of the lowest column where "
+        "the interpolated volume fraction sum V W >= 0.5",
     .options = probe_gauge_options,
     .priv_size = sizeof(probe_gauge),
     .phases = 1u << SD_PHASE_OUTPUT,
