@@ -6,8 +6,8 @@
  *   predictor  x' = x + dt/2 v,  v' = v + dt/2 a(x),  rho' = rho + dt/2 D
  *   corrector  v1 = v + dt a(x'),  x1 = x + dt/2 (v + v1),
  *              rho1 = rho (2 - e)/(2 + e),  e = -(D'/rho') dt
- * Only fluid particles move; wall particles keep their position and get
- * the density updates clamped to rho >= rho0 (DBC, Crespo et al. 2007).
+ * Only fluid particles move; boundary particles keep their position and
+ * get the density updates kept >= rho0 (DBC, boundary/dbc.h).
  * Body particles are placed by the body stages.  With XSPH (field xsph.dv
  * from sph.forces) the corrector adds dt times the correction to x.  Constant
  * accelerations are integrated exactly (the ballistic test relies on it).
@@ -17,6 +17,7 @@
 
 #include "../../core/run.h"
 #include "../../core/sim.h"
+#include "../boundary/dbc.h"
 
 typedef struct symplectic_priv {
   int f_x0, f_v0, f_rho0; /* start-of-step copies (fields: they are sorted) */
@@ -63,9 +64,7 @@ static int symplectic_step(sd_sim *sim, void *priv) {
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; i++) {
     r0[i] = rho[i];
-    rho[i] += 0.5 * dt * drho[i];
-    if (kind[i] == SD_KIND_WALL && rho[i] < rho_ref)
-      rho[i] = rho_ref;
+    rho[i] = sd_dbc_density(kind[i], rho[i] + 0.5 * dt * drho[i], rho_ref);
   }
 
   if ((rc = sd_sim_eval_rates(sim)))
@@ -96,9 +95,7 @@ static int symplectic_step(sd_sim *sim, void *priv) {
   for (size_t i = 0; i < n; i++) {
     /* Crank-Nicolson in ln(rho): stays positive for any rate. */
     double e = -(drho[i] / rho[i]) * dt;
-    rho[i] = r0[i] * (2.0 - e) / (2.0 + e);
-    if (kind[i] == SD_KIND_WALL && rho[i] < rho_ref)
-      rho[i] = rho_ref;
+    rho[i] = sd_dbc_density(kind[i], r0[i] * (2.0 - e) / (2.0 + e), rho_ref);
   }
   return SD_OK;
 }

@@ -15,6 +15,7 @@
 
 #include "../../core/run.h"
 #include "../../core/sim.h"
+#include "../boundary/dbc.h"
 
 typedef struct verlet {
   int every;
@@ -73,10 +74,8 @@ static int verlet_step(sd_sim *sim, void *priv) {
 #pragma omp parallel for schedule(static)
   for (size_t i = 0; i < n; i++) {
     const double rn = rho[i];
-    double r = corrective ? rn + dt * D[i] : rm1[i] + 2.0 * dt * D[i];
-    if (kind[i] != SD_KIND_FLUID && r < rho_ref)
-      r = rho_ref;
-    rho[i] = r;
+    const double r = corrective ? rn + dt * D[i] : rm1[i] + 2.0 * dt * D[i];
+    rho[i] = sd_dbc_density(kind[i], r, rho_ref);
     rm1[i] = rn;
   }
   return SD_OK;
