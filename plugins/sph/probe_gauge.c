@@ -44,10 +44,7 @@ static int probe_gauge_init(sd_sim *sim, void *priv, sd_error *err) {
     return sd_error_set(err, SD_ERR_INPUT,
                         "probe.gauge@%s: z_max = %g is not above z_min = %g",
                         sd_sim_instance_name(sim, priv), p->z_max, p->z_min);
-  sd_kernel_init(&p->k, p->kernel, sim->dim, sim->h);
-  sd_sim_need_radius(sim, p->k.support);
-  p->column = sd_sim_probe_column(sim, priv, err);
-  return p->column < 0 ? SD_ERR_INPUT : SD_OK;
+  return sph_probe_init(sim, priv, p->kernel, &p->k, &p->column, err);
 }
 
 static int probe_gauge_run(sd_sim *sim, void *priv) {

@@ -34,10 +34,7 @@ static const sd_option probe_pressure_options[] = {
 
 static int probe_pressure_init(sd_sim *sim, void *priv, sd_error *err) {
   probe_pressure *p = priv;
-  sd_kernel_init(&p->k, p->kernel, sim->dim, sim->h);
-  sd_sim_need_radius(sim, p->k.support);
-  p->column = sd_sim_probe_column(sim, priv, err);
-  return p->column < 0 ? SD_ERR_INPUT : SD_OK;
+  return sph_probe_init(sim, priv, p->kernel, &p->k, &p->column, err);
 }
 
 static int probe_pressure_run(sd_sim *sim, void *priv) {

@@ -11,6 +11,16 @@
 #include "../../core/kernel.h"
 #include "../../core/sim.h"
 
+/** Init shared by the kernel probes: the kernel, its neighbour radius and
+ *  the probes.csv column.  Returns SD_OK or SD_ERR_INPUT (err set). */
+static inline int sph_probe_init(sd_sim *sim, const void *priv, int kernel,
+                                 sd_kernel *k, int *column, sd_error *err) {
+  sd_kernel_init(k, kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, k->support);
+  *column = sd_sim_probe_column(sim, priv, err);
+  return *column < 0 ? SD_ERR_INPUT : SD_OK;
+}
+
 static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
                                   const double X[3], double *S0, double *Sp) {
   const sd_particles *P = &sim->P;
