@@ -23,6 +23,11 @@ typedef struct sd_body {
   double q[4];            /**< orientation (w, x, y, z) */
   double v[3];            /**< velocity of the centre of mass (m/s) */
   double w[3];            /**< angular velocity, world (rad/s) */
+  /* Fluid load, summed by coupling stages in the rates phase (the core
+   * zeroes it before each force evaluation); the DEM holds it fixed over
+   * its sub-steps.  Not state: recomputed at every evaluation. */
+  double f_fluid[3]; /**< force (N) */
+  double t_fluid[3]; /**< torque about the centre of mass (N m) */
 } sd_body;
 
 typedef struct sd_bodies {

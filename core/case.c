@@ -33,7 +33,8 @@ static const sd_option top_table[] = {
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 static const char top_sections[] =
-    "time|physics|domain|particles|integrator|pipeline|output|guard|plugins";
+    "time|physics|domain|particles|integrator|pipeline|output|guard|plugins|"
+    "materials|bodies|walls";
 
 typedef struct time_opts {
   double end, dt_max, dt_min;
@@ -302,6 +303,34 @@ static int read_pipeline_list(sd_sim *sim, const cJSON *list, int phase,
   return SD_OK;
 }
 
+/* "bodies", "materials" and "walls" belong to the stage that owns the
+ * bodies (SD_STAGE_BODIES): exactly one must be in the pipeline when the
+ * case has any of them, so that nothing in the case is silently ignored. */
+static int check_body_sections(const sd_sim *sim, const cJSON *json,
+                               sd_error *err) {
+  const char *owner = NULL;
+  int owners = 0;
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p]; k++)
+      if (sim->pipe[p][k].stage->flags & SD_STAGE_BODIES) {
+        owners++;
+        owner = sim->pipe[p][k].path;
+      }
+  if (owners > 1)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: a second stage that owns the bodies; the "
+                        "pipeline may hold only one",
+                        owner);
+  static const char *const sections[] = {"bodies", "materials", "walls"};
+  for (int k = 0; k < 3; k++)
+    if (!owners && cJSON_GetObjectItemCaseSensitive(json, sections[k]))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: given, but no stage in the pipeline reads it "
+                          "(add \"dem.bodies\" to pipeline.after_step)",
+                          sections[k]);
+  return SD_OK;
+}
+
 /* Options of every resolved instance; run after all names are known. */
 static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
                                  sd_error *err) {
@@ -312,11 +341,11 @@ static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
       const cJSON *item = cJSON_GetArrayItem(lists[phase], k);
       const cJSON *obj = cJSON_IsObject(item) ? item : NULL;
       const sd_stage *st = in->stage;
-      if (st->version < 1 || st->version > SD_STAGE_V1)
+      if (st->version < 1 || st->version > SD_STAGE_V2)
         return sd_error_set(err, SD_ERR_INPUT,
                             "%s: stage \"%s\" has interface version %d, this "
                             "core knows 1..%d",
-                            in->path, st->name, st->version, SD_STAGE_V1);
+                            in->path, st->name, st->version, SD_STAGE_V2);
       in->priv = sd_calloc(1, st->priv_size ? st->priv_size : 1);
       const char *reserved =
           phase == SD_PHASE_OUTPUT ? "stage|name|every" : "stage|name";
@@ -559,7 +588,9 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: unknown stage%s (see `sphdem plugins`)", bad,
                         strchr(bad, ';') ? "s" : "");
-  return read_instance_options(sim, lists, err);
+  if ((rc = read_instance_options(sim, lists, err)))
+    return rc;
+  return check_body_sections(sim, json, err);
 }
 
 /* ---- Memory ---- */
@@ -627,6 +658,7 @@ void sd_sim_free(sd_sim *sim) {
   free(sim->integrator_priv);
   free(sim->geom);
   free(sim->bodies.b);
+  free(sim->good_bodies);
   sd_particles_free(&sim->P);
   sd_particles_free(&sim->good);
   sd_grid_free(&sim->grid);

@@ -83,10 +83,33 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
     H5Gclose(g);
   size_t nb = sim->bodies.n;
   double *buf = sd_malloc((nb ? nb : 1) * BODY_NUMS * sizeof *buf);
+  const sd_body *bodies = P == &sim->P ? sim->bodies.b : sim->good_bodies;
   for (size_t i = 0; i < nb; i++)
-    body_pack(&sim->bodies.b[i], buf + i * BODY_NUMS);
+    body_pack(&bodies[i], buf + i * BODY_NUMS);
   bad |= sd_h5_write(f, "bodies", SD_F64, nb, BODY_NUMS, buf);
   free(buf);
+  /* Stage state (V2 hooks) belongs to the current state only: the guard's
+   * last good copy has none, and a restart from it starts those stages
+   * afresh (docs/ARCHITECTURE.md). */
+  if (P == &sim->P) {
+    hid_t gs = H5Gcreate2(f, "stages", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+    bad |= gs < 0;
+    for (int ph = 0; gs >= 0 && ph < SD_NPHASES; ph++)
+      for (int k = 0; k < sim->npipe[ph]; k++) {
+        const sd_instance *in = &sim->pipe[ph][k];
+        if (!sd_stage_has_state(in->stage))
+          continue;
+        size_t m = in->stage->state_size(sim, in->priv);
+        double *sb = sd_malloc((m ? m : 1) * sizeof *sb);
+        in->stage->save(sim, in->priv, sb);
+        char nm[32];
+        snprintf(nm, sizeof nm, "p%d_%d", ph, k);
+        bad |= sd_h5_write(gs, nm, SD_F64, m, 1, sb);
+        free(sb);
+      }
+    if (gs >= 0)
+      H5Gclose(gs);
+  }
   bad |= H5Fclose(f) < 0;
   if (bad) {
     unlink(tmp);
@@ -191,6 +214,25 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   } else if (nb != (long)(sim->bodies.n * BODY_NUMS)) {
     bad = 1;
   }
+  hid_t gs = -1;
+  if (!bad && H5Lexists(f, "stages", H5P_DEFAULT) > 0)
+    gs = H5Gopen2(f, "stages", H5P_DEFAULT);
+  for (int ph = 0; gs >= 0 && !bad && ph < SD_NPHASES; ph++)
+    for (int k = 0; !bad && k < sim->npipe[ph]; k++) {
+      sd_instance *in = &sim->pipe[ph][k];
+      char nm[32];
+      snprintf(nm, sizeof nm, "p%d_%d", ph, k);
+      if (!sd_stage_has_state(in->stage) || H5Lexists(gs, nm, H5P_DEFAULT) <= 0)
+        continue;
+      long m = sd_h5_size(gs, nm);
+      double *sb = sd_malloc((size_t)(m > 0 ? m : 1) * sizeof *sb);
+      bad |= m < 0 || sd_h5_read(gs, nm, SD_F64, sb, (size_t)m) != m;
+      if (!bad && in->stage->load(sim, in->priv, sb, (size_t)m) != SD_OK)
+        bad = 1;
+      free(sb);
+    }
+  if (gs >= 0)
+    H5Gclose(gs);
   H5Fclose(f);
   if (bad)
     return sd_error_set(err, SD_ERR_INPUT,

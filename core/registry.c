@@ -31,12 +31,12 @@ int sd_plugin_load(const char *file, const char *json_path, sd_error *err) {
     return sd_error_set(err, SD_ERR_INPUT, "%s = \"%s\": cannot load: %s",
                         json_path, file, dlerror());
   const sd_plugin_table *t = dlsym(h, "sd_plugin");
-  if (!t || t->version < 1 || t->version > SD_STAGE_V1 || !t->stages) {
+  if (!t || t->version < 1 || t->version > SD_STAGE_V2 || !t->stages) {
     dlclose(h);
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s = \"%s\": no valid 'sd_plugin' table (version "
                         "%d expected)",
-                        json_path, file, SD_STAGE_V1);
+                        json_path, file, SD_STAGE_V2);
   }
   plugins[nplugins].handle = h;
   plugins[nplugins].table = t;

@@ -100,6 +100,10 @@ int sd_sim_eval_rates(sd_sim *sim) {
   for (int d = 0; d < 3; d++)
     memset(sd_f64(P, SD_ACC, d), 0, P->n * sizeof(double));
   memset(sd_f64(P, SD_DRHO, 0), 0, P->n * sizeof(double));
+  for (size_t b = 0; b < sim->bodies.n; b++) {
+    memset(sim->bodies.b[b].f_fluid, 0, sizeof sim->bodies.b[b].f_fluid);
+    memset(sim->bodies.b[b].t_fluid, 0, sizeof sim->bodies.b[b].t_fluid);
+  }
   /* Always: the integrator may have moved particles since. */
   int rc = sort_now(sim);
   if (rc)
@@ -232,6 +236,11 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
 
 static void keep_good(sd_sim *sim) {
   sd_particles_copy(&sim->good, &sim->P);
+  if (sim->bodies.n) {
+    if (!sim->good_bodies)
+      sim->good_bodies = sd_calloc(sim->bodies.n, sizeof(sd_body));
+    memcpy(sim->good_bodies, sim->bodies.b, sim->bodies.n * sizeof(sd_body));
+  }
   sim->good_t = sim->t;
   sim->good_step = sim->step;
 }

@@ -82,6 +82,7 @@ typedef struct sd_sim {
   int guard_good_every;  /**< steps between in-memory good copies */
   double guard_max_lost; /**< fraction of fluid allowed to leave */
   sd_particles good;     /**< last state that passed the check */
+  sd_body *good_bodies;  /**< the bodies of that state */
   double good_t;
   long good_step;
 

@@ -34,6 +34,8 @@
 struct sd_sim;
 
 #define SD_STAGE_V1 1
+/** V2 appends the state hooks (state_size, save, load). */
+#define SD_STAGE_V2 2
 
 /** Phases of a step, in the order the core runs them. */
 typedef enum sd_phase {
@@ -45,8 +47,11 @@ typedef enum sd_phase {
 
 /** sd_stage.flags */
 enum {
-  SD_STAGE_PROBE = 1u << 0, /**< computes a probe column named by the
-                                 instance name (output phase) */
+  SD_STAGE_PROBE = 1u << 0,  /**< computes a probe column named by the
+                                  instance name (output phase) */
+  SD_STAGE_BODIES = 1u << 1, /**< reads the case's "bodies" (and
+                                  "materials", "walls") and fills
+                                  sim->bodies; a case with bodies needs one */
 };
 
 typedef struct sd_stage {
@@ -60,6 +65,17 @@ typedef struct sd_stage {
   int (*init)(struct sd_sim *sim, void *priv, sd_error *err);
   int (*run)(struct sd_sim *sim, void *priv);
   void (*uninit)(struct sd_sim *sim, void *priv);
+  /* ---- SD_STAGE_V2 ---- */
+  /**
+   * State that is not per particle and not in sim->bodies (DEM contact
+   * history, ...), so that a restart continues bit for bit.  state_size
+   * gives the number of doubles save() writes; load() gets them back after
+   * init on a restart and returns SD_OK or SD_ERR_INPUT.  All three NULL:
+   * the stage keeps no such state.
+   */
+  size_t (*state_size)(const struct sd_sim *sim, const void *priv);
+  void (*save)(const struct sd_sim *sim, const void *priv, double *out);
+  int (*load)(struct sd_sim *sim, void *priv, const double *in, size_t n);
 } sd_stage;
 
 /**
@@ -85,6 +101,11 @@ typedef struct sd_plugin_table {
   const sd_stage *const *stages;           /**< NULL-terminated */
   const sd_integrator *const *integrators; /**< NULL-terminated or NULL */
 } sd_plugin_table;
+
+/** 1 when the stage has the V2 state hooks (save/restore in checkpoints). */
+static inline int sd_stage_has_state(const sd_stage *st) {
+  return st->version >= SD_STAGE_V2 && st->state_size && st->save && st->load;
+}
 
 /** The built-in stages and integrators (generated list, NULL-terminated). */
 extern const sd_stage *const sd_builtin_stages[];

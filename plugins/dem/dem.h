@@ -1,0 +1,104 @@
+/**
+ * @file dem.h
+ * @brief State shared by the DEM stage's files (dem_bodies.c: case,
+ * sub-stepping; dem_contact.c: contact search and forces).  Not a public
+ * interface: other stages see bodies only through sim->bodies.
+ */
+#ifndef SD_DEM_H
+#define SD_DEM_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "../../core/options.h"
+#include "hertz_mindlin.h"
+
+#define DEM_MAX_MATERIALS 32
+#define DEM_NAME_MAX 64
+
+typedef enum dem_wall_type { DEM_WALL_PLANE = 0, DEM_WALL_BOX } dem_wall_type;
+
+/** A wall: a half-space behind a plane, or a solid box obstacle. */
+typedef struct dem_wall {
+  int type;              /**< dem_wall_type */
+  double p[3], n[3];     /**< plane: a point and the unit normal into the free side */
+  double lo[3], hi[3];   /**< box */
+  int mat;
+  char label[128];       /**< JSON path and face, for messages */
+} dem_wall;
+
+/** DEM data of one body (sim->bodies.b[i] holds its pose and velocity). */
+typedef struct dem_body {
+  int mat;
+  double Ib[3];     /**< principal moments (kg m^2) */
+  size_t s0, ns;    /**< its surface spheres in dem_state's arrays */
+  double r;         /**< sphere radius */
+  double rbound;    /**< max |sphere centre - com| + r */
+  double L[3];      /**< angular momentum, world (kg m^2/s) */
+  double F[3], T[3];/**< contact force and torque of the last evaluation */
+  double lo[3], hi[3]; /**< world bounding box of its spheres */
+} dem_body;
+
+/** One open contact's tangential spring, keyed by its two members. */
+typedef struct dem_spring {
+  uint64_t key; /**< 0: empty slot */
+  double xi[3];
+} dem_spring;
+
+typedef struct dem_history {
+  size_t cap, n; /**< power of two; entries in use */
+  dem_spring *e;
+} dem_history;
+
+typedef struct dem_state {
+  /* Options (dem.bodies's table). */
+  double steps_per_contact;
+  double v_ref;
+  int contact_log;
+  char energy_probe[SD_OPT_STR_MAX];
+
+  /* Materials. */
+  int nmat;
+  char mat_name[DEM_MAX_MATERIALS][DEM_NAME_MAX];
+  hm_material mat[DEM_MAX_MATERIALS];
+  double mat_density[DEM_MAX_MATERIALS];
+
+  /* Bodies and their surface spheres (body frame sb, world sw). */
+  size_t nb;
+  dem_body *b;
+  size_t ns;
+  double *sb, *sw;
+  uint32_t *sbody;
+
+  int nw;
+  dem_wall *w;
+
+  dem_history hist, next; /**< springs of the last evaluation, the one being built */
+  double th1;             /**< min Hertz contact time at a closing speed of 1 m/s */
+  int primed;             /**< forces of the current pose are known */
+  int energy_col;
+  FILE *log;
+  size_t n_substeps;      /**< sub-steps taken so far (summary) */
+} dem_state;
+
+/** Place every body's spheres from its pose (sw, and the bounding boxes). */
+void dem_place(dem_state *D, const struct sd_sim *sim);
+
+/**
+ * Contact forces at the current pose and velocities into dem_body F and T:
+ * sphere-sphere between different bodies, sphere-wall.  Each open
+ * contact's spring grows by v_t * h (h = 0: evaluate only).  Writes the
+ * contact log when asked (time t).
+ */
+void dem_contacts(dem_state *D, struct sd_sim *sim, double h, double t);
+
+/** Free the history tables. */
+void dem_history_free(dem_history *h);
+/** Spring of key in h, or NULL. */
+dem_spring *dem_history_find(const dem_history *h, uint64_t key);
+/** Insert key into h (which has room), returns the new entry (xi = 0). */
+dem_spring *dem_history_insert(dem_history *h, uint64_t key);
+/** Make h empty with room for at least n entries at load <= 1/2. */
+void dem_history_reset(dem_history *h, size_t n);
+
+#endif

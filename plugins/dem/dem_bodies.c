@@ -1,0 +1,652 @@
+/**
+ * @file dem_bodies.c
+ * @brief The DEM stage `dem.bodies`: reads the case's "materials",
+ * "bodies" and "walls", builds each body's clump P(dim, R) and mass
+ * properties, and advances the bodies once per fluid step in sub-steps
+ * short against the Hertz contact time (NOTES.md sec. 4-5).
+ *
+ * One sub-step of length h (velocity Verlet on V and on the world angular
+ * momentum L; F, T are contact plus fluid loads, g gravity):
+ *   V += h/2 (F/M + g),  L += h/2 T          (kick with the old forces)
+ *   X += h V,  q <- rotate(q, L, h)          (Richardson, rigid.h)
+ *   contacts at the new pose, with the half-step velocities
+ *   V += h/2 (F/M + g),  L += h/2 T          (kick with the new forces)
+ * The fluid's force and torque (sd_body f_fluid, t_fluid, summed by the
+ * coupling stages during the fluid step) are held fixed over the
+ * sub-steps.  Total linear and angular momentum are conserved to
+ * round-off by the contacts: each pair force acts at one point on both.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cJSON.h>
+
+#include "../../core/sim.h"
+#include "../io/csv.h"
+#include "clump.h"
+#include "dem.h"
+#include "rigid.h"
+
+/* clang-format off */
+static const sd_option dem_options[] = {
+    {"steps_per_contact", "sub-steps per Hertz contact time t_H (NOTES.md sec. 4: >= 50)", "1", SD_OPT_DOUBLE,
+      offsetof(dem_state, steps_per_contact), 50, 5, 1e6, 0, NULL, {0}},
+    {"v_ref", "smallest closing speed assumed for t_H (faster bodies shorten the sub-step)", "m/s", SD_OPT_DOUBLE,
+      offsetof(dem_state, v_ref), 1.0, 1e-6, 1e4, 0, NULL, {0}},
+    {"contact_log", "write contacts.csv: every open contact at every sub-step (small cases only)", "", SD_OPT_BOOL,
+      offsetof(dem_state, contact_log), 0, 0, 1, 0, NULL, {0}},
+    {"energy_probe", "if set, a probes.csv column of that name: kinetic + gravitational energy of the bodies", "J", SD_OPT_STRING,
+      offsetof(dem_state, energy_probe), 0, 0, 0, 0, "", {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct material_opts {
+  double E, nu, e, mu, density;
+} material_opts;
+
+static const sd_option material_table[] = {
+    {"E", "Young's modulus", "Pa", SD_OPT_DOUBLE, offsetof(material_opts, E), 0, 1e3, 1e13, 1, NULL, {0}},
+    {"nu", "Poisson's ratio", "1", SD_OPT_DOUBLE, offsetof(material_opts, nu), 0, -0.99, 0.5, 1, NULL, {0}},
+    {"restitution", "coefficient of restitution (1: elastic)", "1", SD_OPT_DOUBLE, offsetof(material_opts, e), 0, 1e-3, 1, 1, NULL, {0}},
+    {"friction", "Coulomb friction coefficient", "1", SD_OPT_DOUBLE, offsetof(material_opts, mu), 0, 0, 10, 1, NULL, {0}},
+    {"density", "density of bodies made of it (0: the body gives its own)", "kg/m^3", SD_OPT_DOUBLE, offsetof(material_opts, density), 0, 0, 1e5, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct body_opts {
+  char name[SD_OPT_STR_MAX];
+  int shape;
+  double size[3], radius, length;
+  char file[SD_OPT_STR_MAX];
+  double scale;
+  char material[SD_OPT_STR_MAX];
+  double density, mass;
+  double position[3], axis[3], angle_deg, velocity[3], omega[3];
+  int dim;
+  double sparsity;
+  int mass_from;
+} body_opts;
+
+static const sd_option body_table[] = {
+    {"name", "the body's name (summary.json)", "", SD_OPT_STRING, offsetof(body_opts, name), 0, 0, 0, 1, "", {0}},
+    {"shape", "box, sphere, cylinder (axis z) or mesh (closed STL)", "", SD_OPT_CHOICE, offsetof(body_opts, shape), 0, 0, 0, 1, "box|sphere|cylinder|mesh", {0}},
+    {"size", "box: edge lengths", "m", SD_OPT_VEC3, offsetof(body_opts, size), 0, 0, 1e4, 0, NULL, {0, 0, 0}},
+    {"radius", "sphere, cylinder: radius", "m", SD_OPT_DOUBLE, offsetof(body_opts, radius), 0, 0, 1e4, 0, NULL, {0}},
+    {"length", "cylinder: length along its axis", "m", SD_OPT_DOUBLE, offsetof(body_opts, length), 0, 0, 1e4, 0, NULL, {0}},
+    {"file", "mesh: STL file (ASCII or binary), relative to the case file", "", SD_OPT_STRING, offsetof(body_opts, file), 0, 0, 0, 0, "", {0}},
+    {"scale", "mesh: factor on the file's coordinates", "1", SD_OPT_DOUBLE, offsetof(body_opts, scale), 1, 1e-9, 1e9, 0, NULL, {0}},
+    {"material", "name in \"materials\"", "", SD_OPT_STRING, offsetof(body_opts, material), 0, 0, 0, 1, "", {0}},
+    {"density", "density (0: the material's)", "kg/m^3", SD_OPT_DOUBLE, offsetof(body_opts, density), 0, 0, 1e5, 0, NULL, {0}},
+    {"mass", "mass (0: density x volume); inertia scales with it", "kg", SD_OPT_DOUBLE, offsetof(body_opts, mass), 0, 0, 1e9, 0, NULL, {0}},
+    {"position", "where the shape's origin goes (box, sphere, cylinder: its centre)", "m", SD_OPT_VEC3, offsetof(body_opts, position), 0, -1e6, 1e6, 1, NULL, {0}},
+    {"axis", "initial rotation of the shape: axis", "1", SD_OPT_VEC3, offsetof(body_opts, axis), 0, -1, 1, 0, NULL, {0, 0, 1}},
+    {"angle_deg", "initial rotation of the shape: angle about axis", "deg", SD_OPT_DOUBLE, offsetof(body_opts, angle_deg), 0, -360, 360, 0, NULL, {0}},
+    {"velocity", "initial velocity of the centre of mass", "m/s", SD_OPT_VEC3, offsetof(body_opts, velocity), 0, -1e4, 1e4, 0, NULL, {0, 0, 0}},
+    {"omega", "initial angular velocity (world)", "rad/s", SD_OPT_VEC3, offsetof(body_opts, omega), 0, -1e5, 1e5, 0, NULL, {0, 0, 0}},
+    {"dim", "clump resolution: voxels along the largest extent (0: extent / dp)", "1", SD_OPT_INT, offsetof(body_opts, dim), 0, 0, 512, 0, NULL, {0}},
+    {"sparsity", "clump sparsity R: centre spacing / sphere radius (2: touching)", "1", SD_OPT_DOUBLE, offsetof(body_opts, sparsity), 1, 0.05, 4, 0, NULL, {0}},
+    {"mass_from", "mass and inertia of the union of the spheres (clump) or of the exact shape", "", SD_OPT_CHOICE, offsetof(body_opts, mass_from), 0, 0, 0, 0, "clump|shape", {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+
+typedef struct wall_opts {
+  int type;
+  char from[SD_OPT_STR_MAX];
+  double point[3], normal[3], min[3], max[3];
+  int open_top;
+  char material[SD_OPT_STR_MAX], floor_material[SD_OPT_STR_MAX];
+} wall_opts;
+
+static const sd_option wall_table[] = {
+    {"type", "plane (half-space), box (solid obstacle) or tank (inner faces of a box)", "", SD_OPT_CHOICE, offsetof(wall_opts, type), 0, 0, 0, 1, "plane|box|tank", {0}},
+    {"from", "box, tank: take min, max (and open_top) from the \"particles\" entry of this name", "", SD_OPT_STRING, offsetof(wall_opts, from), 0, 0, 0, 0, "", {0}},
+    {"point", "plane: a point on it", "m", SD_OPT_VEC3, offsetof(wall_opts, point), 0, -1e6, 1e6, 0, NULL, {0, 0, 0}},
+    {"normal", "plane: normal pointing to the free side", "1", SD_OPT_VEC3, offsetof(wall_opts, normal), 0, -1, 1, 0, NULL, {0, 0, 1}},
+    {"min", "box, tank: lower corner", "m", SD_OPT_VEC3, offsetof(wall_opts, min), 0, -1e6, 1e6, 0, NULL, {0, 0, 0}},
+    {"max", "box, tank: upper corner", "m", SD_OPT_VEC3, offsetof(wall_opts, max), 0, -1e6, 1e6, 0, NULL, {0, 0, 0}},
+    {"open_top", "tank: no lid", "", SD_OPT_BOOL, offsetof(wall_opts, open_top), 1, 0, 1, 0, NULL, {0}},
+    {"material", "name in \"materials\"", "", SD_OPT_STRING, offsetof(wall_opts, material), 0, 0, 0, 1, "", {0}},
+    {"floor_material", "tank: material of the floor (default: material)", "", SD_OPT_STRING, offsetof(wall_opts, floor_material), 0, 0, 0, 0, "", {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+static int find_material(const dem_state *D, const char *name,
+                         const char *path, sd_error *err) {
+  for (int k = 0; k < D->nmat; k++)
+    if (strcmp(D->mat_name[k], name) == 0)
+      return k;
+  sd_error_set(err, SD_ERR_INPUT,
+               "%s = \"%s\": no such material (the case's \"materials\" "
+               "has %d)",
+               path, name, D->nmat);
+  return -1;
+}
+
+static int read_materials(dem_state *D, const cJSON *json, sd_error *err) {
+  const cJSON *ms = cJSON_GetObjectItemCaseSensitive(json, "materials");
+  if (!cJSON_IsObject(ms) || !ms->child)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "materials is required with bodies: an object of "
+                        "named materials {\"glass\": {\"E\": ..., \"nu\": "
+                        "..., \"restitution\": ..., \"friction\": ...}}");
+  for (const cJSON *m = ms->child; m; m = m->next) {
+    char p[128];
+    sd_path_key(p, sizeof p, "materials", m->string);
+    if (D->nmat == DEM_MAX_MATERIALS)
+      return sd_error_set(err, SD_ERR_INPUT, "%s: more than %d materials", p,
+                          DEM_MAX_MATERIALS);
+    if (!cJSON_IsObject(m) || strlen(m->string) >= DEM_NAME_MAX)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s must be an object with E, nu, restitution, "
+                          "friction (name under %d characters)",
+                          p, DEM_NAME_MAX);
+    material_opts mo;
+    int rc = sd_options_apply(material_table, m, p, NULL, &mo, err);
+    if (rc)
+      return rc;
+    snprintf(D->mat_name[D->nmat], DEM_NAME_MAX, "%s", m->string);
+    D->mat[D->nmat] = (hm_material){mo.E, mo.nu, mo.e, mo.mu};
+    D->mat_density[D->nmat] = mo.density;
+    D->nmat++;
+  }
+  return SD_OK;
+}
+
+static const sd_geom *geom_named(const sd_sim *sim, const char *name) {
+  for (int k = 0; k < sim->ngeom; k++)
+    if (strcmp(sim->geom[k].name, name) == 0)
+      return &sim->geom[k];
+  return NULL;
+}
+
+static void add_wall(dem_state *D, const dem_wall *w) {
+  D->w = sd_realloc(D->w, (size_t)(D->nw + 1) * sizeof *D->w);
+  D->w[D->nw++] = *w;
+}
+
+static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
+                      sd_error *err) {
+  const cJSON *ws = cJSON_GetObjectItemCaseSensitive(json, "walls");
+  if (!ws)
+    return SD_OK;
+  char b[96];
+  if (!cJSON_IsArray(ws))
+    return sd_error_set(err, SD_ERR_INPUT, "walls = %s must be an array",
+                        sd_json_brief(ws, b, sizeof b));
+  int k = 0;
+  for (const cJSON *it = ws->child; it; it = it->next, k++) {
+    char p[96], q[128];
+    sd_path_index(p, sizeof p, "walls", k);
+    wall_opts o;
+    int rc = sd_options_apply(wall_table, it, p, NULL, &o, err);
+    if (rc)
+      return rc;
+    sd_path_key(q, sizeof q, p, "material");
+    const int mat = find_material(D, o.material, q, err);
+    if (mat < 0)
+      return SD_ERR_INPUT;
+    int fmat = mat;
+    if (*o.floor_material) {
+      sd_path_key(q, sizeof q, p, "floor_material");
+      if ((fmat = find_material(D, o.floor_material, q, err)) < 0)
+        return SD_ERR_INPUT;
+    }
+    if (*o.from) {
+      const sd_geom *g = geom_named(sim, o.from);
+      sd_path_key(q, sizeof q, p, "from");
+      if (!g)
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s = \"%s\": no \"particles\" entry has this "
+                            "name",
+                            q, o.from);
+      memcpy(o.min, g->min, sizeof o.min);
+      memcpy(o.max, g->max, sizeof o.max);
+      o.open_top = g->open_top;
+    }
+    dem_wall w;
+    memset(&w, 0, sizeof w);
+    w.mat = mat;
+    if (o.type == 0) {
+      const double nn = sqrt(dot(o.normal, o.normal));
+      if (!(nn > 0))
+        return sd_error_set(err, SD_ERR_INPUT, "%s.normal: zero vector", p);
+      w.type = DEM_WALL_PLANE;
+      for (int d = 0; d < 3; d++) {
+        w.p[d] = o.point[d];
+        w.n[d] = o.normal[d] / nn;
+      }
+      snprintf(w.label, sizeof w.label, "%s", p);
+      add_wall(D, &w);
+      continue;
+    }
+    for (int d = 0; d < 3; d++)
+      if (!(o.max[d] > o.min[d]))
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s: empty box: max[%d] = %g is not above min[%d] "
+                            "= %g",
+                            p, d, o.max[d], d, o.min[d]);
+    if (o.type == 1) {
+      w.type = DEM_WALL_BOX;
+      memcpy(w.lo, o.min, sizeof w.lo);
+      memcpy(w.hi, o.max, sizeof w.hi);
+      snprintf(w.label, sizeof w.label, "%s", p);
+      add_wall(D, &w);
+      continue;
+    }
+    /* Tank: its inner faces are planes facing inwards; the floor may be
+     * of another material (the paper's steel floor, glass sides). */
+    static const char *const face[6] = {"x-", "x+", "y-", "y+", "floor", "lid"};
+    for (int f = 0; f < 6; f++) {
+      const int d = f / 2, hi = f % 2;
+      if (f == 5 && o.open_top)
+        continue;
+      dem_wall t;
+      memset(&t, 0, sizeof t);
+      t.type = DEM_WALL_PLANE;
+      t.mat = f == 4 ? fmat : mat;
+      t.p[d] = hi ? o.max[d] : o.min[d];
+      t.n[d] = hi ? -1 : 1;
+      snprintf(t.label, sizeof t.label, "%s (%s)", p, face[f]);
+      add_wall(D, &t);
+    }
+  }
+  return SD_OK;
+}
+
+/* Rotation of the case (axis, angle) as a quaternion. */
+static void axis_angle(const double axis[3], double deg, double q[4]) {
+  const double n = sqrt(dot(axis, axis));
+  const double a = deg * M_PI / 180.0;
+  q[0] = cos(0.5 * a);
+  for (int d = 0; d < 3; d++)
+    q[1 + d] = n > 0 ? sin(0.5 * a) * axis[d] / n : 0;
+  if (!(n > 0))
+    q[0] = 1;
+}
+
+static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
+                      dem_shape *s, sd_error *err) {
+  memset(s, 0, sizeof *s);
+  s->type = o->shape;
+  switch (o->shape) {
+  case DEM_SHAPE_BOX:
+    for (int d = 0; d < 3; d++)
+      if (!(o->size[d] > 0))
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s.size = [%g, %g, %g]: a box needs three "
+                            "positive edges",
+                            p, o->size[0], o->size[1], o->size[2]);
+    memcpy(s->size, o->size, sizeof s->size);
+    return SD_OK;
+  case DEM_SHAPE_SPHERE:
+  case DEM_SHAPE_CYLINDER:
+    if (!(o->radius > 0))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.radius = %g: a %s needs a positive radius", p,
+                          o->radius, o->shape == 1 ? "sphere" : "cylinder");
+    if (o->shape == DEM_SHAPE_CYLINDER && !(o->length > 0))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.length = %g: a cylinder needs a positive length",
+                          p, o->length);
+    s->radius = o->radius;
+    s->length = o->length;
+    return SD_OK;
+  default: {
+    char q[128], file[1024];
+    sd_path_key(q, sizeof q, p, "file");
+    if (!*o->file)
+      return sd_error_set(err, SD_ERR_INPUT, "%s is required for a mesh", q);
+    const char *slash = strrchr(sim->case_path, '/');
+    if (o->file[0] != '/' && slash)
+      snprintf(file, sizeof file, "%.*s/%s", (int)(slash - sim->case_path),
+               sim->case_path, o->file);
+    else
+      snprintf(file, sizeof file, "%s", o->file);
+    return dem_mesh_read(file, o->scale, q, &s->mesh, err);
+  }
+  }
+}
+
+/* Build one body: clump, mass properties, principal frame, initial pose. */
+static int build_body(dem_state *D, sd_sim *sim, const cJSON *it,
+                      const char *p, size_t i, sd_error *err) {
+  body_opts o;
+  int rc = sd_options_apply(body_table, it, p, NULL, &o, err);
+  if (rc)
+    return rc;
+  char q[128];
+  sd_path_key(q, sizeof q, p, "material");
+  const int mat = find_material(D, o.material, q, err);
+  if (mat < 0)
+    return SD_ERR_INPUT;
+  const double rho = o.density > 0 ? o.density : D->mat_density[mat];
+  if (!(rho > 0) && !(o.mass > 0))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: no density: give \"density\" or \"mass\", or a "
+                        "density in materials.%s",
+                        p, o.material);
+  if (strlen(o.name) >= SD_BODY_NAME_MAX)
+    return sd_error_set(err, SD_ERR_INPUT, "%s.name: longer than %d characters",
+                        p, SD_BODY_NAME_MAX - 1);
+  for (size_t k = 0; k < i; k++)
+    if (strcmp(sim->bodies.b[k].name, o.name) == 0)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.name = \"%s\": a body of this name exists", p,
+                          o.name);
+  dem_shape shape;
+  if ((rc = read_shape(&o, sim, p, &shape, err)))
+    return rc;
+  double lo[3], hi[3], L = 0;
+  dem_shape_bbox(&shape, lo, hi);
+  for (int d = 0; d < 3; d++)
+    L = fmax(L, hi[d] - lo[d]);
+  const int dim = o.dim > 0 ? o.dim : (int)fmax(1.0, lround(L / sim->dp));
+  dem_clump c;
+  if ((rc = dem_clump_build(&shape, dim, o.sparsity, p, &c, err))) {
+    dem_mesh_free(&shape.mesh);
+    return rc;
+  }
+  dem_massprops mp;
+  const double rho_calc = rho > 0 ? rho : 1.0;
+  if (o.mass_from == 0)
+    dem_clump_union_mass(&c, rho_calc, &mp);
+  else
+    dem_shape_mass(&shape, rho_calc, &mp);
+  dem_mesh_free(&shape.mesh);
+  if (o.mass > 0) { /* a prescribed mass scales density and inertia */
+    const double f = o.mass / mp.mass;
+    mp.mass = o.mass;
+    for (int a = 0; a < 3; a++)
+      for (int b2 = 0; b2 < 3; b2++)
+        mp.I[a][b2] *= f;
+  }
+  double Ip[3], R0[3][3], q0[4], qc[4], qw[4];
+  dem_principal(mp.I, Ip, R0);
+  mat_to_q(R0, q0);
+  axis_angle(o.axis, o.angle_deg, qc);
+  q_mul(qc, q0, qw); /* body -> shape frame -> world */
+
+  sd_body *sb = &sim->bodies.b[i];
+  dem_body *db = &D->b[i];
+  memset(sb, 0, sizeof *sb);
+  snprintf(sb->name, sizeof sb->name, "%s", o.name);
+  sb->mass = mp.mass;
+  sb->volume = mp.volume;
+  memcpy(sb->inertia, Ip, sizeof Ip);
+  memcpy(db->Ib, Ip, sizeof Ip);
+  db->mat = mat;
+  db->r = c.r;
+  /* Centre of mass in the world: the shape frame's com, rotated. */
+  double Rc[3][3], cw[3];
+  q_to_mat(qc, Rc);
+  mat_vec(Rc, mp.com, cw);
+  for (int d = 0; d < 3; d++) {
+    sb->x[d] = o.position[d] + cw[d];
+    sb->v[d] = o.velocity[d];
+    sb->w[d] = o.omega[d];
+  }
+  memcpy(sb->q, qw, sizeof qw);
+  rigid_momentum(sb->q, db->Ib, sb->w, db->L);
+  /* Spheres in the principal body frame: s = R0^T (c - com).  Only the
+   * surface ones are kept: interior spheres never touch first. */
+  size_t nsurf = 0;
+  for (size_t k = 0; k < c.n; k++)
+    nsurf += c.surface[k];
+  db->s0 = D->ns;
+  db->ns = nsurf;
+  D->sb = sd_realloc(D->sb, 3 * (D->ns + nsurf) * sizeof *D->sb);
+  D->sbody = sd_realloc(D->sbody, (D->ns + nsurf) * sizeof *D->sbody);
+  for (int s = 0; s < 2; s++)
+    for (int d = 0; d < 3; d++)
+      sb->bbox_body[s][d] = s ? -INFINITY : INFINITY;
+  db->rbound = 0;
+  for (size_t k = 0, m = D->ns; k < c.n; k++) {
+    double rel[3], bf[3];
+    for (int d = 0; d < 3; d++)
+      rel[d] = c.c[3 * k + d] - mp.com[d];
+    mat_tvec(R0, rel, bf);
+    for (int d = 0; d < 3; d++) {
+      sb->bbox_body[0][d] = fmin(sb->bbox_body[0][d], bf[d] - c.r);
+      sb->bbox_body[1][d] = fmax(sb->bbox_body[1][d], bf[d] + c.r);
+    }
+    db->rbound = fmax(db->rbound, sqrt(dot(bf, bf)) + c.r);
+    if (!c.surface[k])
+      continue;
+    memcpy(D->sb + 3 * m, bf, sizeof bf);
+    D->sbody[m++] = (uint32_t)i;
+  }
+  D->ns += nsurf;
+  sd_log_detail("%s \"%s\": P(dim %d, R %g): %zu spheres (%zu on the surface) "
+                "of radius %.6g m; mass %.6g kg, volume %.6g m^3 (%s), "
+                "principal inertia %.6g %.6g %.6g kg m^2",
+                p, o.name, dim, o.sparsity, c.n, nsurf, c.r, mp.mass,
+                mp.volume, o.mass_from ? "exact shape" : "union of spheres",
+                Ip[0], Ip[1], Ip[2]);
+  dem_clump_free(&c);
+  return SD_OK;
+}
+
+/* Shortest Hertz contact time at a closing speed of 1 m/s over every pair
+ * a body can form (other bodies, walls), with the body masses as m*. */
+static double min_contact_time(const dem_state *D, const sd_sim *sim) {
+  double th = INFINITY;
+  for (size_t i = 0; i < D->nb; i++) {
+    const dem_body *a = &D->b[i];
+    const double ma = sim->bodies.b[i].mass;
+    for (int w = 0; w < D->nw; w++) {
+      hm_pair p = hm_pair_make(&D->mat[a->mat], &D->mat[D->w[w].mat], a->r, 0,
+                               ma, 0);
+      th = fmin(th, hm_contact_time(&p, 1.0));
+    }
+    for (size_t j = i + 1; j < D->nb; j++) {
+      hm_pair p = hm_pair_make(&D->mat[a->mat], &D->mat[D->b[j].mat], a->r,
+                               D->b[j].r, ma, sim->bodies.b[j].mass);
+      th = fmin(th, hm_contact_time(&p, 1.0));
+    }
+  }
+  return th;
+}
+
+static double energy(const dem_state *D, const sd_sim *sim) {
+  double e = 0;
+  for (size_t i = 0; i < D->nb; i++) {
+    const sd_body *b = &sim->bodies.b[i];
+    e += 0.5 * b->mass * dot(b->v, b->v) + 0.5 * dot(b->w, D->b[i].L) -
+         b->mass * dot(sim->gravity, b->x);
+  }
+  return e;
+}
+
+static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
+  dem_state *D = priv;
+  const cJSON *json = sim->case_json;
+  const cJSON *bs = cJSON_GetObjectItemCaseSensitive(json, "bodies");
+  char b[96];
+  if (!cJSON_IsArray(bs) || !bs->child)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "bodies = %s: dem.bodies needs a non-empty array of "
+                        "bodies",
+                        bs ? sd_json_brief(bs, b, sizeof b) : "(missing)");
+  if (sim->dim != 3)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "dim = %d: DEM bodies need a 3D case", sim->dim);
+  int rc = read_materials(D, json, err);
+  if (rc || (rc = read_walls(D, sim, json, err)))
+    return rc;
+  D->nb = (size_t)cJSON_GetArraySize(bs);
+  sim->bodies.n = D->nb;
+  sim->bodies.b = sd_calloc(D->nb, sizeof(sd_body));
+  D->b = sd_calloc(D->nb, sizeof(dem_body));
+  size_t i = 0;
+  for (const cJSON *it = bs->child; it; it = it->next, i++) {
+    char p[64];
+    sd_path_index(p, sizeof p, "bodies", (int)i);
+    if ((rc = build_body(D, sim, it, p, i, err)))
+      return rc;
+  }
+  D->sw = sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *D->sw);
+  D->th1 = min_contact_time(D, sim);
+  if (D->contact_log &&
+      (rc = sd_csv_stage_open(sim, "contacts.csv",
+                              "t,body,other,overlap,fn,ft", &D->log, err)))
+    return rc;
+  D->energy_col = -1;
+  if (*D->energy_probe &&
+      (D->energy_col = sd_sim_add_probe(sim, D->energy_probe)) < 0)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "energy_probe = \"%s\": the probe name is taken",
+                        D->energy_probe);
+  if (D->energy_col >= 0)
+    sim->probe_value[D->energy_col] = energy(D, sim);
+  return SD_OK;
+}
+
+/* Half a kick: V += h/2 (F/M + g), L += h/2 T, with fluid loads. */
+static void kick(dem_state *D, sd_sim *sim, double hh) {
+  for (size_t i = 0; i < D->nb; i++) {
+    sd_body *b = &sim->bodies.b[i];
+    dem_body *db = &D->b[i];
+    for (int d = 0; d < 3; d++) {
+      b->v[d] += hh * ((db->F[d] + b->f_fluid[d]) / b->mass + sim->gravity[d]);
+      db->L[d] += hh * (db->T[d] + b->t_fluid[d]);
+    }
+    rigid_omega(b->q, db->Ib, db->L, b->w);
+  }
+}
+
+static int dem_run(sd_sim *sim, void *priv) {
+  dem_state *D = priv;
+  const double t0 = sim->t - sim->dt;
+  if (!D->primed) { /* forces of the initial (or restarted) pose */
+    for (size_t i = 0; i < D->nb; i++)
+      rigid_momentum(sim->bodies.b[i].q, D->b[i].Ib, sim->bodies.b[i].w,
+                     D->b[i].L);
+    dem_place(D, sim);
+    dem_contacts(D, sim, 0.0, t0);
+    D->primed = 1;
+  }
+  /* Sub-step from t_H at the fastest closing speed now possible. */
+  double vmax = 0;
+  for (size_t i = 0; i < D->nb; i++) {
+    const sd_body *b = &sim->bodies.b[i];
+    vmax = fmax(vmax, sqrt(dot(b->v, b->v)) +
+                          sqrt(dot(b->w, b->w)) * D->b[i].rbound);
+  }
+  const double v = fmax(D->v_ref, 2.0 * vmax);
+  const double hmax = D->th1 * pow(v, -0.2) / D->steps_per_contact;
+  const long nsub = isfinite(hmax) ? (long)ceil(sim->dt / hmax - 1e-9) : 1;
+  const double h = sim->dt / (double)(nsub > 0 ? nsub : 1);
+  for (long s = 0; s < nsub; s++) {
+    kick(D, sim, 0.5 * h);
+    for (size_t i = 0; i < D->nb; i++) {
+      sd_body *b = &sim->bodies.b[i];
+      for (int d = 0; d < 3; d++)
+        b->x[d] += h * b->v[d];
+      rigid_rotate(b->q, D->b[i].Ib, D->b[i].L, h);
+      rigid_omega(b->q, D->b[i].Ib, D->b[i].L, b->w);
+    }
+    dem_place(D, sim);
+    dem_contacts(D, sim, h, t0 + (s + 1) * h);
+    kick(D, sim, 0.5 * h);
+  }
+  D->n_substeps += (size_t)nsub;
+  for (size_t i = 0; i < D->nb; i++) {
+    const sd_body *b = &sim->bodies.b[i];
+    for (int d = 0; d < 3; d++)
+      if (!isfinite(b->x[d]) || !isfinite(b->v[d]) || !isfinite(b->w[d]))
+        return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                           "body %zu \"%s\" has a non-finite state at t = %g s",
+                           i, b->name, sim->t);
+    for (int d = 0; d < 3; d++)
+      if (b->x[d] < sim->domain_min[d] || b->x[d] > sim->domain_max[d])
+        return sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
+                           "body %zu \"%s\" left the domain at t = %g s: "
+                           "centre (%g, %g, %g)",
+                           i, b->name, sim->t, b->x[0], b->x[1], b->x[2]);
+  }
+  if (D->energy_col >= 0)
+    sim->probe_value[D->energy_col] = energy(D, sim);
+  if (D->log)
+    return sd_csv_stage_flush(sim, D->log, "contacts.csv");
+  return SD_OK;
+}
+
+static void dem_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  dem_state *D = priv;
+  if (D->log)
+    fclose(D->log);
+  dem_history_free(&D->hist);
+  dem_history_free(&D->next);
+  free(D->b);
+  free(D->sb);
+  free(D->sw);
+  free(D->sbody);
+  free(D->w);
+}
+
+/* State beyond sim->bodies: per body L, F, T (9 numbers), then the springs
+ * (key, xi: 4 numbers each; keys < 2^53 are exact in a double). */
+static size_t dem_state_size(const sd_sim *sim, const void *priv) {
+  (void)sim;
+  const dem_state *D = priv;
+  return 2 + 9 * D->nb + 4 * D->hist.n;
+}
+
+static void dem_save(const sd_sim *sim, const void *priv, double *out) {
+  (void)sim;
+  const dem_state *D = priv;
+  size_t k = 0;
+  out[k++] = (double)D->nb;
+  out[k++] = (double)D->hist.n;
+  for (size_t i = 0; i < D->nb; i++)
+    for (int d = 0; d < 3; d++) {
+      out[k++] = D->b[i].L[d];
+      out[k++] = D->b[i].F[d];
+      out[k++] = D->b[i].T[d];
+    }
+  for (size_t s = 0; s < D->hist.cap; s++)
+    if (D->hist.e[s].key) {
+      out[k++] = (double)D->hist.e[s].key;
+      for (int d = 0; d < 3; d++)
+        out[k++] = D->hist.e[s].xi[d];
+    }
+}
+
+static int dem_load(sd_sim *sim, void *priv, const double *in, size_t n) {
+  (void)sim;
+  dem_state *D = priv;
+  if (n < 2 || (size_t)in[0] != D->nb || n != 2 + 9 * D->nb + 4 * (size_t)in[1])
+    return SD_ERR_INPUT;
+  size_t k = 2;
+  for (size_t i = 0; i < D->nb; i++)
+    for (int d = 0; d < 3; d++) {
+      D->b[i].L[d] = in[k++];
+      D->b[i].F[d] = in[k++];
+      D->b[i].T[d] = in[k++];
+    }
+  const size_t ns = (size_t)in[1];
+  dem_history_reset(&D->hist, ns);
+  for (size_t s = 0; s < ns; s++, k += 4)
+    memcpy(dem_history_insert(&D->hist, (uint64_t)in[k])->xi, in + k + 1,
+           3 * sizeof(double));
+  dem_place(D, sim);
+  D->primed = 1;
+  return SD_OK;
+}
+
+const sd_stage sd_stage_dem_bodies = {
+    .version = SD_STAGE_V2,
+    .name = "dem.bodies",
+    .description = "rigid bodies as clumps of spheres P(dim, R) with "
+                   "Hertz-Mindlin contacts (paper sec. 3; NOTES.md sec. 5), "
+                   "sub-stepped at t_H/steps_per_contact",
+    .options = dem_options,
+    .priv_size = sizeof(dem_state),
+    .phases = 1u << SD_PHASE_AFTER_STEP,
+    .flags = SD_STAGE_BODIES,
+    .init = dem_init,
+    .run = dem_run,
+    .uninit = dem_uninit,
+    .state_size = dem_state_size,
+    .save = dem_save,
+    .load = dem_load,
+};

@@ -1,0 +1,364 @@
+/**
+ * @file dem_contact.c
+ * @brief DEM contact search and Hertz-Mindlin forces (NOTES.md sec. 5):
+ * body pairs by bounding boxes, then a cell grid of the surface spheres
+ * in the overlap of the two boxes; spheres against wall planes and box
+ * obstacles.  Serial: the bodies of a scene have few surface spheres in
+ * contact, and a fixed order keeps the result independent of threads.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../core/sim.h"
+#include "dem.h"
+#include "rigid.h"
+
+/* ---- Spring history: open addressing, linear probing. ---- */
+
+static size_t hash_slot(uint64_t key, size_t cap) {
+  key ^= key >> 33;
+  key *= 0xff51afd7ed558ccdULL;
+  key ^= key >> 33;
+  return (size_t)key & (cap - 1);
+}
+
+void dem_history_free(dem_history *h) {
+  free(h->e);
+  memset(h, 0, sizeof *h);
+}
+
+void dem_history_reset(dem_history *h, size_t n) {
+  size_t cap = 64;
+  while (cap < 2 * n + 2)
+    cap *= 2;
+  if (cap != h->cap) {
+    free(h->e);
+    h->e = sd_malloc(cap * sizeof *h->e);
+    h->cap = cap;
+  }
+  memset(h->e, 0, cap * sizeof *h->e);
+  h->n = 0;
+}
+
+dem_spring *dem_history_find(const dem_history *h, uint64_t key) {
+  if (!h->cap)
+    return NULL;
+  for (size_t s = hash_slot(key, h->cap);; s = (s + 1) & (h->cap - 1)) {
+    if (h->e[s].key == key)
+      return &h->e[s];
+    if (!h->e[s].key)
+      return NULL;
+  }
+}
+
+dem_spring *dem_history_insert(dem_history *h, uint64_t key) {
+  if (2 * (h->n + 1) > h->cap) { /* grow, keeping the entries */
+    dem_history g = {0, 0, NULL};
+    dem_history_reset(&g, 2 * h->n + 2);
+    for (size_t s = 0; s < h->cap; s++)
+      if (h->e[s].key)
+        *dem_history_insert(&g, h->e[s].key) = h->e[s];
+    free(h->e);
+    *h = g;
+  }
+  size_t s = hash_slot(key, h->cap);
+  while (h->e[s].key)
+    s = (s + 1) & (h->cap - 1);
+  h->e[s].key = key;
+  memset(h->e[s].xi, 0, sizeof h->e[s].xi);
+  h->n++;
+  return &h->e[s];
+}
+
+/* Keys: sphere a (high word) with sphere b > a, or with wall w (top bit). */
+static uint64_t key_spheres(size_t a, size_t b) {
+  return ((uint64_t)(a + 1) << 32) | (uint64_t)(b + 1);
+}
+static uint64_t key_wall(size_t a, int w) {
+  return ((uint64_t)(a + 1) << 32) | 0x80000000u | (uint64_t)w;
+}
+
+/* ---- Placement ---- */
+
+void dem_place(dem_state *D, const sd_sim *sim) {
+  for (size_t i = 0; i < D->nb; i++) {
+    dem_body *b = &D->b[i];
+    const sd_body *sb = &sim->bodies.b[i];
+    double R[3][3];
+    q_to_mat(sb->q, R);
+    for (int d = 0; d < 3; d++) {
+      b->lo[d] = INFINITY;
+      b->hi[d] = -INFINITY;
+    }
+    for (size_t k = b->s0; k < b->s0 + b->ns; k++) {
+      double w[3];
+      mat_vec(R, D->sb + 3 * k, w);
+      for (int d = 0; d < 3; d++) {
+        D->sw[3 * k + d] = sb->x[d] + w[d];
+        b->lo[d] = fmin(b->lo[d], D->sw[3 * k + d] - b->r);
+        b->hi[d] = fmax(b->hi[d], D->sw[3 * k + d] + b->r);
+      }
+    }
+  }
+}
+
+/* ---- Forces ---- */
+
+/* Velocity of body b's material point x. */
+static void point_velocity(const sd_body *b, const double x[3], double v[3]) {
+  double r[3], wr[3];
+  for (int d = 0; d < 3; d++)
+    r[d] = x[d] - b->x[d];
+  cross(b->w, r, wr);
+  for (int d = 0; d < 3; d++)
+    v[d] = b->v[d] + wr[d];
+}
+
+/* Add force F at point x to body b (force and torque about its centre). */
+static void apply(dem_body *db, const sd_body *b, const double x[3],
+                  const double F[3], double sign) {
+  double r[3], t[3];
+  for (int d = 0; d < 3; d++)
+    r[d] = x[d] - b->x[d];
+  cross(r, F, t);
+  for (int d = 0; d < 3; d++) {
+    db->F[d] += sign * F[d];
+    db->T[d] += sign * t[d];
+  }
+}
+
+/*
+ * One contact: n the unit normal pointing to member 1, delta the overlap,
+ * xc the contact point (middle of the overlap), v12 the relative velocity
+ * of member 1's material point over member 2's.  Writes the force on
+ * member 1; keeps the spring of `key` in the next history.
+ */
+static void contact_force(dem_state *D, const hm_pair *p, uint64_t key,
+                          double delta, const double n[3], const double v12[3],
+                          double h, double F[3], double *fn_out,
+                          double *ft_out) {
+  const double vn = dot(v12, n);
+  double vt[3];
+  for (int d = 0; d < 3; d++)
+    vt[d] = v12[d] - vn * n[d];
+  const double Fn = hm_normal_force(p, delta, vn);
+  dem_spring *old = dem_history_find(&D->hist, key);
+  dem_spring *s = dem_history_insert(&D->next, key);
+  if (old)
+    memcpy(s->xi, old->xi, sizeof s->xi);
+  double Ft[3];
+  hm_tangential_force(p, delta, Fn, n, vt, h, s->xi, Ft);
+  for (int d = 0; d < 3; d++)
+    F[d] = Fn * n[d] + Ft[d];
+  *fn_out = Fn;
+  *ft_out = sqrt(dot(Ft, Ft));
+}
+
+static void log_contact(dem_state *D, double t, size_t a, long b, double delta,
+                        double fn, double ft) {
+  if (D->log)
+    fprintf(D->log, "%.12g,%zu,%ld,%.9g,%.9g,%.9g\n", t, a, b, delta, fn, ft);
+}
+
+/* Sphere k of body i against wall w. */
+static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k,
+                         int w, double h, double t) {
+  const dem_wall *W = &D->w[w];
+  dem_body *db = &D->b[i];
+  const sd_body *b = &sim->bodies.b[i];
+  const double *c = D->sw + 3 * k, r = db->r;
+  double n[3], dist;
+  if (W->type == DEM_WALL_PLANE) {
+    dist = (c[0] - W->p[0]) * W->n[0] + (c[1] - W->p[1]) * W->n[1] +
+           (c[2] - W->p[2]) * W->n[2];
+    if (dist >= r || dist <= -r)
+      return; /* apart, or through the wall (the guard reports that) */
+    memcpy(n, W->n, sizeof n);
+  } else {
+    double q[3], v[3];
+    for (int d = 0; d < 3; d++) {
+      q[d] = fmin(fmax(c[d], W->lo[d]), W->hi[d]);
+      v[d] = c[d] - q[d];
+    }
+    dist = sqrt(dot(v, v));
+    if (dist >= r)
+      return;
+    if (dist > 0) {
+      for (int d = 0; d < 3; d++)
+        n[d] = v[d] / dist;
+    } else { /* centre inside the box: out through the nearest face */
+      double best = INFINITY;
+      int bd = 0, bs = 1;
+      for (int d = 0; d < 3; d++) {
+        if (c[d] - W->lo[d] < best)
+          best = c[d] - W->lo[d], bd = d, bs = -1;
+        if (W->hi[d] - c[d] < best)
+          best = W->hi[d] - c[d], bd = d, bs = 1;
+      }
+      memset(n, 0, sizeof n);
+      n[bd] = bs;
+      dist = -best;
+    }
+  }
+  const double delta = r - dist;
+  double xc[3], v1[3];
+  for (int d = 0; d < 3; d++)
+    xc[d] = c[d] - (r - 0.5 * delta) * n[d];
+  point_velocity(b, xc, v1);
+  const hm_pair p = hm_pair_make(&D->mat[db->mat], &D->mat[W->mat], r, 0,
+                                 b->mass, 0);
+  double F[3], fn, ft;
+  contact_force(D, &p, key_wall(k, w), delta, n, v1, h, F, &fn, &ft);
+  apply(db, b, xc, F, 1.0);
+  log_contact(D, t, i, -1 - (long)w, delta, fn, ft);
+}
+
+/* Spheres of bodies i < j in the overlap of their boxes: B's are binned in
+ * cells of 2r_max, A's look up the 27 cells around them. */
+static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
+                          double h, double t) {
+  dem_body *A = &D->b[i], *B = &D->b[j];
+  double lo[3], hi[3];
+  for (int d = 0; d < 3; d++) {
+    lo[d] = fmax(A->lo[d], B->lo[d]);
+    hi[d] = fmin(A->hi[d], B->hi[d]);
+    if (lo[d] > hi[d])
+      return;
+  }
+  const double cell = A->r + B->r;
+  int nc[3];
+  for (int d = 0; d < 3; d++) {
+    lo[d] -= cell;
+    hi[d] += cell;
+    /* Cells at least `cell` wide, so that the 27 around a sphere hold
+     * every sphere within reach. */
+    nc[d] = (int)floor((hi[d] - lo[d]) / cell);
+    if (nc[d] < 1)
+      nc[d] = 1;
+    if (nc[d] > 1024)
+      nc[d] = 1024; /* the cells only bin: larger ones stay correct */
+  }
+  double csz[3];
+  for (int d = 0; d < 3; d++)
+    csz[d] = (hi[d] - lo[d]) / nc[d];
+  const size_t ncell = (size_t)nc[0] * nc[1] * nc[2];
+  size_t *start = sd_calloc(ncell + 1, sizeof *start);
+  size_t nin = 0;
+  size_t *cellof = sd_malloc((B->ns ? B->ns : 1) * sizeof *cellof);
+  for (size_t k = 0; k < B->ns; k++) {
+    const double *c = D->sw + 3 * (B->s0 + k);
+    int in = 1, ci[3];
+    for (int d = 0; d < 3 && in; d++) {
+      in = c[d] >= lo[d] && c[d] < hi[d];
+      ci[d] = (int)((c[d] - lo[d]) / csz[d]);
+      if (ci[d] >= nc[d])
+        ci[d] = nc[d] - 1;
+    }
+    cellof[k] = in ? ((size_t)ci[2] * nc[1] + ci[1]) * nc[0] + ci[0] : ncell;
+    if (in) {
+      start[cellof[k] + 1]++;
+      nin++;
+    }
+  }
+  if (!nin) {
+    free(start);
+    free(cellof);
+    return;
+  }
+  for (size_t c = 0; c < ncell; c++)
+    start[c + 1] += start[c];
+  size_t *fill = sd_malloc(ncell * sizeof *fill), *order = sd_malloc(nin * sizeof *order);
+  memcpy(fill, start, ncell * sizeof *fill);
+  for (size_t k = 0; k < B->ns; k++)
+    if (cellof[k] < ncell)
+      order[fill[cellof[k]]++] = B->s0 + k;
+  free(fill);
+  const sd_body *ba = &sim->bodies.b[i], *bb = &sim->bodies.b[j];
+  const hm_pair p = hm_pair_make(&D->mat[A->mat], &D->mat[B->mat], A->r, B->r,
+                                 ba->mass, bb->mass);
+  const double reach = A->r + B->r;
+  for (size_t ka = A->s0; ka < A->s0 + A->ns; ka++) {
+    const double *ca = D->sw + 3 * ka;
+    int ci[3], in = 1;
+    for (int d = 0; d < 3 && in; d++) {
+      in = ca[d] >= lo[d] && ca[d] < hi[d];
+      ci[d] = (int)((ca[d] - lo[d]) / csz[d]);
+    }
+    if (!in)
+      continue;
+    for (int z = ci[2] - 1; z <= ci[2] + 1; z++)
+      for (int y = ci[1] - 1; y <= ci[1] + 1; y++)
+        for (int x = ci[0] - 1; x <= ci[0] + 1; x++) {
+          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] ||
+              z >= nc[2])
+            continue;
+          const size_t c = ((size_t)z * nc[1] + y) * nc[0] + x;
+          for (size_t s = start[c]; s < start[c + 1]; s++) {
+            const size_t kb = order[s];
+            const double *cb = D->sw + 3 * kb;
+            double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
+            const double d2 = dot(dv, dv);
+            if (d2 >= reach * reach || d2 == 0)
+              continue;
+            const double dist = sqrt(d2), delta = reach - dist;
+            double n[3], xc[3], va[3], vb[3], v12[3];
+            for (int d = 0; d < 3; d++) {
+              n[d] = dv[d] / dist; /* from b to a */
+              xc[d] = cb[d] + (B->r - 0.5 * delta) * n[d];
+            }
+            point_velocity(ba, xc, va);
+            point_velocity(bb, xc, vb);
+            for (int d = 0; d < 3; d++)
+              v12[d] = va[d] - vb[d];
+            double F[3], fn, ft;
+            contact_force(D, &p, key_spheres(ka, kb), delta, n, v12, h, F, &fn,
+                          &ft);
+            apply(A, ba, xc, F, 1.0);
+            apply(B, bb, xc, F, -1.0);
+            log_contact(D, t, i, (long)j, delta, fn, ft);
+          }
+        }
+  }
+  free(start);
+  free(cellof);
+  free(order);
+}
+
+void dem_contacts(dem_state *D, sd_sim *sim, double h, double t) {
+  for (size_t i = 0; i < D->nb; i++) {
+    memset(D->b[i].F, 0, sizeof D->b[i].F);
+    memset(D->b[i].T, 0, sizeof D->b[i].T);
+  }
+  dem_history_reset(&D->next, D->hist.n);
+  for (size_t i = 0; i < D->nb; i++) {
+    const dem_body *b = &D->b[i];
+    const sd_body *sb = &sim->bodies.b[i];
+    for (int w = 0; w < D->nw; w++) {
+      const dem_wall *W = &D->w[w];
+      /* Whole body clear of the wall: skip its spheres. */
+      if (W->type == DEM_WALL_PLANE) {
+        const double d = (sb->x[0] - W->p[0]) * W->n[0] +
+                         (sb->x[1] - W->p[1]) * W->n[1] +
+                         (sb->x[2] - W->p[2]) * W->n[2];
+        if (d >= b->rbound)
+          continue;
+      } else {
+        int apart = 0;
+        for (int d = 0; d < 3; d++)
+          apart |= b->lo[d] > W->hi[d] || b->hi[d] < W->lo[d];
+        if (apart)
+          continue;
+      }
+      for (size_t k = b->s0; k < b->s0 + b->ns; k++)
+        wall_contact(D, sim, i, k, w, h, t);
+    }
+  }
+  for (size_t i = 0; i < D->nb; i++)
+    for (size_t j = i + 1; j < D->nb; j++)
+      pair_contacts(D, sim, i, j, h, t);
+  /* Contacts that did not recur are open: their springs are dropped. */
+  dem_history tmp = D->hist;
+  D->hist = D->next;
+  D->next = tmp;
+}
