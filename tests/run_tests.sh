@@ -162,6 +162,44 @@ s = json.load(open(sys.argv[1] + "/summary.json"))
 assert s["status"] == "done" and s["n_lost"] == 0 and s["n_fluid"] == 1250, s
 PYEOF
 
+echo "== DEM bodies (no fluid): Chung & Ooi 1-4, rest, incline, momentum"
+# Tolerances are the (1 % Hertz; 1 % restitution; 2 deg, 0.03 for
+# the oblique impact); the runs here are the same cases as make validate,
+# some shortened in time.  Physical targets, not measured figures.
+CHECK="$PY tests/check_dem.py"
+run "dem/T1 glass run" "$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/t1g" --quiet
+run "dem/T1 glass vs Hertz" $CHECK hertz "$TMP/t1g" 274e-6 10.7e3 40.3e-6 0.01
+run "dem/T1 limestone run" "$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/t1l" --quiet \
+  --set materials.glass.E=20e9 --set materials.glass.nu=0.25 --set materials.glass.density=2500
+run "dem/T1 limestone vs Hertz" $CHECK hertz "$TMP/t1l" 368e-6 7.11e3 54.2e-6 0.01
+run "dem/T2 Al alloy run" "$SD" run cases/dem/chung_ooi_t2.json --out "$TMP/t2a" --quiet
+run "dem/T2 Al alloy vs Hertz" $CHECK hertz "$TMP/t2a" 49.7e-6 11.4e3 732e-6 0.01
+run "dem/T2 Mg alloy run" "$SD" run cases/dem/chung_ooi_t2.json --out "$TMP/t2m" --quiet \
+  --set materials.alloy.E=40e9 --set materials.alloy.nu=0.35 --set materials.alloy.density=1800
+run "dem/T2 Mg alloy vs Hertz" $CHECK hertz "$TMP/t2m" 52.1e-6 7.23e3 767e-6 0.01
+run "dem/T3 restitution sweep" sh -c "'$PY' tools/dem_sweep.py t3 '$SD' '$TMP/t3' > '$TMP/t3.json' && '$PY' -c \"import json,sys; r=json.load(open('$TMP/t3.json')); print(r['max_rel_err']); sys.exit(r['max_rel_err'] > 0.01)\""
+run "dem/T4 oblique impact" sh -c "'$PY' tools/dem_sweep.py t4 '$SD' '$TMP/t4' tests/data/chung-ooi-2011 --angles 5,10,20,30,45,60,80 > '$TMP/t4.json'; '$PY' -c \"import json,sys; r=json.load(open('$TMP/t4.json')); print(r['rms_rebound_deg'], r['rms_e_t']); sys.exit(not (r['rms_rebound_deg'] <= 2 and r['rms_e_t'] <= 0.03))\""
+run "dem/cube at rest run (2 s)" "$SD" run cases/dem/cube_rest.json --set time.end=2 --out "$TMP/cr" --quiet
+run "dem/cube at rest stays put" $CHECK rest "$TMP/cr" 1e-4 0.01
+run "dem/stack of 3 run (1 s)" "$SD" run cases/dem/stack3_rest.json --set time.end=1 --out "$TMP/s3" --quiet
+run "dem/stack of 3 stays put" $CHECK rest "$TMP/s3" 1e-4 0.01
+run "dem/incline 20 deg run" "$SD" run cases/dem/incline.json --out "$TMP/i20" --quiet
+run "dem/incline 20 deg: static (tan < mu)" $CHECK rest "$TMP/i20" 1e-4 0.01
+# 30 deg: g = 9.81 (sin, 0, -cos); slides at g (sin - mu cos) = 1.08194 m/s^2
+run "dem/incline 30 deg run" "$SD" run cases/dem/incline.json --out "$TMP/i30" --quiet --set 'physics.gravity=[4.905,0,-8.49571]'
+run "dem/incline 30 deg: a = g (sin - mu cos)" $CHECK accel "$TMP/i30" 1.08194 0.02
+# a sphere (tan 30 < 7/2 mu) rolls at 5/7 g sin = 3.50357 m/s^2
+run "dem/sphere rolls down 30 deg" "$SD" run cases/dem/incline.json --out "$TMP/r30" --quiet --set 'physics.gravity=[4.905,0,-8.49571]' \
+  --set bodies[0].shape=sphere --set bodies[0].radius=0.075 --set bodies[0].dim=1
+run "dem/sphere: a = 5/7 g sin" $CHECK accel "$TMP/r30" 3.50357 0.02
+run "dem/two bodies collide run" "$SD" run tests/cases/dem_two_cubes.json --out "$TMP/tc" --quiet
+run "dem/two bodies: momentum to 1e-10" $CHECK momentum "$TMP/tc" 1e-10
+# Restart: contact history (the V2 state hooks) continues bit for bit.
+run "dem/restart: reference" "$SD" run cases/dem/stack3_rest.json --set time.end=0.3 --out "$TMP/dr" --quiet
+run "dem/restart: stop at step 137" "$SD" run cases/dem/stack3_rest.json --set time.end=0.3 --out "$TMP/ds" --max-steps 137 --quiet
+run "dem/restart: continue" "$SD" run --restart "$TMP/ds/checkpoint.h5" --out "$TMP/ds" --quiet
+run "dem/restart: bodies.csv equal" cmp "$TMP/dr/bodies.csv" "$TMP/ds/bodies.csv"
+
 echo
 echo "$pass passed, $failn failed"
 [ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

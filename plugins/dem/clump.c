@@ -222,20 +222,22 @@ void dem_clump_union_mass(const dem_clump *c, double rho, dem_massprops *mp) {
   free(fill);
   free(bin);
 
-  const double dc = r / 8;
+  const double dc = r / 16;
   const int ncx = (int)ceil((hi[0] - lo[0]) / dc),
             ncy = (int)ceil((hi[1] - lo[1]) / dc);
   const double A = dc * dc;
-  double M[10] = {0};
+  /* One row of partial sums per column row, added in order afterwards:
+   * the result does not depend on the thread count or schedule. */
+  double *Mrow = sd_calloc((size_t)ncx * 10, sizeof *Mrow);
 #pragma omp parallel
   {
-    double Mt[10] = {0};
     size_t cap = 64;
     ival *iv = sd_malloc(cap * sizeof *iv);
 #pragma omp for schedule(dynamic, 4)
     for (int ix = 0; ix < ncx; ix++) {
       const double x = lo[0] + (ix + 0.5) * dc;
       const int bx = (int)((x - lo[0]) / cell);
+      double *Mt = Mrow + 10 * (size_t)ix;
       for (int iy = 0; iy < ncy; iy++) {
         const double y = lo[1] + (iy + 0.5) * dc;
         const int by = (int)((y - lo[1]) / cell);
@@ -286,10 +288,12 @@ void dem_clump_union_mass(const dem_clump *c, double rho, dem_massprops *mp) {
       }
     }
     free(iv);
-#pragma omp critical
-    for (int k = 0; k < 10; k++)
-      M[k] += Mt[k];
   }
+  double M[10] = {0};
+  for (int ix = 0; ix < ncx; ix++)
+    for (int k = 0; k < 10; k++)
+      M[k] += Mrow[10 * (size_t)ix + k];
+  free(Mrow);
   free(start);
   free(order);
   moments_to_props(M, rho, mp);
@@ -361,7 +365,8 @@ void dem_principal(const double I[3][3], double Ip[3], double R0[3][3]) {
     for (int j = 0; j < 3; j++)
       R0[i][j] = gsl_matrix_get(V, i, j);
   }
-  /* A proper rotation: flip the last axis if the eigenvectors are left-handed. */
+  /* A proper rotation: flip the last axis if the eigenvectors are left-handed.
+   */
   const double c0[3] = {R0[0][0], R0[1][0], R0[2][0]},
                c1[3] = {R0[0][1], R0[1][1], R0[2][1]},
                c2[3] = {R0[0][2], R0[1][2], R0[2][2]};

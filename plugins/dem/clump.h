@@ -42,9 +42,9 @@ typedef struct dem_shape {
 /** Spheres of a clump (centres in the frame the caller chose). */
 typedef struct dem_clump {
   size_t n;
-  double *c;               /**< n * 3 centres */
-  double r;                /**< radius (all spheres alike) */
-  unsigned char *surface;  /**< 1: on the surface (takes part in contacts) */
+  double *c;              /**< n * 3 centres */
+  double r;               /**< radius (all spheres alike) */
+  unsigned char *surface; /**< 1: on the surface (takes part in contacts) */
 } dem_clump;
 
 /** Mass properties about the centre of mass. */
@@ -63,7 +63,7 @@ void dem_clump_free(dem_clump *c);
 
 /** Mass properties of the union of the spheres (overlaps counted once),
  *  density rho: integrated over columns along z, exactly in z and by the
- *  midpoint rule across (columns of r/8). */
+ *  midpoint rule across (columns of r/16). */
 void dem_clump_union_mass(const dem_clump *c, double rho, dem_massprops *mp);
 
 /** Mass properties of the exact shape. */

@@ -20,22 +20,23 @@ typedef enum dem_wall_type { DEM_WALL_PLANE = 0, DEM_WALL_BOX } dem_wall_type;
 
 /** A wall: a half-space behind a plane, or a solid box obstacle. */
 typedef struct dem_wall {
-  int type;              /**< dem_wall_type */
-  double p[3], n[3];     /**< plane: a point and the unit normal into the free side */
-  double lo[3], hi[3];   /**< box */
+  int type; /**< dem_wall_type */
+  double p[3],
+      n[3]; /**< plane: a point and the unit normal into the free side */
+  double lo[3], hi[3]; /**< box */
   int mat;
-  char label[128];       /**< JSON path and face, for messages */
+  char label[128]; /**< JSON path and face, for messages */
 } dem_wall;
 
 /** DEM data of one body (sim->bodies.b[i] holds its pose and velocity). */
 typedef struct dem_body {
   int mat;
-  double Ib[3];     /**< principal moments (kg m^2) */
-  size_t s0, ns;    /**< its surface spheres in dem_state's arrays */
-  double r;         /**< sphere radius */
-  double rbound;    /**< max |sphere centre - com| + r */
-  double L[3];      /**< angular momentum, world (kg m^2/s) */
-  double F[3], T[3];/**< contact force and torque of the last evaluation */
+  double Ib[3];        /**< principal moments (kg m^2) */
+  size_t s0, ns;       /**< its surface spheres in dem_state's arrays */
+  double r;            /**< sphere radius */
+  double rbound;       /**< max |sphere centre - com| + r */
+  double L[3];         /**< angular momentum, world (kg m^2/s) */
+  double F[3], T[3];   /**< contact force and torque of the last evaluation */
   double lo[3], hi[3]; /**< world bounding box of its spheres */
 } dem_body;
 
@@ -73,12 +74,13 @@ typedef struct dem_state {
   int nw;
   dem_wall *w;
 
-  dem_history hist, next; /**< springs of the last evaluation, the one being built */
-  double th1;             /**< min Hertz contact time at a closing speed of 1 m/s */
-  int primed;             /**< forces of the current pose are known */
+  dem_history hist,
+      next;   /**< springs of the last evaluation, the one being built */
+  double th1; /**< min Hertz contact time at a closing speed of 1 m/s */
+  int primed; /**< forces of the current pose are known */
   int energy_col;
   FILE *log;
-  size_t n_substeps;      /**< sub-steps taken so far (summary) */
+  size_t n_substeps; /**< sub-steps taken so far (summary) */
 } dem_state;
 
 /** Place every body's spheres from its pose (sw, and the bounding boxes). */

@@ -42,13 +42,15 @@ static const sd_option dem_options[] = {
 
 typedef struct material_opts {
   double E, nu, e, mu, density;
+  int rigid;
 } material_opts;
 
 static const sd_option material_table[] = {
-    {"E", "Young's modulus", "Pa", SD_OPT_DOUBLE, offsetof(material_opts, E), 0, 1e3, 1e13, 1, NULL, {0}},
-    {"nu", "Poisson's ratio", "1", SD_OPT_DOUBLE, offsetof(material_opts, nu), 0, -0.99, 0.5, 1, NULL, {0}},
-    {"restitution", "coefficient of restitution (1: elastic)", "1", SD_OPT_DOUBLE, offsetof(material_opts, e), 0, 1e-3, 1, 1, NULL, {0}},
-    {"friction", "Coulomb friction coefficient", "1", SD_OPT_DOUBLE, offsetof(material_opts, mu), 0, 0, 10, 1, NULL, {0}},
+    {"E", "Young's modulus (required unless rigid)", "Pa", SD_OPT_DOUBLE, offsetof(material_opts, E), 0, 0, 1e13, 0, NULL, {0}},
+    {"nu", "Poisson's ratio", "1", SD_OPT_DOUBLE, offsetof(material_opts, nu), 0.3, -0.99, 0.5, 0, NULL, {0}},
+    {"rigid", "does not deform (E infinite): the pair's stiffness is the partner's", "", SD_OPT_BOOL, offsetof(material_opts, rigid), 0, 0, 1, 0, NULL, {0}},
+    {"restitution", "coefficient of restitution (1: elastic; -1: none, the partner's value is used)", "1", SD_OPT_DOUBLE, offsetof(material_opts, e), -1, -1, 1, 0, NULL, {0}},
+    {"friction", "Coulomb friction coefficient (-1: none, the partner's value is used)", "1", SD_OPT_DOUBLE, offsetof(material_opts, mu), -1, -1, 10, 0, NULL, {0}},
     {"density", "density of bodies made of it (0: the body gives its own)", "kg/m^3", SD_OPT_DOUBLE, offsetof(material_opts, density), 0, 0, 1e5, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
@@ -108,8 +110,8 @@ static const sd_option wall_table[] = {
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
-static int find_material(const dem_state *D, const char *name,
-                         const char *path, sd_error *err) {
+static int find_material(const dem_state *D, const char *name, const char *path,
+                         sd_error *err) {
   for (int k = 0; k < D->nmat; k++)
     if (strcmp(D->mat_name[k], name) == 0)
       return k;
@@ -142,8 +144,21 @@ static int read_materials(dem_state *D, const cJSON *json, sd_error *err) {
     int rc = sd_options_apply(material_table, m, p, NULL, &mo, err);
     if (rc)
       return rc;
+    if (!mo.rigid && !(mo.E > 0))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.E is required: Young's modulus in Pa (or "
+                          "\"rigid\": true)",
+                          p);
+    if ((mo.e >= 0 && mo.e < 1e-3) || (mo.mu < 0 && mo.mu != -1) ||
+        (mo.e < 0 && mo.e != -1))
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: restitution = %g, friction = %g: restitution "
+                          "must lie in [0.001, 1], friction >= 0 (or -1: "
+                          "the partner's)",
+                          p, mo.e, mo.mu);
     snprintf(D->mat_name[D->nmat], DEM_NAME_MAX, "%s", m->string);
-    D->mat[D->nmat] = (hm_material){mo.E, mo.nu, mo.e, mo.mu};
+    D->mat[D->nmat] =
+        (hm_material){mo.rigid ? INFINITY : mo.E, mo.nu, mo.e, mo.mu};
     D->mat_density[D->nmat] = mo.density;
     D->nmat++;
   }
@@ -306,8 +321,8 @@ static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
 }
 
 /* Build one body: clump, mass properties, principal frame, initial pose. */
-static int build_body(dem_state *D, sd_sim *sim, const cJSON *it,
-                      const char *p, size_t i, sd_error *err) {
+static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
+                      size_t i, sd_error *err) {
   body_opts o;
   int rc = sd_options_apply(body_table, it, p, NULL, &o, err);
   if (rc)
@@ -417,10 +432,42 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it,
   sd_log_detail("%s \"%s\": P(dim %d, R %g): %zu spheres (%zu on the surface) "
                 "of radius %.6g m; mass %.6g kg, volume %.6g m^3 (%s), "
                 "principal inertia %.6g %.6g %.6g kg m^2",
-                p, o.name, dim, o.sparsity, c.n, nsurf, c.r, mp.mass,
-                mp.volume, o.mass_from ? "exact shape" : "union of spheres",
-                Ip[0], Ip[1], Ip[2]);
+                p, o.name, dim, o.sparsity, c.n, nsurf, c.r, mp.mass, mp.volume,
+                o.mass_from ? "exact shape" : "union of spheres", Ip[0], Ip[1],
+                Ip[2]);
   dem_clump_free(&c);
+  return SD_OK;
+}
+
+/* Every pair that can touch needs a restitution and a friction: a
+ * material may leave them to its partner, but not both members. */
+static int check_pair(const dem_state *D, int a, int b, sd_error *err) {
+  const hm_material *x = &D->mat[a], *y = &D->mat[b];
+  if (hm_mix_mean(x->e, y->e) < 0 || hm_mix_mean(x->mu, y->mu) < 0)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "materials.%s and materials.%s can touch but neither "
+                        "gives %s",
+                        D->mat_name[a], D->mat_name[b],
+                        hm_mix_mean(x->e, y->e) < 0 ? "a restitution"
+                                                    : "a friction");
+  if (isinf(x->E) && isinf(y->E))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "materials.%s and materials.%s can touch and both "
+                        "are rigid: the contact would have no stiffness",
+                        D->mat_name[a], D->mat_name[b]);
+  return SD_OK;
+}
+
+static int check_pairs(const dem_state *D, sd_error *err) {
+  for (size_t i = 0; i < D->nb; i++) {
+    int rc;
+    for (int w = 0; w < D->nw; w++)
+      if ((rc = check_pair(D, D->b[i].mat, D->w[w].mat, err)))
+        return rc;
+    for (size_t j = i + 1; j < D->nb; j++)
+      if ((rc = check_pair(D, D->b[i].mat, D->b[j].mat, err)))
+        return rc;
+  }
   return SD_OK;
 }
 
@@ -432,8 +479,8 @@ static double min_contact_time(const dem_state *D, const sd_sim *sim) {
     const dem_body *a = &D->b[i];
     const double ma = sim->bodies.b[i].mass;
     for (int w = 0; w < D->nw; w++) {
-      hm_pair p = hm_pair_make(&D->mat[a->mat], &D->mat[D->w[w].mat], a->r, 0,
-                               ma, 0);
+      hm_pair p =
+          hm_pair_make(&D->mat[a->mat], &D->mat[D->w[w].mat], a->r, 0, ma, 0);
       th = fmin(th, hm_contact_time(&p, 1.0));
     }
     for (size_t j = i + 1; j < D->nb; j++) {
@@ -482,11 +529,13 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
     if ((rc = build_body(D, sim, it, p, i, err)))
       return rc;
   }
+  if ((rc = check_pairs(D, err)))
+    return rc;
   D->sw = sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *D->sw);
   D->th1 = min_contact_time(D, sim);
   if (D->contact_log &&
-      (rc = sd_csv_stage_open(sim, "contacts.csv",
-                              "t,body,other,overlap,fn,ft", &D->log, err)))
+      (rc = sd_csv_stage_open(sim, "contacts.csv", "t,body,other,overlap,fn,ft",
+                              &D->log, err)))
     return rc;
   D->energy_col = -1;
   if (*D->energy_probe &&
@@ -527,8 +576,8 @@ static int dem_run(sd_sim *sim, void *priv) {
   double vmax = 0;
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
-    vmax = fmax(vmax, sqrt(dot(b->v, b->v)) +
-                          sqrt(dot(b->w, b->w)) * D->b[i].rbound);
+    vmax = fmax(vmax,
+                sqrt(dot(b->v, b->v)) + sqrt(dot(b->w, b->w)) * D->b[i].rbound);
   }
   const double v = fmax(D->v_ref, 2.0 * vmax);
   const double hmax = D->th1 * pow(v, -0.2) / D->steps_per_contact;

@@ -162,8 +162,8 @@ static void log_contact(dem_state *D, double t, size_t a, long b, double delta,
 }
 
 /* Sphere k of body i against wall w. */
-static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k,
-                         int w, double h, double t) {
+static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k, int w,
+                         double h, double t) {
   const dem_wall *W = &D->w[w];
   dem_body *db = &D->b[i];
   const sd_body *b = &sim->bodies.b[i];
@@ -206,8 +206,8 @@ static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k,
   for (int d = 0; d < 3; d++)
     xc[d] = c[d] - (r - 0.5 * delta) * n[d];
   point_velocity(b, xc, v1);
-  const hm_pair p = hm_pair_make(&D->mat[db->mat], &D->mat[W->mat], r, 0,
-                                 b->mass, 0);
+  const hm_pair p =
+      hm_pair_make(&D->mat[db->mat], &D->mat[W->mat], r, 0, b->mass, 0);
   double F[3], fn, ft;
   contact_force(D, &p, key_wall(k, w), delta, n, v1, h, F, &fn, &ft);
   apply(db, b, xc, F, 1.0);
@@ -268,7 +268,8 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
   }
   for (size_t c = 0; c < ncell; c++)
     start[c + 1] += start[c];
-  size_t *fill = sd_malloc(ncell * sizeof *fill), *order = sd_malloc(nin * sizeof *order);
+  size_t *fill = sd_malloc(ncell * sizeof *fill),
+         *order = sd_malloc(nin * sizeof *order);
   memcpy(fill, start, ncell * sizeof *fill);
   for (size_t k = 0; k < B->ns; k++)
     if (cellof[k] < ncell)
@@ -290,8 +291,7 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
     for (int z = ci[2] - 1; z <= ci[2] + 1; z++)
       for (int y = ci[1] - 1; y <= ci[1] + 1; y++)
         for (int x = ci[0] - 1; x <= ci[0] + 1; x++) {
-          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] ||
-              z >= nc[2])
+          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] || z >= nc[2])
             continue;
           const size_t c = ((size_t)z * nc[1] + y) * nc[0] + x;
           for (size_t s = start[c]; s < start[c + 1]; s++) {

@@ -4,7 +4,8 @@
  * sphere and a plane (paper sec. 3; method NOTES.md sec. 5), as static
  * inline functions for the DEM pair loops and the contact tests.
  *
- * Effective properties (LIGGGHTS global_properties):
+ * Effective properties (LIGGGHTS global_properties; E = INFINITY is a
+ * rigid material, which adds no compliance):
  *   1/E* = (1 - nu1^2)/E1 + (1 - nu2^2)/E2
  *   1/G* = 2(2 - nu1)(1 + nu1)/E1 + 2(2 - nu2)(1 + nu2)/E2
  *   R* = R1 R2/(R1 + R2), m* = m1 m2/(m1 + m2)  (a wall: R* = R1, m* = m1)
@@ -38,8 +39,12 @@ typedef struct hm_pair {
   double mu;   /* friction */
 } hm_pair;
 
-/** Restitution of a pair: the mean of the two (mixing rule). */
-static inline double hm_mix_mean(double a, double b) { return 0.5 * (a + b); }
+/** Mixing rule for restitution and friction: the mean of the two
+ *  materials' values; a material that gives none (< 0, e.g. a rigid wall
+ *  standing for "no material of its own") takes its partner's. */
+static inline double hm_mix_mean(double a, double b) {
+  return a < 0 ? b : b < 0 ? a : 0.5 * (a + b);
+}
 
 /** Pair constants; R2 <= 0 or m2 <= 0 means a wall (infinite). */
 static inline hm_pair hm_pair_make(const hm_material *a, const hm_material *b,

@@ -91,8 +91,8 @@ static int cmp_edge(const void *x, const void *y) {
   return c ? c : cmp3(a->b, b->b);
 }
 
-int dem_mesh_read(const char *file, double scale, const char *path,
-                  dem_mesh *m, sd_error *err) {
+int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
+                  sd_error *err) {
   memset(m, 0, sizeof *m);
   FILE *f = fopen(file, "rb");
   if (!f)
@@ -131,9 +131,9 @@ int dem_mesh_read(const char *file, double scale, const char *path,
       m->lo[d] = fmin(m->lo[d], m->v[3 * k + d]);
       m->hi[d] = fmax(m->hi[d], m->v[3 * k + d]);
     }
-  const double diag = sqrt(pow(m->hi[0] - m->lo[0], 2) +
-                           pow(m->hi[1] - m->lo[1], 2) +
-                           pow(m->hi[2] - m->lo[2], 2));
+  const double diag =
+      sqrt(pow(m->hi[0] - m->lo[0], 2) + pow(m->hi[1] - m->lo[1], 2) +
+           pow(m->hi[2] - m->lo[2], 2));
   /* Degenerate triangles: area below (1e-12 diag)^2. */
   for (size_t t = 0; t < m->ntri; t++) {
     const double *p = m->v + 9 * t;
@@ -157,7 +157,8 @@ int dem_mesh_read(const char *file, double scale, const char *path,
   edge *E = sd_malloc(ne * sizeof *E);
   for (size_t t = 0; t < m->ntri; t++)
     for (int k = 0; k < 3; k++) {
-      const double *a = m->v + 9 * t + 3 * k, *b = m->v + 9 * t + 3 * ((k + 1) % 3);
+      const double *a = m->v + 9 * t + 3 * k,
+                   *b = m->v + 9 * t + 3 * ((k + 1) % 3);
       edge *e = &E[3 * t + k];
       int c = cmp3(a, b);
       memcpy(e->a, c < 0 ? a : b, sizeof e->a);

@@ -13,7 +13,7 @@
 
 typedef struct dem_mesh {
   size_t ntri;
-  double *v;       /**< ntri * 9 coordinates: three corners per triangle */
+  double *v; /**< ntri * 9 coordinates: three corners per triangle */
   double lo[3], hi[3];
 } dem_mesh;
 
@@ -23,8 +23,8 @@ typedef struct dem_mesh {
  * opposite directions) with no degenerate triangle; inward-facing meshes
  * are flipped.  Errors name `path` (the JSON path) and the file.
  */
-int dem_mesh_read(const char *file, double scale, const char *path,
-                  dem_mesh *m, sd_error *err);
+int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
+                  sd_error *err);
 void dem_mesh_free(dem_mesh *m);
 
 /** Winding number of the mesh around p (1 inside, 0 outside). */
