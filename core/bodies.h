@@ -10,6 +10,7 @@
 #define SD_BODIES_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #define SD_BODY_NAME_MAX 64
 
@@ -28,11 +29,27 @@ typedef struct sd_body {
    * its sub-steps.  Not state: recomputed at every evaluation. */
   double f_fluid[3]; /**< force (N) */
   double t_fluid[3]; /**< torque about the centre of mass (N m) */
+  size_t pt0, npts;  /**< its surface points in sd_bodies */
+  double pt_radius;  /**< their radius (m) */
 } sd_body;
 
+/**
+ * The store.  Besides the poses it holds each body's surface points (the
+ * DEM clump's outer spheres) in the body frame and in the world, placed
+ * from the pose by the stage that moves the bodies: writers show them,
+ * and contact and coupling stages read them.  Body i owns points
+ * [b[i].pt0, b[i].pt0 + b[i].npts), all of radius b[i].pt_radius.
+ */
 typedef struct sd_bodies {
   size_t n;
   sd_body *b;
+  size_t npts;
+  double *pts;        /**< npts x 3, body frame (about the centre of mass) */
+  double *pts_world;  /**< npts x 3, world */
+  uint32_t *pts_body; /**< npts: owning body */
 } sd_bodies;
+
+/** Free the store (bodies and points). */
+void sd_bodies_free(sd_bodies *B);
 
 #endif

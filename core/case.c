@@ -643,6 +643,14 @@ int sd_sim_allocate(sd_sim *sim, sd_error *err) {
   return SD_OK;
 }
 
+void sd_bodies_free(sd_bodies *B) {
+  free(B->b);
+  free(B->pts);
+  free(B->pts_world);
+  free(B->pts_body);
+  memset(B, 0, sizeof *B);
+}
+
 void sd_sim_free(sd_sim *sim) {
   for (int phase = 0; phase < SD_NPHASES; phase++) {
     for (int k = 0; k < sim->npipe[phase]; k++) {
@@ -657,7 +665,7 @@ void sd_sim_free(sd_sim *sim) {
     sim->integrator->uninit(sim, sim->integrator_priv);
   free(sim->integrator_priv);
   free(sim->geom);
-  free(sim->bodies.b);
+  sd_bodies_free(&sim->bodies);
   free(sim->good_bodies);
   sd_particles_free(&sim->P);
   sd_particles_free(&sim->good);

@@ -2,7 +2,9 @@
 """Reads a run's particles.h5 / particles.xdmf / probes.csv back with
 independent readers (h5py, xml.etree) and checks them.
 
-  check_output.py xdmf OUT_DIR              the index matches the HDF5 file
+  check_output.py xdmf OUT_DIR [INDEX]      the index (particles.xdmf, or
+                                            particles_bodies.xdmf) matches
+                                            the HDF5 file
   check_output.py ballistic OUT_DIR CASE    positions and probes follow
                                             x0 + v0 t + g t^2 / 2
 
@@ -31,9 +33,9 @@ def fail(msg):
     sys.exit(1)
 
 
-def read_index(out):
+def read_index(out, index="particles.xdmf"):
     """Steps of the XDMF index: (time, {name: (h5 path, dims, dtype)})."""
-    root = ET.parse(f"{out}/particles.xdmf").getroot()
+    root = ET.parse(f"{out}/{index}").getroot()
     coll = root.find("Domain/Grid")
     if coll is None or coll.get("CollectionType") != "Temporal":
         fail("no temporal collection in the index")
@@ -57,8 +59,8 @@ def read_index(out):
     return steps
 
 
-def check_xdmf(out):
-    steps = read_index(out)
+def check_xdmf(out, index="particles.xdmf"):
+    steps = read_index(out, index)
     if not steps:
         fail("the index has no step")
     times = [s[0] for s in steps]
@@ -81,7 +83,8 @@ def check_xdmf(out):
                         fail("connectivity is not 0..N-1")
                 elif ds.shape != dims:
                     fail(f"{ref}: declared {dims}, stored {ds.shape}")
-            grp = f[items["position"].text.strip().split(":", 1)[1].rsplit("/", 1)[0]]
+            # the step group holds the time (bodies/ is a group inside it)
+            grp = f["/" + items["position"].text.strip().split(":", 1)[1].split("/")[1]]
             if abs(grp.attrs["time"] - t) > 0:
                 fail(f"{grp.name}: time attribute {grp.attrs['time']} != index {t}")
     print(f"ok: xdmf index of {len(steps)} steps matches the HDF5 file (times {times[0]}..{times[-1]})")
@@ -135,7 +138,7 @@ def check_ballistic(out, case_path):
 
 if __name__ == "__main__":
     if sys.argv[1] == "xdmf":
-        check_xdmf(sys.argv[2])
+        check_xdmf(*sys.argv[2:4])
     elif sys.argv[1] == "ballistic":
         check_ballistic(sys.argv[2], sys.argv[3])
     else:

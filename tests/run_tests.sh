@@ -199,6 +199,9 @@ run "dem/restart: reference" "$SD" run cases/dem/stack3_rest.json --set time.end
 run "dem/restart: stop at step 137" "$SD" run cases/dem/stack3_rest.json --set time.end=0.3 --out "$TMP/ds" --max-steps 137 --quiet
 run "dem/restart: continue" "$SD" run --restart "$TMP/ds/checkpoint.h5" --out "$TMP/ds" --quiet
 run "dem/restart: bodies.csv equal" cmp "$TMP/dr/bodies.csv" "$TMP/ds/bodies.csv"
+run "dem/snapshots with bodies run" "$SD" run cases/dem/stack3_rest.json --set time.end=0.1 --out "$TMP/dh" --quiet \
+  --set 'pipeline.output=[{"stage": "out.hdf5", "every": 0.05}]'
+run "dem/snapshots: bodies index matches HDF5" "$PY" tests/check_output.py xdmf "$TMP/dh" particles_bodies.xdmf
 
 echo
 echo "$pass passed, $failn failed"

@@ -64,12 +64,12 @@ typedef struct dem_state {
   hm_material mat[DEM_MAX_MATERIALS];
   double mat_density[DEM_MAX_MATERIALS];
 
-  /* Bodies and their surface spheres (body frame sb, world sw). */
+  /* Bodies; their surface spheres are sim->bodies' points (body frame
+   * pts, world pts_world), aliased here as sb and sw while placing. */
   size_t nb;
   dem_body *b;
   size_t ns;
   double *sb, *sw;
-  uint32_t *sbody;
 
   int nw;
   dem_wall *w;

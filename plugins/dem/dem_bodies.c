@@ -407,8 +407,12 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
     nsurf += c.surface[k];
   db->s0 = D->ns;
   db->ns = nsurf;
-  D->sb = sd_realloc(D->sb, 3 * (D->ns + nsurf) * sizeof *D->sb);
-  D->sbody = sd_realloc(D->sbody, (D->ns + nsurf) * sizeof *D->sbody);
+  sd_bodies *B = &sim->bodies;
+  B->pts = sd_realloc(B->pts, 3 * (D->ns + nsurf) * sizeof *B->pts);
+  B->pts_body = sd_realloc(B->pts_body, (D->ns + nsurf) * sizeof *B->pts_body);
+  sb->pt0 = D->ns;
+  sb->npts = nsurf;
+  sb->pt_radius = c.r;
   for (int s = 0; s < 2; s++)
     for (int d = 0; d < 3; d++)
       sb->bbox_body[s][d] = s ? -INFINITY : INFINITY;
@@ -425,8 +429,8 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
     db->rbound = fmax(db->rbound, sqrt(dot(bf, bf)) + c.r);
     if (!c.surface[k])
       continue;
-    memcpy(D->sb + 3 * m, bf, sizeof bf);
-    D->sbody[m++] = (uint32_t)i;
+    memcpy(B->pts + 3 * m, bf, sizeof bf);
+    B->pts_body[m++] = (uint32_t)i;
   }
   D->ns += nsurf;
   sd_log_detail("%s \"%s\": P(dim %d, R %g): %zu spheres (%zu on the surface) "
@@ -531,7 +535,12 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   }
   if ((rc = check_pairs(D, err)))
     return rc;
-  D->sw = sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *D->sw);
+  sim->bodies.npts = D->ns;
+  sim->bodies.pts_world =
+      sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *sim->bodies.pts_world);
+  D->sb = sim->bodies.pts;
+  D->sw = sim->bodies.pts_world;
+  dem_place(D, sim); /* writers at t = 0 see the spheres in place */
   D->th1 = min_contact_time(D, sim);
   if (D->contact_log &&
       (rc = sd_csv_stage_open(sim, "contacts.csv", "t,body,other,overlap,fn,ft",
@@ -626,9 +635,6 @@ static void dem_uninit(sd_sim *sim, void *priv) {
   dem_history_free(&D->hist);
   dem_history_free(&D->next);
   free(D->b);
-  free(D->sb);
-  free(D->sw);
-  free(D->sbody);
   free(D->w);
 }
 

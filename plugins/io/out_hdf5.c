@@ -5,7 +5,9 @@
  *
  * Each group /step_NNNNNN holds position and velocity (n x 3, float64),
  * density and pressure (float64), kind (int8), body (int32) and id (int64),
- * with attribute "time".  The file is closed after every snapshot, so it
+ * with attribute "time".  A scene with bodies adds /step_NNNNNN/bodies:
+ * the bodies' surface spheres (position, velocity, body, radius), indexed
+ * by DIR/<file>_bodies.xdmf.  The file is closed after every snapshot, so it
  * can be opened while the run goes on, and the index is replaced
  * atomically.  On restart, snapshots later than the checkpoint are
  * dropped and the series continues.
@@ -22,7 +24,7 @@
 
 typedef struct out_hdf5 {
   char file[SD_OPT_STR_MAX];
-  char h5path[1100], xpath[1100], h5name[300];
+  char h5path[1100], xpath[1100], bxpath[1100], h5name[300];
   sd_xdmf_step *steps;
   int nsteps, cap;
   double *buf; /* n x 3 interleave buffer */
@@ -91,6 +93,8 @@ static int out_hdf5_init(sd_sim *sim, void *priv, sd_error *err) {
   snprintf(o->h5name, sizeof o->h5name, "%s.h5", o->file);
   snprintf(o->h5path, sizeof o->h5path, "%s/%s.h5", sim->out_dir, o->file);
   snprintf(o->xpath, sizeof o->xpath, "%s/%s.xdmf", sim->out_dir, o->file);
+  snprintf(o->bxpath, sizeof o->bxpath, "%s/%s_bodies.xdmf", sim->out_dir,
+           o->file);
   if (!*sim->out_dir)
     return SD_OK; /* `sphdem check`: nothing is written */
   if (sim->restarted)
@@ -130,13 +134,45 @@ static int write_vec(out_hdf5 *o, hid_t g, const char *name,
   return sd_h5_write(g, name, SD_F64, n, 3, o->buf);
 }
 
+/* The bodies' surface spheres, placed, with their material velocity. */
+static int write_bodies(out_hdf5 *o, hid_t f, const char *gname,
+                        const sd_bodies *B) {
+  char path[64];
+  snprintf(path, sizeof path, "%s/bodies", gname);
+  hid_t g = H5Gcreate2(f, path, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
+  if (g < 0)
+    return 1;
+  const size_t n = B->npts;
+  int32_t *id = sd_malloc((n ? n : 1) * sizeof *id);
+  double *rad = sd_malloc((n ? n : 1) * sizeof *rad);
+  for (size_t k = 0; k < n; k++) {
+    const sd_body *b = &B->b[B->pts_body[k]];
+    const double *x = B->pts_world + 3 * k;
+    const double r[3] = {x[0] - b->x[0], x[1] - b->x[1], x[2] - b->x[2]};
+    o->buf[3 * k] = b->v[0] + b->w[1] * r[2] - b->w[2] * r[1];
+    o->buf[3 * k + 1] = b->v[1] + b->w[2] * r[0] - b->w[0] * r[2];
+    o->buf[3 * k + 2] = b->v[2] + b->w[0] * r[1] - b->w[1] * r[0];
+    id[k] = (int32_t)B->pts_body[k];
+    rad[k] = b->pt_radius;
+  }
+  int bad = sd_h5_write(g, "position", SD_F64, n, 3, B->pts_world);
+  bad |= sd_h5_write(g, "velocity", SD_F64, n, 3, o->buf);
+  bad |= sd_h5_write(g, "body", SD_I32, n, 1, id);
+  bad |= sd_h5_write(g, "radius", SD_F64, n, 1, rad);
+  free(id);
+  free(rad);
+  H5Gclose(g);
+  return bad;
+}
+
 static int out_hdf5_run(sd_sim *sim, void *priv) {
   out_hdf5 *o = priv;
   const sd_particles *P = &sim->P;
   if (!*sim->out_dir)
     return SD_OK;
-  if (o->nbuf < 3 * P->n) {
-    o->nbuf = 3 * P->n;
+  const size_t nbuf = P->n > sim->bodies.npts ? P->n : sim->bodies.npts;
+  if (o->nbuf < 3 * nbuf) {
+    o->nbuf = 3 * nbuf;
     o->buf = sd_realloc(o->buf, o->nbuf * sizeof *o->buf);
   }
   int index = o->nsteps ? o->steps[o->nsteps - 1].index + 1 : 0;
@@ -161,16 +197,32 @@ static int out_hdf5_run(sd_sim *sim, void *priv) {
     bad |= sd_h5_write(g, "body", SD_I32, P->n, 1, sd_i32(P, SD_BODY));
     bad |= sd_h5_write(g, "id", SD_I64, P->n, 1, sd_i64(P, SD_ID));
     H5Gclose(g);
+    if (sim->bodies.npts)
+      bad |= write_bodies(o, f, gname, &sim->bodies);
   }
-  bad |= ensure_connectivity(f, P->n);
+  bad |= ensure_connectivity(f, nbuf);
   bad |= H5Fclose(f) < 0;
   if (bad)
     return sd_sim_fail(sim, SD_ERR_FAIL, "%s: writing %s failed", o->h5path,
                        gname);
   add_step(o, sim->t, P->n, index);
-  if (sd_xdmf_write(o->xpath, o->h5name, o->steps, o->nsteps) != 0)
+  if (sd_xdmf_write(o->xpath, o->h5name, o->steps, o->nsteps,
+                    &sd_xdmf_particles) != 0)
     return sd_sim_fail(sim, SD_ERR_FAIL, "%s: cannot write the index",
                        o->xpath);
+  if (sim->bodies.npts) {
+    /* Same steps, the sphere count instead of the particle count. */
+    sd_xdmf_step *bs = sd_malloc((size_t)o->nsteps * sizeof *bs);
+    for (int k = 0; k < o->nsteps; k++)
+      bs[k] =
+          (sd_xdmf_step){o->steps[k].t, sim->bodies.npts, o->steps[k].index};
+    int brc =
+        sd_xdmf_write(o->bxpath, o->h5name, bs, o->nsteps, &sd_xdmf_bodies);
+    free(bs);
+    if (brc != 0)
+      return sd_sim_fail(sim, SD_ERR_FAIL, "%s: cannot write the index",
+                         o->bxpath);
+  }
   return SD_OK;
 }
 
@@ -186,7 +238,7 @@ const sd_stage sd_stage_out_hdf5 = {
     .name = "out.hdf5",
     .description = "particle snapshots in HDF5 with an XDMF index (ParaView "
                    "time series): position, velocity, density, pressure, "
-                   "kind, body, id",
+                   "kind, body, id; bodies' surface spheres beside them",
     .options = out_hdf5_options,
     .priv_size = sizeof(out_hdf5),
     .phases = 1u << SD_PHASE_OUTPUT,
