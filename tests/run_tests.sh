@@ -166,7 +166,7 @@ echo "== DEM bodies (no fluid): Chung & Ooi 1-4, rest, incline, momentum"
 # Tolerances are the (1 % Hertz; 1 % restitution; 2 deg, 0.03 for
 # the oblique impact); the runs here are the same cases as make validate,
 # some shortened in time.  Physical targets, not measured figures.
-CHECK="$PY tests/check_dem.py"
+CHECK="$PY tools/dem_check.py"
 run "dem/T1 glass run" "$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/t1g" --quiet
 run "dem/T1 glass vs Hertz" $CHECK hertz "$TMP/t1g" 274e-6 10.7e3 40.3e-6 0.01
 run "dem/T1 limestone run" "$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/t1l" --quiet \
@@ -192,6 +192,19 @@ run "dem/incline 30 deg: a = g (sin - mu cos)" $CHECK accel "$TMP/i30" 1.08194 0
 run "dem/sphere rolls down 30 deg" "$SD" run cases/dem/incline.json --out "$TMP/r30" --quiet --set 'physics.gravity=[4.905,0,-8.49571]' \
   --set bodies[0].shape=sphere --set bodies[0].radius=0.075 --set bodies[0].dim=1
 run "dem/sphere: a = 5/7 g sin" $CHECK accel "$TMP/r30" 3.50357 0.02
+# Hard cases: no contact may add energy (the probe counts kinetic,
+# gravitational and contact elastic energy: it may only fall, to round-off).
+run "dem/nudged cube run" "$SD" run cases/dem/cube_rest.json --set time.end=0.5 --out "$TMP/nu" --quiet --set 'bodies[0].velocity=[0.1,0,0]'
+# friction always opposes slip: it stops after v^2 / (2 mu g) = 1.2742 mm (mu 0.4)
+run "dem/nudged cube stops" $CHECK stops "$TMP/nu" 1.2742e-3 0.02
+run "dem/nudged cube: energy never rises" $CHECK energy "$TMP/nu" 1e-12
+run "dem/egg-box slide run" "$SD" run tests/cases/dem_slide_over.json --out "$TMP/so" --quiet
+run "dem/egg-box slide: energy never rises" $CHECK energy "$TMP/so" 1e-12
+run "dem/egg-box slide: no hop (< 1 mm)" $CHECK nohop "$TMP/so" 1 1e-3
+run "dem/misaligned stack run" "$SD" run cases/dem/stack3_rest.json --set time.end=1 --out "$TMP/ms" --quiet \
+  --set 'bodies[1].axis=[0,0,1]' --set bodies[1].angle_deg=10
+run "dem/misaligned stack: energy never rises" $CHECK energy "$TMP/ms" 1e-12
+run "dem/stack of 3: energy never rises" $CHECK energy "$TMP/s3" 1e-12
 run "dem/two bodies collide run" "$SD" run tests/cases/dem_two_cubes.json --out "$TMP/tc" --quiet
 run "dem/two bodies: momentum to 1e-10" $CHECK momentum "$TMP/tc" 1e-10
 # Restart: contact history (the V2 state hooks) continues bit for bit.

@@ -75,9 +75,10 @@ typedef struct dem_state {
   dem_wall *w;
 
   dem_history hist,
-      next;   /**< springs of the last evaluation, the one being built */
-  double th1; /**< min Hertz contact time at a closing speed of 1 m/s */
-  int primed; /**< forces of the current pose are known */
+      next;         /**< springs of the last evaluation, the one being built */
+  double th1;       /**< min Hertz contact time at a closing speed of 1 m/s */
+  int primed;       /**< forces of the current pose are known */
+  double e_elastic; /**< energy stored in the open contacts (J) */
   int energy_col;
   FILE *log;
   size_t n_substeps; /**< sub-steps taken so far (summary) */

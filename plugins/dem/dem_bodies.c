@@ -36,7 +36,7 @@ static const sd_option dem_options[] = {
       offsetof(dem_state, v_ref), 1.0, 1e-6, 1e4, 0, NULL, {0}},
     {"contact_log", "write contacts.csv: every open contact at every sub-step (small cases only)", "", SD_OPT_BOOL,
       offsetof(dem_state, contact_log), 0, 0, 1, 0, NULL, {0}},
-    {"energy_probe", "if set, a probes.csv column of that name: kinetic + gravitational energy of the bodies", "J", SD_OPT_STRING,
+    {"energy_probe", "if set, a probes.csv column of that name: kinetic + gravitational energy of the bodies + elastic energy of their contacts", "J", SD_OPT_STRING,
       offsetof(dem_state, energy_probe), 0, 0, 0, 0, "", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
@@ -475,29 +475,57 @@ static int check_pairs(const dem_state *D, sd_error *err) {
   return SD_OK;
 }
 
-/* Shortest Hertz contact time at a closing speed of 1 m/s over every pair
- * a body can form (other bodies, walls), with the body masses as m*. */
+/* Most spheres of body b that can touch one plane at once: the largest
+ * face layer (surface spheres within r/2 of an extreme of the body frame). */
+static size_t face_spheres(const sd_sim *sim, size_t i) {
+  const sd_body *b = &sim->bodies.b[i];
+  const double *p = sim->bodies.pts + 3 * b->pt0, r = b->pt_radius;
+  size_t best = 1;
+  for (int d = 0; d < 3; d++)
+    for (int s = 0; s < 2; s++) {
+      const double ext = b->bbox_body[s][d] + (s ? -r : r);
+      size_t n = 0;
+      for (size_t k = 0; k < b->npts; k++)
+        n += fabs(p[3 * k + d] - ext) < 0.5 * r;
+      best = n > best ? n : best;
+    }
+  return best;
+}
+
+/*
+ * Shortest Hertz contact time at a closing speed of 1 m/s over every pair a
+ * body can form (other bodies, walls), with the body masses as m*.  A flat
+ * face lands on N spheres at once: N contacts in parallel oscillate like
+ * one with N times the stiffness, whose contact time is N^(-2/5) shorter
+ * (t_H goes as (m* over K)^(2/5)).  Without that factor a 16^3 cube landing
+ * flat (N = 256) had 5 sub-steps per collective contact and gained energy
+ * (tests/cases/dem_slide_over.json).  N: the smaller of the two faces.
+ */
 static double min_contact_time(const dem_state *D, const sd_sim *sim) {
   double th = INFINITY;
   for (size_t i = 0; i < D->nb; i++) {
     const dem_body *a = &D->b[i];
     const double ma = sim->bodies.b[i].mass;
+    const double na = (double)face_spheres(sim, i);
     for (int w = 0; w < D->nw; w++) {
       hm_pair p =
           hm_pair_make(&D->mat[a->mat], &D->mat[D->w[w].mat], a->r, 0, ma, 0);
-      th = fmin(th, hm_contact_time(&p, 1.0));
+      th = fmin(th, hm_contact_time(&p, 1.0) * pow(na, -0.4));
     }
     for (size_t j = i + 1; j < D->nb; j++) {
       hm_pair p = hm_pair_make(&D->mat[a->mat], &D->mat[D->b[j].mat], a->r,
                                D->b[j].r, ma, sim->bodies.b[j].mass);
-      th = fmin(th, hm_contact_time(&p, 1.0));
+      const double n = fmin(na, (double)face_spheres(sim, j));
+      th = fmin(th, hm_contact_time(&p, 1.0) * pow(n, -0.4));
     }
   }
   return th;
 }
 
+/* Kinetic + gravitational energy of the bodies + elastic energy in their
+ * contacts: without fluid it may only fall (damping, friction). */
 static double energy(const dem_state *D, const sd_sim *sim) {
-  double e = 0;
+  double e = D->e_elastic;
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
     e += 0.5 * b->mass * dot(b->v, b->v) + 0.5 * dot(b->w, D->b[i].L) -
@@ -540,20 +568,26 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
       sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *sim->bodies.pts_world);
   D->sb = sim->bodies.pts;
   D->sw = sim->bodies.pts_world;
-  dem_place(D, sim); /* writers at t = 0 see the spheres in place */
   D->th1 = min_contact_time(D, sim);
-  if (D->contact_log &&
-      (rc = sd_csv_stage_open(sim, "contacts.csv", "t,body,other,overlap,fn,ft",
-                              &D->log, err)))
-    return rc;
   D->energy_col = -1;
   if (*D->energy_probe &&
       (D->energy_col = sd_sim_add_probe(sim, D->energy_probe)) < 0)
     return sd_error_set(err, SD_ERR_INPUT,
                         "energy_probe = \"%s\": the probe name is taken",
                         D->energy_probe);
+  /* Place the spheres and evaluate the contacts of the initial pose, so
+   * that writers and the energy at t = 0 see them.  A restart replaces the
+   * pose afterwards: then the saved state (dem_load) or the first run
+   * evaluates them again.  (The log opens after: no row for t = 0.) */
+  dem_place(D, sim);
+  dem_contacts(D, sim, 0.0, sim->t);
+  D->primed = !sim->restarted;
   if (D->energy_col >= 0)
     sim->probe_value[D->energy_col] = energy(D, sim);
+  if (D->contact_log &&
+      (rc = sd_csv_stage_open(sim, "contacts.csv", "t,body,other,overlap,fn,ft",
+                              &D->log, err)))
+    return rc;
   return SD_OK;
 }
 

@@ -149,6 +149,13 @@ static void contact_force(dem_state *D, const hm_pair *p, uint64_t key,
     memcpy(s->xi, old->xi, sizeof s->xi);
   double Ft[3];
   hm_tangential_force(p, delta, Fn, n, vt, h, s->xi, Ft);
+  /* Elastic energy stored in the contact (for the energy balance, when
+   * asked): Hertz (8/15) E* sqrt(R*) delta^(5/2), spring k_t |xi|^2 / 2. */
+  if (D->energy_col >= 0) {
+    const double sd = sqrt(p->Rstar * delta);
+    D->e_elastic += (8.0 / 15.0) * p->Estar * sd * delta * delta +
+                    4.0 * p->Gstar * sd * dot(s->xi, s->xi);
+  }
   for (int d = 0; d < 3; d++)
     F[d] = Fn * n[d] + Ft[d];
   *fn_out = Fn;
@@ -331,6 +338,7 @@ void dem_contacts(dem_state *D, sd_sim *sim, double h, double t) {
     memset(D->b[i].T, 0, sizeof D->b[i].T);
   }
   dem_history_reset(&D->next, D->hist.n);
+  D->e_elastic = 0;
   for (size_t i = 0; i < D->nb; i++) {
     const dem_body *b = &D->b[i];
     const sd_body *sb = &sim->bodies.b[i];
