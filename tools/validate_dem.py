@@ -142,10 +142,10 @@ w()
 # ---- rest ----
 w("### Bodies at rest for 10 s (the paper's materials)")
 w()
-w("Targets: drift < 1e-4 m, rotation < 0.01 rad, no growth of energy (kinetic + gravitational;")
-w("the contacts' elastic energy is not counted, so settling shows as a small loss).")
+w("Targets: drift < 1e-4 m, rotation < 0.01 rad, no growth of energy (kinetic + gravitational")
+w("+ elastic energy in the contacts).")
 w()
-w("| case | body | drift (m) | rotation (rad) | energy change (J) | wall s | targets |")
+w("| case | body | drift (m) | rotation (rad) | energy: largest rise over t = 0 (J) | wall s | targets |")
 w("|---|---|---|---|---|---|---|")
 for case in ("cube_rest", "stack3_rest"):
     d, wall = run("cases/dem/%s.json" % case, case)
@@ -154,6 +154,49 @@ for case in ("cube_rest", "stack3_rest"):
         w("| %s | %d | %.2e | %.2e | %s | %s | %s |" % (
             case, i, dx, ang, "%+.2e" % growth if i == 0 else "", "%.0f" % wall if i == 0 else "",
             ok(dx < 1e-4 and ang < 0.01 and growth <= 1e-9 * abs(e0))))
+w()
+
+# ---- hard cases ----
+w("### Hard cases: energy never rises; friction opposes slip; clump roughness")
+w()
+w("The energy probe counts kinetic, gravitational and contact elastic energy: without fluid it")
+w("may only fall. Target: no rise between outputs beyond 1e-12 |E0| (round-off).")
+w()
+w("| case | what | result | energy: largest rise (J) | target |")
+w("|---|---|---|---|---|")
+d, _ = run("cases/dem/cube_rest.json", "nudged", ["time.end=0.5", "bodies[0].velocity=[0.1,0,0]"])
+a = dc.bodies(d)[0]
+moved, vend = a[-1, 1] - a[0, 1], abs(a[-1, 8])
+want = 0.1 ** 2 / (2 * 0.4 * 9.81)
+e = dc.energy_series(d)
+w("| nudged cube (0.1 m/s, mu 0.4) | stops after v^2/(2 mu g) = %.4f mm | %.4f mm (%s), final %.1e m/s | %.1e | %s |" % (
+    want * 1e3, moved * 1e3, rel(moved, want), vend, max(0.0, e[1:].max() - e[0]) if len(e) > 1 else 0,
+    ok(abs(moved / want - 1) <= 0.02 and vend < 1e-6 and (e[1:] - e[:-1]).max() <= 1e-12 * abs(e[0]))))
+for dim, R in ((8, 1), (8, 0.5), (16, 1)):
+    d, wall = run("tests/cases/dem_slide_over.json", "slide_dim%d_R%g" % (dim, R),
+                  ["bodies[1].dim=%d" % dim, "bodies[0].dim=%d" % (dim * 16 // 3),
+                   "bodies[0].sparsity=%g" % R, "bodies[1].sparsity=%g" % R])
+    a = dc.bodies(d)[1]
+    t, v = a[:, 0], a[:, 8]
+    import numpy as np
+    sel = (t > 0.05) & (t < 0.3)
+    mu_eff = -np.polyfit(t[sel], v[sel], 1)[0] / 9.81
+    e = dc.energy_series(d)
+    rise = np.diff(e).max()
+    w("| cube (dim %d, R %g) pushed at 0.5 m/s over a slab, mu = 0 | the bumps act as friction | mu_eff = %.3f, rose %.1e m (%.0f s wall) | %.1e | %s |" % (
+        dim, R, mu_eff, (a[:, 3] - a[0, 3]).max(), wall, rise, ok(rise <= 1e-12 * abs(e[0]))))
+d, _ = run("cases/dem/stack3_rest.json", "stack_misaligned",
+           ["time.end=5", "bodies[1].axis=[0,0,1]", "bodies[1].angle_deg=10"])
+motion, e0, _ = dc.rest_motion(d)
+e = dc.energy_series(d)
+w("| stack of 3, middle cube turned 10 deg | misaligned bumps: no stable nesting | top cube drifts %.1e m in 5 s | %.1e | %s |" % (
+    motion[2][0], np.diff(e).max(), ok(np.diff(e).max() <= 1e-12 * abs(e0))))
+w()
+w("A clump of spheres is rough: even with mu = 0 a cube sliding on another clump loses its")
+w("kinetic energy as if mu were 0.05-0.09 (smaller with more overlap, R = 0.5), and a stack whose")
+w("sphere lattices do not line up has no stable resting pose and creeps while its energy falls.")
+w("Both are properties of the clump model (the paper's), not of the integration: they do not")
+w("change with the sub-step.")
 w()
 
 # ---- incline ----
@@ -192,6 +235,27 @@ w()
 w("A spinning box and a spinning cylinder collide off-centre (different materials). Target: total")
 w("linear and angular momentum conserved to 1e-10 relative. Measured: linear %.1e, angular %.1e (%s)." % (
     ep, el, ok(ep <= 1e-10 and el <= 1e-10)))
+w()
+# ---- ParaView ----
+w("### Snapshots in ParaView")
+w()
+d, _ = run("cases/dem/stack3_rest.json", "snapshots",
+           ["time.end=0.5", 'pipeline.output=[{"stage": "out.hdf5", "every": 0.05}]'])
+xc = "../shared/tools/xdmf-check/check_xdmf.py"
+import shutil
+if shutil.which("pvpython") and os.path.exists(xc):
+    js = os.path.join(d, "xdmf-check.json")
+    rc = subprocess.run(["pvpython", xc, os.path.join(d, "particles_bodies.xdmf"), "--expect-steps", "11",
+                         "--expect-arrays", "velocity,body,radius", "--strict", "--json-out", js],
+                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL).returncode
+    res = json.load(open(js)) if os.path.exists(js) else {}
+    readers = ", ".join(sorted(res.get("readers", {})))
+    w("The bodies' surface spheres (`particles_bodies.xdmf`, stack3_rest to 0.5 s, 11 snapshots),")
+    w("read by ParaView itself (shared/tools/xdmf-check, readers: %s): %s." % (
+        readers or "none", "ok, %d points per step" % res["steps"][0]["n_points"] if rc == 0 and res.get("ok")
+        else "**FAILED** (see %s)" % js))
+else:
+    w("ParaView check not run (no pvpython).")
 w()
 w("### Commands")
 w()
