@@ -129,6 +129,21 @@ static void print_stage(const sd_stage *s, void *ctx) {
     printf("%s  [%s]\n    %s\n", s->name, phases, s->description);
     sd_options_print(s->options, 0, "      ");
   }
+  const sd_stage_section *sec = s->version >= SD_STAGE_V2 ? s->sections : NULL;
+  for (; sec && sec->key; sec++) {
+    const char *shape = strcmp(sec->form, "map") == 0
+                            ? "an object of named entries {\"NAME\": {...}}"
+                            : "a list of entries [{...}, ...]";
+    if (md) {
+      printf("\nCase section `%s` (read by `%s`): %s; %s. Keys of an "
+             "entry:\n\n",
+             sec->key, s->name, sec->help, shape);
+      sd_options_print(sec->options, 1, "");
+    } else {
+      printf("    case section \"%s\": %s; %s\n", sec->key, sec->help, shape);
+      sd_options_print(sec->options, 0, "        ");
+    }
+  }
 }
 
 static void print_integrator(const sd_integrator *s, void *ctx) {

@@ -54,6 +54,15 @@ enum {
                                   sim->bodies; a case with bodies needs one */
 };
 
+/** A top-level section of the case a stage reads itself (V2): documented
+ *  with the stage by `sphdem plugins`. */
+typedef struct sd_stage_section {
+  const char *key;          /**< top-level key, e.g. "bodies" */
+  const char *form;         /**< how the entries sit: "list" or "map" */
+  const char *help;         /**< one line */
+  const sd_option *options; /**< the keys of one entry */
+} sd_stage_section;
+
 typedef struct sd_stage {
   int version;              /**< SD_STAGE_V1 */
   const char *name;         /**< "group.name", lowercase, stable */
@@ -76,6 +85,8 @@ typedef struct sd_stage {
   size_t (*state_size)(const struct sd_sim *sim, const void *priv);
   void (*save)(const struct sd_sim *sim, const void *priv, double *out);
   int (*load)(struct sd_sim *sim, void *priv, const double *in, size_t n);
+  /** Case sections this stage reads (NULL-key terminated, or NULL). */
+  const sd_stage_section *sections;
 } sd_stage;
 
 /**

@@ -722,6 +722,14 @@ static int dem_load(sd_sim *sim, void *priv, const double *in, size_t n) {
   return SD_OK;
 }
 
+static const sd_stage_section dem_sections[] = {
+    {"materials", "map", "contact materials (mixing: see hertz_mindlin.h)",
+     material_table},
+    {"bodies", "list", "rigid bodies, each a clump of spheres P(dim, R)",
+     body_table},
+    {"walls", "list", "analytic walls the bodies touch", wall_table},
+    {NULL, NULL, NULL, NULL}};
+
 const sd_stage sd_stage_dem_bodies = {
     .version = SD_STAGE_V2,
     .name = "dem.bodies",
@@ -738,4 +746,5 @@ const sd_stage sd_stage_dem_bodies = {
     .state_size = dem_state_size,
     .save = dem_save,
     .load = dem_load,
+    .sections = dem_sections,
 };
