@@ -205,6 +205,8 @@ run "dem/misaligned stack run" "$SD" run cases/dem/stack3_rest.json --set time.e
   --set 'bodies[1].axis=[0,0,1]' --set bodies[1].angle_deg=10
 run "dem/misaligned stack: energy never rises" $CHECK energy "$TMP/ms" 1e-12
 run "dem/stack of 3: energy never rises" $CHECK energy "$TMP/s3" 1e-12
+err=$("$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/esc" --quiet --set 'bodies[0].velocity=[2000,0,0]' 2>&1); rc=$?
+[ $rc -eq 3 ] && printf '%s' "$err" | grep -qF "left the domain" && [ -f "$TMP/esc/checkpoint.h5" ] && ok "dem/a body leaving the domain: exit 3" || ko "dem/a body leaving the domain: exit 3" "$rc $err"
 run "dem/two bodies collide run" "$SD" run tests/cases/dem_two_cubes.json --out "$TMP/tc" --quiet
 run "dem/two bodies: momentum to 1e-10" $CHECK momentum "$TMP/tc" 1e-10
 # Restart: contact history (the V2 state hooks) continues bit for bit.
