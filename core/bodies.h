@@ -31,6 +31,7 @@ typedef struct sd_body {
   double t_fluid[3]; /**< torque about the centre of mass (N m) */
   size_t pt0, npts;  /**< its surface points in sd_bodies */
   double pt_radius;  /**< their radius (m) */
+  double pt_volume;  /**< volume each stands for (lattice cell, m^3) */
 } sd_body;
 
 /**

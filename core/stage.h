@@ -47,11 +47,15 @@ typedef enum sd_phase {
 
 /** sd_stage.flags */
 enum {
-  SD_STAGE_PROBE = 1u << 0,  /**< computes a probe column named by the
-                                  instance name (output phase) */
-  SD_STAGE_BODIES = 1u << 1, /**< reads the case's "bodies" (and
-                                  "materials", "walls") and fills
-                                  sim->bodies; a case with bodies needs one */
+  SD_STAGE_PROBE = 1u << 0,          /**< computes a probe column named by the
+                                          instance name (output phase) */
+  SD_STAGE_BODIES = 1u << 1,         /**< reads the case's "bodies" (and
+                                          "materials", "walls") and fills
+                                          sim->bodies; a case with bodies needs one */
+  SD_STAGE_BODY_PARTICLES = 1u << 2, /**< needs the bodies' boundary
+                                          particles (kind SD_KIND_BODY) in
+                                          the store: the body stage makes
+                                          them */
 };
 
 /** A top-level section of the case a stage reads itself (V2): documented

@@ -218,6 +218,21 @@ run "dem/snapshots with bodies run" "$SD" run cases/dem/stack3_rest.json --set t
   --set 'pipeline.output=[{"stage": "out.hdf5", "every": 0.05}]'
 run "dem/snapshots: bodies index matches HDF5" "$PY" tests/check_output.py xdmf "$TMP/dh" particles_bodies.xdmf
 
+echo "== coupling: fluid and bodies"
+# Newton's third law pair by pair: with the symplectic integrator the
+# fluid's and the body's momentum change by the same midpoint force, so
+# the total is conserved to round-off (measured 1.5e-15 and 7e-16 of M V0).
+FM=tests/cases/fsi_momentum.json
+run "fsi/momentum: boundary particles run" "$SD" run $FM --out "$TMP/fmb" --quiet
+run "fsi/momentum: boundary particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmb" 1e-12
+run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
+run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
+run "fsi/1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fm1' --quiet --threads 1 && cmp '$TMP/fm1/bodies.csv' '$TMP/fmb/bodies.csv'"
+run "fsi/restart: stop at step 60" "$SD" run $FM --out "$TMP/fmr" --quiet --max-steps 60
+run "fsi/restart: continue" "$SD" run --restart "$TMP/fmr/checkpoint.h5" --out "$TMP/fmr" --quiet
+run "fsi/restart: bodies.csv equal" cmp "$TMP/fmr/bodies.csv" "$TMP/fmb/bodies.csv"
+run "fsi/restart: probes.csv equal" cmp "$TMP/fmr/probes.csv" "$TMP/fmb/probes.csv"
+
 echo
 echo "$pass passed, $failn failed"
 [ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

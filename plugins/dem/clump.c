@@ -38,7 +38,7 @@ void dem_shape_bbox(const dem_shape *s, double lo[3], double hi[3]) {
 
 /* Depth of p inside the shape: the distance to the surface, negative
  * outside (for box and cylinder exact inside, a lower bound outside). */
-static double shape_depth(const dem_shape *s, const double p[3]) {
+double dem_shape_depth(const dem_shape *s, const double p[3]) {
   switch (s->type) {
   case DEM_SHAPE_BOX: {
     double m = INFINITY;
@@ -65,6 +65,35 @@ static double shape_inradius(const dem_shape *s) {
   double m = INFINITY;
   for (int d = 0; d < 3; d++)
     m = fmin(m, 0.5 * (hi[d] - lo[d]));
+  return m;
+}
+
+size_t dem_shape_lattice(const dem_shape *s, double dp, double depth,
+                         double **pts, double *cell_volume) {
+  double lo[3], hi[3], step[3];
+  int n[3];
+  dem_shape_bbox(s, lo, hi);
+  for (int d = 0; d < 3; d++) {
+    n[d] = (int)fmax(1.0, (double)lround((hi[d] - lo[d]) / dp));
+    step[d] = (hi[d] - lo[d]) / n[d];
+  }
+  *cell_volume = step[0] * step[1] * step[2];
+  size_t m = 0, cap = 64;
+  double *p = sd_malloc(3 * cap * sizeof *p);
+  for (int k = 0; k < n[2]; k++)
+    for (int j = 0; j < n[1]; j++)
+      for (int i = 0; i < n[0]; i++) {
+        const double q[3] = {lo[0] + (i + 0.5) * step[0],
+                             lo[1] + (j + 0.5) * step[1],
+                             lo[2] + (k + 0.5) * step[2]};
+        const double dq = dem_shape_depth(s, q);
+        if (dq <= 0 || dq >= depth)
+          continue;
+        if (m == cap)
+          p = sd_realloc(p, 3 * (cap *= 2) * sizeof *p);
+        memcpy(p + 3 * m++, q, sizeof q);
+      }
+  *pts = p;
   return m;
 }
 
@@ -105,7 +134,7 @@ int dem_clump_build(const dem_shape *s, int dim, double sparsity,
         const double p[3] = {x0[0] + i * step[0], x0[1] + j * step[1],
                              x0[2] + k * step[2]};
         const size_t idx = ((size_t)k * n[1] + j) * n[0] + i;
-        in[idx] = shape_depth(s, p) >= r - tol;
+        in[idx] = dem_shape_depth(s, p) >= r - tol;
         count += in[idx];
       }
   if (!count) {

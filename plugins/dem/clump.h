@@ -56,6 +56,20 @@ typedef struct dem_massprops {
 
 void dem_shape_bbox(const dem_shape *s, double lo[3], double hi[3]);
 
+/** Depth of p inside the shape: distance to its surface, negative outside
+ *  (box and cylinder: exact inside, a lower bound outside). */
+double dem_shape_depth(const dem_shape *s, const double p[3]);
+
+/**
+ * Boundary particles of a shape for the fluid: a lattice of spacing about
+ * dp (adjusted to divide the bounding box exactly) at (i + 1/2) spacing
+ * from its faces, the points inside the shape within `depth` of its
+ * surface.  Returns their number; centres in *pts (n x 3, shape frame,
+ * malloc'd) and the volume of one lattice cell in *cell_volume.
+ */
+size_t dem_shape_lattice(const dem_shape *s, double dp, double depth,
+                         double **pts, double *cell_volume);
+
 /** Build P(dim, R).  Errors (no sphere fits) name `path`. */
 int dem_clump_build(const dem_shape *s, int dim, double sparsity,
                     const char *path, dem_clump *c, sd_error *err);

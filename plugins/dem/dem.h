@@ -74,6 +74,14 @@ typedef struct dem_state {
   int nw;
   dem_wall *w;
 
+  /* Boundary particles for the fluid (only when a coupling stage asks):
+   * their offset in the body frame is the field f_offset.  bp holds them
+   * while the bodies are built. */
+  int f_offset;
+  double *bp, bp_mass;
+  int32_t *bp_body;
+  size_t nbp;
+
   dem_history hist,
       next;         /**< springs of the last evaluation, the one being built */
   double th1;       /**< min Hertz contact time at a closing speed of 1 m/s */

@@ -110,6 +110,8 @@ static const sd_option wall_table[] = {
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
+static void place_particles(const dem_state *D, sd_sim *sim);
+
 static int find_material(const dem_state *D, const char *name, const char *path,
                          sd_error *err) {
   for (int k = 0; k < D->nmat; k++)
@@ -320,6 +322,92 @@ static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
   }
 }
 
+/*
+ * What a body means for the fluid: the fluid particles inside it (or
+ * closer than dp/2 to its surface) are removed, as a generator of the
+ * initial state would; and when a coupling stage asks for them, boundary
+ * particles on a dp lattice fill the body to the depth of the kernel
+ * support (as DBC walls), kept in D->bp until all bodies are built.
+ * qc, pos: the shape's rotation and origin in the world; R0, com: its
+ * principal frame and centre of mass in the shape frame.
+ */
+static void fluid_and_particles(dem_state *D, sd_sim *sim,
+                                const dem_shape *shape, const double qc[4],
+                                const double pos[3], const double R0[3][3],
+                                const double com[3], size_t i) {
+  sd_particles *P = &sim->P;
+  double Rc[3][3];
+  q_to_mat(qc, Rc);
+  const int8_t *kind = sd_i8(P, SD_KINDF);
+  unsigned char *keep = sd_malloc(P->n ? P->n : 1);
+  size_t removed = 0;
+  for (size_t k = 0; k < P->n; k++) {
+    keep[k] = 1;
+    if (kind[k] != SD_KIND_FLUID)
+      continue;
+    double d[3], ps[3];
+    for (int a = 0; a < 3; a++)
+      d[a] = sd_f64(P, SD_POS, a)[k] - pos[a];
+    mat_tvec(Rc, d, ps);
+    /* A particle exactly dp/2 outside stays (round-off must not decide:
+     * one side of a symmetric scene would lose its row, the other not). */
+    if (dem_shape_depth(shape, ps) > -(0.5 - 1e-6) * sim->dp) {
+      keep[k] = 0;
+      removed++;
+    }
+  }
+  if (removed) {
+    sd_particles_compact(P, keep);
+    sd_log_detail("bodies[%zu]: %zu fluid particles inside it removed", i,
+                  removed);
+  }
+  free(keep);
+  if (D->f_offset < 0)
+    return;
+  /* Kernel support 2h deep, as the DBC walls' default layers. */
+  double *pts, cellv;
+  const size_t n =
+      dem_shape_lattice(shape, sim->dp, 2.0 * sim->h, &pts, &cellv);
+  D->bp = sd_realloc(D->bp, 3 * (D->nbp + n) * sizeof *D->bp);
+  D->bp_body = sd_realloc(D->bp_body, (D->nbp + n) * sizeof *D->bp_body);
+  D->bp_mass = sim->rho0 * cellv;
+  for (size_t k = 0; k < n; k++) {
+    double rel[3];
+    for (int a = 0; a < 3; a++)
+      rel[a] = pts[3 * k + a] - com[a];
+    mat_tvec(R0, rel, D->bp + 3 * (D->nbp + k));
+    D->bp_body[D->nbp + k] = (int32_t)i;
+  }
+  D->nbp += n;
+  free(pts);
+}
+
+/* Append the pending boundary particles of all bodies to the store. */
+static void add_body_particles(dem_state *D, sd_sim *sim) {
+  sd_particles *P = &sim->P;
+  const size_t n0 = P->n;
+  int64_t next_id = 0;
+  for (size_t k = 0; k < n0; k++)
+    next_id =
+        sd_i64(P, SD_ID)[k] >= next_id ? sd_i64(P, SD_ID)[k] + 1 : next_id;
+  sd_particles_resize(P, n0 + D->nbp);
+  for (size_t k = 0; k < D->nbp; k++) {
+    const size_t m = n0 + k;
+    for (int a = 0; a < 3; a++)
+      sd_f64(P, D->f_offset, a)[m] = D->bp[3 * k + a];
+    sd_f64(P, SD_RHO, 0)[m] = sim->rho0;
+    sd_f64(P, SD_MASS, 0)[m] = D->bp_mass;
+    sd_i8(P, SD_KINDF)[m] = SD_KIND_BODY;
+    sd_i32(P, SD_BODY)[m] = D->bp_body[k];
+    sd_i64(P, SD_ID)[m] = next_id + (int64_t)k;
+  }
+  sd_log_detail("dem.bodies: %zu boundary particles on the bodies", D->nbp);
+  free(D->bp);
+  free(D->bp_body);
+  D->bp = NULL;
+  D->bp_body = NULL;
+}
+
 /* Build one body: clump, mass properties, principal frame, initial pose. */
 static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
                       size_t i, sd_error *err) {
@@ -365,7 +453,6 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
     dem_clump_union_mass(&c, rho_calc, &mp);
   else
     dem_shape_mass(&shape, rho_calc, &mp);
-  dem_mesh_free(&shape.mesh);
   if (o.mass > 0) { /* a prescribed mass scales density and inertia */
     const double f = o.mass / mp.mass;
     mp.mass = o.mass;
@@ -440,6 +527,9 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
                 o.mass_from ? "exact shape" : "union of spheres", Ip[0], Ip[1],
                 Ip[2]);
   dem_clump_free(&c);
+  sb->pt_volume = pow(L / dim, 3);
+  fluid_and_particles(D, sim, &shape, qc, o.position, R0, mp.com, i);
+  dem_mesh_free(&shape.mesh);
   return SD_OK;
 }
 
@@ -550,6 +640,16 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   int rc = read_materials(D, json, err);
   if (rc || (rc = read_walls(D, sim, json, err)))
     return rc;
+  /* Boundary particles only if a coupling stage in the pipeline uses them. */
+  D->f_offset = -1;
+  for (int ph = 0; ph < SD_NPHASES; ph++)
+    for (int k = 0; k < sim->npipe[ph]; k++)
+      if (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES)
+        D->f_offset = 0;
+  if (D->f_offset == 0 &&
+      (D->f_offset = sd_particles_add_field(&sim->P, "body.offset", SD_F64, 3,
+                                            SD_FIELD_CHECKPOINT)) < 0)
+    return sd_error_set(err, SD_ERR_FAIL, "dem.bodies: cannot add a field");
   D->nb = (size_t)cJSON_GetArraySize(bs);
   sim->bodies.n = D->nb;
   sim->bodies.b = sd_calloc(D->nb, sizeof(sd_body));
@@ -563,6 +663,10 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   }
   if ((rc = check_pairs(D, err)))
     return rc;
+  if (D->f_offset >= 0) {
+    add_body_particles(D, sim);
+    place_particles(D, sim);
+  }
   sim->bodies.npts = D->ns;
   sim->bodies.pts_world =
       sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *sim->bodies.pts_world);
@@ -589,6 +693,44 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
                               &D->log, err)))
     return rc;
   return SD_OK;
+}
+
+/* The bodies' boundary particles follow the rigid motion exactly (NOTES.md
+ * sec. 6b): x = X + R(q) s, v = V + omega x (x - X); placed, not
+ * integrated, so they cannot drift from the body. */
+static void place_particles(const dem_state *D, sd_sim *sim) {
+  if (D->f_offset < 0)
+    return;
+  sd_particles *P = &sim->P;
+  const size_t nb = sim->bodies.n;
+  double(*R)[3][3] = sd_malloc((nb ? nb : 1) * sizeof *R);
+  for (size_t b = 0; b < nb; b++)
+    q_to_mat(sim->bodies.b[b].q, R[b]);
+  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
+  const int32_t *restrict body = sd_i32(P, SD_BODY);
+  double *x[3], *v[3];
+  const double *s[3];
+  for (int d = 0; d < 3; d++) {
+    x[d] = sd_f64(P, SD_POS, d);
+    v[d] = sd_f64(P, SD_VEL, d);
+    s[d] = sd_f64(P, D->f_offset, d);
+  }
+#pragma omp parallel for schedule(static)
+  for (size_t i = 0; i < P->n; i++) {
+    if (kind[i] != SD_KIND_BODY)
+      continue;
+    const sd_body *b = &sim->bodies.b[body[i]];
+    const double sb[3] = {s[0][i], s[1][i], s[2][i]};
+    double r[3], wr[3];
+    mat_vec(R[body[i]], sb, r);
+    cross(b->w, r, wr);
+    for (int d = 0; d < 3; d++) {
+      x[d][i] = b->x[d] + r[d];
+      v[d][i] = b->v[d] + wr[d];
+    }
+  }
+  free(R);
+  sim->grid_fresh = 0;
 }
 
 /* Half a kick: V += h/2 (F/M + g), L += h/2 T, with fluid loads. */
@@ -640,6 +782,7 @@ static int dem_run(sd_sim *sim, void *priv) {
     kick(D, sim, 0.5 * h);
   }
   D->n_substeps += (size_t)nsub;
+  place_particles(D, sim);
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
     for (int d = 0; d < 3; d++)

@@ -141,8 +141,14 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
       const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
       if (kind[i] != SD_KIND_FLUID) {
         /* DBC: a boundary particle's density follows continuity over its
-         * fluid neighbours only (the first part of each cell). */
-        double D = 0;
+         * fluid neighbours only (the first part of each cell).  A body's
+         * particle also takes the mirror of each fluid neighbour's
+         * momentum term (NOTES.md sec. 6b): m_b a_b = -m_f a_f pair by
+         * pair, so the fluid's force on the body is sum m_b a_b
+         * (fsi.boundary_particles) and Newton's third law holds. */
+        const int body_i = kind[i] == SD_KIND_BODY;
+        const double pi2 = prho2[i];
+        double D = 0, fx = 0, fy = 0, fz = 0;
         for (int k = 0; k < nr; k++)
           for (size_t cc = rf[k]; cc <= rl[k]; cc++) {
             const size_t j1 = sd_grid_fluid_end(g, cc);
@@ -153,12 +159,27 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
                 continue;
               const double F =
                   sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
-              D += m[j] * F *
-                   ((vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
-                    (vzi - vz[j]) * dz);
+              const double vr =
+                  (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
+              D += m[j] * F * vr;
+              if (!body_i)
+                continue;
+              double Pi = 0.0; /* the fluid side's viscosity, alpha_b */
+              if (vr < 0.0) {
+                const double mu = h * vr / (r2 + eta2);
+                Pi = (-alpha_b * c0 * mu + beta * mu * mu) * 2.0 /
+                     (rhoi + rho[j]);
+              }
+              const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
+              fx += s * dx;
+              fy += s * dy;
+              fz += s * dz;
             }
           }
         drho[i] += D; /* eq. (2.3) */
+        ax[i] += fx;
+        ay[i] += fy;
+        az[i] += fz;
         if (xs > 0)
           xsx[i] = xsy[i] = xsz[i] = 0;
         continue;

@@ -1,0 +1,81 @@
+/**
+ * @file fsi_boundary_particles.c
+ * @brief Stage fsi.boundary_particles: bodies carry boundary particles
+ * that take part in the fluid's continuity and momentum as DBC walls do
+ * (Canelas et al. 2015; NOTES.md sec. 6b).  sph.forces gives each body
+ * particle the mirror of its fluid neighbours' momentum terms; this stage
+ * sums them into the body's fluid load:
+ *   F_body = sum_k m_k a_k,   T_body = sum_k (x_k - X) x m_k a_k.
+ * Run it in `rates` after sph.forces.  The body stage (dem.bodies) makes
+ * the particles because this stage asks for them (SD_STAGE_BODY_PARTICLES)
+ * and places them from the pose after every step.  Solid-solid forces stay
+ * the DEM's: sph.forces gives body particles no term from walls or other
+ * bodies.
+ */
+#include <cJSON.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../core/sim.h"
+
+static int fsi_bp_init(sd_sim *sim, void *priv, sd_error *err) {
+  (void)priv;
+  if (!cJSON_GetObjectItemCaseSensitive(sim->case_json, "bodies"))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "fsi.boundary_particles: the case has no \"bodies\"");
+  if (sd_particles_find(&sim->P, "sph.p_over_rho2") < 0)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "fsi.boundary_particles must come after sph.forces "
+                        "in pipeline.rates (it sums the forces sph.forces "
+                        "puts on the body particles)");
+  return SD_OK;
+}
+
+static int fsi_bp_run(sd_sim *sim, void *priv) {
+  (void)priv;
+  const sd_particles *P = &sim->P;
+  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
+  const int32_t *restrict body = sd_i32(P, SD_BODY);
+  const double *restrict m = sd_f64(P, SD_MASS, 0);
+  const double *x[3], *a[3];
+  for (int d = 0; d < 3; d++) {
+    x[d] = sd_f64(P, SD_POS, d);
+    a[d] = sd_f64(P, SD_ACC, d);
+  }
+  /* Serial, in store order: the sums do not depend on the thread count. */
+  for (size_t i = 0; i < P->n; i++) {
+    if (kind[i] != SD_KIND_BODY)
+      continue;
+    sd_body *b = &sim->bodies.b[body[i]];
+    const double f[3] = {m[i] * a[0][i], m[i] * a[1][i], m[i] * a[2][i]};
+    const double r[3] = {x[0][i] - b->x[0], x[1][i] - b->x[1],
+                         x[2][i] - b->x[2]};
+    b->f_fluid[0] += f[0];
+    b->f_fluid[1] += f[1];
+    b->f_fluid[2] += f[2];
+    b->t_fluid[0] += r[1] * f[2] - r[2] * f[1];
+    b->t_fluid[1] += r[2] * f[0] - r[0] * f[2];
+    b->t_fluid[2] += r[0] * f[1] - r[1] * f[0];
+  }
+  if (getenv("SD_DEBUG_FSI"))
+    for (size_t k = 0; k < sim->bodies.n; k++)
+      fprintf(stderr, "t %g F %g %g %g T %g %g %g\n", sim->t,
+              sim->bodies.b[k].f_fluid[0], sim->bodies.b[k].f_fluid[1],
+              sim->bodies.b[k].f_fluid[2], sim->bodies.b[k].t_fluid[0],
+              sim->bodies.b[k].t_fluid[1], sim->bodies.b[k].t_fluid[2]);
+  return SD_OK;
+}
+
+const sd_stage sd_stage_fsi_boundary_particles = {
+    .version = SD_STAGE_V2,
+    .name = "fsi.boundary_particles",
+    .description = "bodies carry DBC boundary particles; the fluid's pair "
+                   "forces on them, summed, load the body (Canelas et al. "
+                   "2015; NOTES.md sec. 6b)",
+    .priv_size = 1,
+    .phases = 1u << SD_PHASE_RATES,
+    .flags = SD_STAGE_BODY_PARTICLES,
+    .init = fsi_bp_init,
+    .run = fsi_bp_run,
+};

@@ -1,0 +1,230 @@
+/**
+ * @file fsi_contact_potential.c
+ * @brief Stage fsi.contact_potential: the paper's fluid-solid force (sec.
+ * 4, after Vignjevic, De Vuyst and Campbell; NOTES.md sec. 6a) between each
+ * fluid particle i and each surface sphere j of a body within the kernel
+ * support:
+ *   F_i = -K V_i V_j (W_ij / W0)^(n-1) grad_i W_ij / W0,   W0 = W(h),
+ * repulsive, derived from the potential (K/n) V_i V_j (W_ij/W0)^n, with
+ * -F_i on the body at x_j (force and torque).  V_i = m_i/rho_i; V_j the
+ * lattice cell of the body's clump.  Default K (NOTES.md 6a): the SPH
+ * pressure pair force at the nominal spacing, K = 2 p_ref W0 (W0/W(dp))^(n-1)
+ * with p_ref = 0.01 rho0 c0^2.
+ *
+ * Only fluid particles in cells within 2h of a body's box are visited.
+ * Each fluid particle's sum is its own (no atomics); its reaction on the
+ * body is stored per particle and summed in store order afterwards, so
+ * the result does not depend on the thread count.  The fluid does not see
+ * the bodies otherwise (no DBC particles): this stage is the coupling.
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cJSON.h>
+
+#include "../../core/kernel.h"
+#include "../../core/sim.h"
+
+typedef struct fsi_cp {
+  int kernel;
+  double K, n, cfl;
+  sd_kernel k;
+  double K_used, W0;
+  size_t cap;
+  size_t *list;  /* fluid particles near the body being done */
+  double *react; /* per listed particle: force (3) and torque (3) on the body */
+} fsi_cp;
+
+/* clang-format off */
+static const sd_option fsi_cp_options[] = {
+    {"kernel", "kernel of the potential (h: physics.h_over_dp dp)", "", SD_OPT_CHOICE,
+      offsetof(fsi_cp, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
+    {"K", "stiffness of the potential (0: 2 p_ref W0 (W0/W(dp))^(n-1), p_ref = 0.01 rho0 c0^2)", "Pa/m^3",
+      SD_OPT_DOUBLE, offsetof(fsi_cp, K), 0, 0, 1e30, 0, NULL, {0}},
+    {"n", "exponent of the potential", "1", SD_OPT_DOUBLE, offsetof(fsi_cp, n), 4, 1, 16, 0, NULL, {0}},
+    {"cfl", "time-step factor on sqrt(h / max |a|) of the potential's accelerations", "1", SD_OPT_DOUBLE,
+      offsetof(fsi_cp, cfl), 0.2, 1e-3, 1, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+static int fsi_cp_init(sd_sim *sim, void *priv, sd_error *err) {
+  fsi_cp *c = priv;
+  if (!cJSON_GetObjectItemCaseSensitive(sim->case_json, "bodies"))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "fsi.contact_potential: the case has no \"bodies\"");
+  sd_kernel_init(&c->k, c->kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, c->k.support);
+  c->W0 = sd_kernel_w(&c->k, sim->h);
+  const double Wdp = sd_kernel_w(&c->k, sim->dp);
+  const double pref = 0.01 * sim->rho0 * sim->c0 * sim->c0;
+  c->K_used = c->K > 0 ? c->K : 2.0 * pref * c->W0 * pow(c->W0 / Wdp, c->n - 1);
+  sd_log_detail("fsi.contact_potential: K = %.6g Pa/m^3, n = %g, W0 = %.6g",
+                c->K_used, c->n, c->W0);
+  return SD_OK;
+}
+
+static int fsi_cp_run(sd_sim *sim, void *priv) {
+  fsi_cp *c = priv;
+  sd_particles *P = &sim->P;
+  const sd_grid *g = &sim->grid;
+  const sd_bodies *B = &sim->bodies;
+  const double sup = c->k.support, sup2 = sup * sup, K = c->K_used;
+  const double iW0 = 1.0 / c->W0, nm1 = c->n - 1;
+  const double *x[3];
+  double *a[3];
+  for (int d = 0; d < 3; d++) {
+    x[d] = sd_f64(P, SD_POS, d);
+    a[d] = sd_f64(P, SD_ACC, d);
+  }
+  const double *restrict m = sd_f64(P, SD_MASS, 0), *restrict rho =
+                                                        sd_f64(P, SD_RHO, 0);
+  double amax2 = 0;
+  for (size_t b = 0; b < B->n; b++) {
+    sd_body *body = &B->b[b];
+    const double *pw = B->pts_world + 3 * body->pt0;
+    const size_t np = body->npts;
+    if (!np)
+      continue;
+    double lo[3] = {INFINITY, INFINITY, INFINITY},
+           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t k = 0; k < np; k++)
+      for (int d = 0; d < 3; d++) {
+        lo[d] = fmin(lo[d], pw[3 * k + d] - sup);
+        hi[d] = fmax(hi[d], pw[3 * k + d] + sup);
+      }
+    /* Fluid particles in the cells that overlap the box. */
+    const size_t c0 = sd_grid_cell_of_point(g, lo),
+                 c1 = sd_grid_cell_of_point(g, hi);
+    const int nx = g->nc[0], ny = g->nc[1];
+    const int i0 = (int)(c0 % nx), j0 = (int)((c0 / nx) % ny),
+              k0 = (int)(c0 / ((size_t)nx * ny));
+    const int i1 = (int)(c1 % nx), j1 = (int)((c1 / nx) % ny),
+              k1 = (int)(c1 / ((size_t)nx * ny));
+    size_t nl = 0;
+    for (int kz = k0; kz <= k1; kz++)
+      for (int jy = j0; jy <= j1; jy++)
+        for (int ix = i0; ix <= i1; ix++) {
+          const size_t cc = ((size_t)kz * ny + jy) * nx + ix;
+          for (size_t i = sd_grid_begin(g, cc); i < sd_grid_fluid_end(g, cc);
+               i++) {
+            if (nl == c->cap) {
+              c->cap = c->cap ? 2 * c->cap : 1024;
+              c->list = sd_realloc(c->list, c->cap * sizeof *c->list);
+              c->react = sd_realloc(c->react, 6 * c->cap * sizeof *c->react);
+            }
+            c->list[nl++] = i;
+          }
+        }
+    /* The body's spheres binned in cells of the support over its box. */
+    int nb[3];
+    for (int d = 0; d < 3; d++)
+      nb[d] = (int)fmax(1.0, floor((hi[d] - lo[d]) / sup));
+    double bs[3];
+    for (int d = 0; d < 3; d++)
+      bs[d] = (hi[d] - lo[d]) / nb[d];
+    const size_t nbc = (size_t)nb[0] * nb[1] * nb[2];
+    size_t *st = sd_calloc(nbc + 1, sizeof *st),
+           *ord = sd_malloc(np * sizeof *ord);
+    size_t *cof = sd_malloc(np * sizeof *cof);
+    for (size_t k = 0; k < np; k++) {
+      size_t id[3];
+      for (int d = 0; d < 3; d++) {
+        long v = (long)((pw[3 * k + d] - lo[d]) / bs[d]);
+        id[d] = (size_t)(v < 0 ? 0 : v >= nb[d] ? nb[d] - 1 : v);
+      }
+      cof[k] = (id[2] * nb[1] + id[1]) * nb[0] + id[0];
+      st[cof[k] + 1]++;
+    }
+    for (size_t q = 0; q < nbc; q++)
+      st[q + 1] += st[q];
+    size_t *fill = sd_malloc((nbc ? nbc : 1) * sizeof *fill);
+    memcpy(fill, st, nbc * sizeof *fill);
+    for (size_t k = 0; k < np; k++)
+      ord[fill[cof[k]]++] = k;
+    free(fill);
+    free(cof);
+    const double Vj = body->pt_volume;
+    const double *X = body->x;
+#pragma omp parallel for schedule(dynamic, 64) reduction(max : amax2)
+    for (size_t l = 0; l < nl; l++) {
+      const size_t i = c->list[l];
+      const double xi[3] = {x[0][i], x[1][i], x[2][i]};
+      double *r6 = c->react + 6 * l;
+      memset(r6, 0, 6 * sizeof *r6);
+      int id[3];
+      for (int d = 0; d < 3; d++) {
+        id[d] = (int)((xi[d] - lo[d]) / bs[d]);
+        if (id[d] < 0 || id[d] >= nb[d])
+          id[d] = id[d] < 0 ? -2 : nb[d] + 1; /* outside: no neighbour */
+      }
+      const double Vi = m[i] / rho[i];
+      double f[3] = {0, 0, 0};
+      for (int zz = id[2] - 1; zz <= id[2] + 1; zz++)
+        for (int yy = id[1] - 1; yy <= id[1] + 1; yy++)
+          for (int xx = id[0] - 1; xx <= id[0] + 1; xx++) {
+            if (xx < 0 || yy < 0 || zz < 0 || xx >= nb[0] || yy >= nb[1] ||
+                zz >= nb[2])
+              continue;
+            const size_t q = ((size_t)zz * nb[1] + yy) * nb[0] + xx;
+            for (size_t s = st[q]; s < st[q + 1]; s++) {
+              const double *xj = pw + 3 * ord[s];
+              const double dx[3] = {xi[0] - xj[0], xi[1] - xj[1],
+                                    xi[2] - xj[2]};
+              const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+              if (r2 >= sup2 || r2 == 0)
+                continue;
+              const double r = sqrt(r2);
+              const double W = sd_kernel_w(&c->k, r), F = sd_kernel_f(&c->k, r);
+              /* -K Vi Vj (W/W0)^(n-1) grad_i W / W0, grad_i W = F dx */
+              const double s0 = -K * Vi * Vj * pow(W * iW0, nm1) * iW0 * F;
+              const double fij[3] = {s0 * dx[0], s0 * dx[1], s0 * dx[2]};
+              const double rj[3] = {xj[0] - X[0], xj[1] - X[1], xj[2] - X[2]};
+              for (int d = 0; d < 3; d++) {
+                f[d] += fij[d];
+                r6[d] -= fij[d];
+              }
+              r6[3] -= rj[1] * fij[2] - rj[2] * fij[1];
+              r6[4] -= rj[2] * fij[0] - rj[0] * fij[2];
+              r6[5] -= rj[0] * fij[1] - rj[1] * fij[0];
+            }
+          }
+      const double ai[3] = {f[0] / m[i], f[1] / m[i], f[2] / m[i]};
+      for (int d = 0; d < 3; d++)
+        a[d][i] += ai[d];
+      const double a2 = ai[0] * ai[0] + ai[1] * ai[1] + ai[2] * ai[2];
+      amax2 = a2 > amax2 ? a2 : amax2;
+    }
+    free(st);
+    free(ord);
+    for (size_t l = 0; l < nl; l++) /* in store order: thread-independent */
+      for (int d = 0; d < 3; d++) {
+        body->f_fluid[d] += c->react[6 * l + d];
+        body->t_fluid[d] += c->react[6 * l + 3 + d];
+      }
+  }
+  if (amax2 > 0)
+    sd_sim_limit_dt(sim, c->cfl * sqrt(sim->h / sqrt(amax2)), "fsi.potential");
+  return SD_OK;
+}
+
+static void fsi_cp_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  fsi_cp *c = priv;
+  free(c->list);
+  free(c->react);
+}
+
+const sd_stage sd_stage_fsi_contact_potential = {
+    .version = SD_STAGE_V2,
+    .name = "fsi.contact_potential",
+    .description = "the paper's fluid-solid contact potential between fluid "
+                   "particles and body surface spheres (sec. 4; Vignjevic et "
+                   "al.; NOTES.md sec. 6a)",
+    .options = fsi_cp_options,
+    .priv_size = sizeof(fsi_cp),
+    .phases = 1u << SD_PHASE_RATES,
+    .init = fsi_cp_init,
+    .run = fsi_cp_run,
+    .uninit = fsi_cp_uninit,
+};

@@ -1,0 +1,60 @@
+#!/usr/bin/env python3
+"""Checks of coupled (fluid + body) runs.
+
+  fsi_check.py momentum DIR TOL      total momentum of fluid and bodies
+                                     (probes px, py, pz) changes by at most
+                                     TOL |M V0| (exit 1 if not)
+  fsi_check.py draft DIR L S T0      floating box of height L, relative
+                                     density S: mean draft (level probe minus
+                                     the bottom of the box) after T0 s
+                                     against S L; drift and spin over the run
+"""
+import csv
+import json
+import math
+import sys
+
+import h5py
+import numpy as np
+
+
+def bodies(d):
+    rows = list(csv.DictReader(open(d + "/bodies.csv")))
+    return np.array([[float(r[k]) for k in ("t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz")]
+                     for r in rows if r["body"] == "0"])
+
+
+def momentum(d):
+    """Largest change of the total momentum (probes px, py, pz) over the
+    run, relative to the body's initial momentum |M V0|."""
+    P = list(csv.DictReader(open(d + "/probes.csv")))
+    p = np.array([[float(r[k]) for k in ("px", "py", "pz")] for r in P])
+    B = bodies(d)
+    M = json.load(open(d + "/summary.json"))["bodies"][0]["mass"]
+    scale = M * np.sqrt((B[0, 8:11] ** 2).sum())
+    err = np.abs(p - p[0]).max() / scale
+    print(json.dumps({"rel_change": err, "body_dv": float(np.abs(B[-1, 8:11] - B[0, 8:11]).max())}))
+    return err
+
+
+def draft(d, L, s, t0):
+    B = bodies(d)
+    P = list(csv.DictReader(open(d + "/probes.csv")))
+    tp = np.array([float(r["t"]) for r in P])
+    lev = np.array([float(r["level"]) for r in P])
+    sel = B[:, 0] >= t0
+    zb = np.interp(B[sel, 0], tp, lev) - (B[sel, 3] - L / 2)
+    d_mean = zb.mean()
+    drift = np.sqrt(((B[sel, 1:3] - B[sel, 1:3][0]) ** 2).sum(axis=1)).max()
+    c = np.clip(np.abs((B[sel, 4:8] * B[sel, 4:8][0]).sum(axis=1)), 0, 1)
+    spin = (2 * np.arccos(c)).max()
+    r = {"draft": d_mean, "draft_exact": s * L, "draft_err": d_mean / (s * L) - 1,
+         "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin}
+    print(json.dumps(r))
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "momentum":
+        sys.exit(int(momentum(sys.argv[2]) > float(sys.argv[3])))
+    if sys.argv[1] == "draft":
+        draft(sys.argv[2], *[float(x) for x in sys.argv[3:6]])
