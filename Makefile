@@ -84,10 +84,16 @@ bench: deps
 	$(MAKE) $(BUILD)/sphdem $(BUILD)/bench_neighbours
 	BUILD=$(BUILD) sh tools/bench.sh
 
+# The default case: the paper's dam break with a column of three cubes, at a
+# resolution that finishes in minutes on 2 cores (DEMO_DP; the case's own
+# dp = 0.02 m takes over an hour).
+DEMO_DP ?= 0.04
 demo: deps
 	$(MAKE) $(BUILD)/sphdem
-	$(BUILD)/sphdem run cases/ballistic.json --out out/demo
-	@echo "open out/demo/particles.xdmf in ParaView (Xdmf3 reader); summary in out/demo/summary.json"
+	$(BUILD)/sphdem run cases/canelas3.json --set dp=$(DEMO_DP) --out out/demo
+	$(PY) tools/plot_bodies.py out/demo out/demo/cubes.png --x0 3.5 --title "canelas3, dp = $(DEMO_DP) m"
+	@echo "ParaView: out/demo/particles.xdmf (fluid, walls) and out/demo/particles_bodies.xdmf (cubes);"
+	@echo "cubes' x(t), z(t): out/demo/cubes.png; bodies.csv, summary.json beside them"
 
 validate: deps deps-validate
 	$(MAKE) $(BUILD)/sphdem

@@ -16,8 +16,26 @@ for t in 1 2; do
   echo "  $line"
   echo "$t|$cmd|$line" >>"$tmp"
 done
+# The same case on the core as it was before the bodies and the coupling
+# came (commit BASE, built in a worktree): a case without bodies must cost
+# the same.  Runs alternate (base, current) so that drift of the shared
+# machine hits both alike.
+BASE=${BASE:-0ca60d3}
+basebin=""
+if git cat-file -e "$BASE^{commit}" 2>/dev/null; then
+  rm -rf out/bench/base && mkdir -p out/bench
+  if git worktree add -f --detach out/bench/base "$BASE" >/dev/null 2>&1 &&
+    make -C out/bench/base build/sphdem >/dev/null 2>&1; then
+    basebin=out/bench/base/build/sphdem
+  fi
+fi
 echo "dam break 3D (cases/bench_dambreak3d.json, dp = 0.02 m, to t = 0.5 s, 2 threads), median of 3"
 for k in 1 2 3; do
+  if [ -n "$basebin" ]; then
+    $basebin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
+    sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/base_$k/summary.json >>"$tmp.base"
+    echo "  base ($BASE) run $k: $(tail -n 1 "$tmp.base") s wall"
+  fi
   cmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k"
   $cmd
   s=out/bench/dambreak3d_$k/summary.json
@@ -30,7 +48,12 @@ for k in 1 2 3; do
 done
 dbcmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out DIR"
 db_med=$(sort -n "$tmp.db" | sed -n 2p)
-rm -f "$tmp.db"
+base_med=""
+if [ -f "$tmp.base" ]; then
+  base_med=$(sort -n "$tmp.base" | sed -n 2p)
+  git worktree remove --force out/bench/base >/dev/null 2>&1 || true
+fi
+rm -f "$tmp.db" "$tmp.base"
 {
   echo "# Benchmarks"
   echo
@@ -67,5 +90,14 @@ rm -f "$tmp.db"
   echo "| wall (s) | steps | particles | particle-steps/s | command |"
   echo "|---|---|---|---|---|"
   echo "| $1 | $2 | $3 | $4 | \`$dbcmd\` |"
+  echo
+  echo "## A case without bodies costs what it did before the bodies"
+  echo
+  if [ -n "$base_med" ]; then
+    echo "The same runs, alternated with the core at commit $BASE (before DEM and coupling): median"
+    echo "$base_med s there against $1 s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost)."
+  else
+    echo "Not measured (commit $BASE not available)."
+  fi
 } >"$out"
 echo "wrote $out"
