@@ -87,7 +87,7 @@ bench: deps
 # The default case: the paper's dam break with a column of three cubes, at a
 # resolution that finishes in minutes on 2 cores (DEMO_DP; the case's own
 # dp = 0.02 m takes over an hour).
-DEMO_DP ?= 0.04
+DEMO_DP ?= 0.05
 demo: deps
 	$(MAKE) $(BUILD)/sphdem
 	$(BUILD)/sphdem run cases/canelas3.json --set dp=$(DEMO_DP) --out out/demo

@@ -17,7 +17,6 @@ Exit 0 when it holds, 1 with a message when not.
 """
 import csv
 import json
-import math
 import sys
 
 import numpy as np

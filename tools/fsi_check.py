@@ -11,10 +11,8 @@
 """
 import csv
 import json
-import math
 import sys
 
-import h5py
 import numpy as np
 
 
@@ -53,8 +51,31 @@ def draft(d, L, s, t0):
     print(json.dumps(r))
 
 
+def tunnel(d, L, lo, hi):
+    """Cubes of edge L in the box [lo, hi]: a centre closer than L/2 to a
+    wall, or two centres closer than L, means one went into the other
+    (whatever the rotation).  Prints the worst margins (m)."""
+    rows = list(csv.DictReader(open(d + "/bodies.csv")))
+    by_t = {}
+    for r in rows:
+        by_t.setdefault(r["t"], []).append(np.array([float(r[k]) for k in ("x", "y", "z")]))
+    wall, pair = np.inf, np.inf
+    for xs in by_t.values():
+        for i, x in enumerate(xs):
+            wall = min(wall, (x - lo - L / 2).min(), (hi - L / 2 - x).min())
+            for y in xs[i + 1:]:
+                pair = min(pair, np.sqrt(((x - y) ** 2).sum()) - L)
+    return wall, pair
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "momentum":
         sys.exit(int(momentum(sys.argv[2]) > float(sys.argv[3])))
+    if sys.argv[1] == "tunnel":
+        L = float(sys.argv[3])
+        lo = np.array([float(x) for x in sys.argv[4].split(",")])
+        hi = np.array([float(x) for x in sys.argv[5].split(",")])
+        wall, pair = tunnel(sys.argv[2], L, lo, hi)
+        print(json.dumps({"wall_margin": wall, "pair_margin": pair if np.isfinite(pair) else None}))
     if sys.argv[1] == "draft":
         draft(sys.argv[2], *[float(x) for x in sys.argv[3:6]])

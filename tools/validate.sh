@@ -6,7 +6,7 @@
 # or interrupted (a long run stopped with SIGINT: compared over its span).
 # It is for iterating on the comparison tools; a release runs without it.
 # Takes about 70 minutes on 2 cores (SPHERIC Test 2 at dp = 0.02 m: 40).
-# SECTIONS="fluid dem" (default: both) picks what to rerun; each section
+# SECTIONS="fluid dem fsi" (default: all) picks what to rerun; each section
 # writes its own fragment in docs/validation/ and docs/validation.md is
 # put together from all fragments.
 set -eu
@@ -18,7 +18,7 @@ DATA=../shared/data
 OUT=out/validate
 REUSE=${REUSE:-0}
 mkdir -p "$OUT" docs/img
-SECTIONS=${SECTIONS:-fluid dem}
+SECTIONS=${SECTIONS:-fluid dem fsi}
 mkdir -p docs/validation
 doc=docs/validation/fluid.md
 want() { case " $SECTIONS " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -198,12 +198,16 @@ if want dem; then
   $PY tools/validate_dem.py "$SD" "$OUT/dem" "$DATA" docs/validation/dem.md docs/img || status=1
 fi
 
+if want fsi; then
+  REUSE=$REUSE $PY tools/validate_fsi.py "$SD" "$OUT/fsi" "$DATA" docs/validation/fsi.md docs/img || status=1
+fi
+
 {
   echo "# Validation"
   echo
   echo "Put together by \`make validate\` from the fragments in docs/validation/ (each regenerated"
   echo "by its section: \`SECTIONS=dem make validate\` reruns only the DEM part). Do not edit by hand."
-  for f in fluid dem; do
+  for f in fluid dem fsi; do
     [ -f "docs/validation/$f.md" ] && { echo; cat "docs/validation/$f.md"; }
   done
 } >docs/validation.md

@@ -14,15 +14,12 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import dem_check as dc  # noqa: E402
+from fragment import Fragment  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 os.makedirs(OUT, exist_ok=True)
-lines = []
-cmds = []
-
-
-def w(s=""):
-    lines.append(s)
+doc = Fragment()
+w = doc.w
 
 
 def run(case, name, sets=(), threads=None):
@@ -32,7 +29,7 @@ def run(case, name, sets=(), threads=None):
         cmd += ["--threads", str(threads)]
     t0 = time.time()
     subprocess.run(cmd, check=True)
-    cmds.append(" ".join(c if " " not in c else "'%s'" % c for c in cmd))
+    doc.command(cmd)
     return out, time.time() - t0
 
 
@@ -84,7 +81,7 @@ w()
 
 # ---- T3 ----
 r = json.loads(subprocess.check_output([sys.executable, "tools/dem_sweep.py", "t3", SD, OUT]))
-cmds.append("%s tools/dem_sweep.py t3 %s %s" % (sys.executable, SD, OUT))
+doc.command([sys.executable, "tools/dem_sweep.py", "t3", SD, OUT])
 w("### Test 3: restitution in, restitution out")
 w()
 w("Al oxide and cast iron spheres (R = 2.5 mm) on a rigid plane, e in {0.2, 0.45, 0.6, 0.85} at")
@@ -104,7 +101,7 @@ w()
 png = os.path.join(IMG, "dem_chung_ooi_t4.png")
 r = json.loads(subprocess.check_output([sys.executable, "tools/dem_sweep.py", "t4", SD, OUT,
                                         os.path.join(DATA, "chung-ooi-2011"), "--png", png]))
-cmds.append("%s tools/dem_sweep.py t4 %s %s %s/chung-ooi-2011 --png %s" % (sys.executable, SD, OUT, DATA, png))
+doc.command([sys.executable, "tools/dem_sweep.py", "t4", SD, OUT, DATA + "/chung-ooi-2011", "--png", png])
 w("### Test 4: oblique impact (Al oxide, mu = 0.092, 3.9 m/s, 5-85 deg)")
 w()
 w("Rebound angle of the contact point and tangential restitution of the centre against the")
@@ -257,12 +254,6 @@ if shutil.which("pvpython") and os.path.exists(xc):
 else:
     w("ParaView check not run (no pvpython).")
 w()
-w("### Commands")
-w()
-w("```")
-for c in cmds:
-    w(c)
-w("```")
-open(FRAG, "w").write("\n".join(lines) + "\n")
+text = doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
-sys.exit(1 if "NOT met" in "\n".join(lines) else 0)
+sys.exit(1 if "NOT met" in text else 0)

@@ -14,23 +14,23 @@ import os
 import subprocess
 import sys
 
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from fragment import Fragment  # noqa: E402
+
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 HERE = os.path.dirname(os.path.abspath(__file__))
 REUSE = os.environ.get("REUSE") == "1"
 STAGES = {"dbc": "fsi.boundary_particles", "potential": "fsi.contact_potential"}
 os.makedirs(OUT, exist_ok=True)
-lines, cmds = [], []
-
-
-def w(s=""):
-    lines.append(s)
+doc = Fragment()
+w = doc.w
 
 
 def run(case, name, sets):
     out = os.path.join(OUT, name)
     summ = os.path.join(out, "summary.json")
     cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), [])
-    cmds.append(" ".join(c if " " not in c else "'%s'" % c for c in cmd))
+    doc.command(cmd)
     if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
         if json.load(open(summ)).get("status") == "done":
             return out
@@ -80,8 +80,12 @@ w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
 w()
-w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) |")
-w("|---|---|---|---|---|---|---|")
+w("No tunnelling: a cube's centre closer than L/2 to a wall or two centres closer than L would mean")
+w("one went into the other, whatever the rotation; the margins below are the worst over the run")
+w("(negative: a few mm of contact overlap or edge-on contact are allowed, not more).")
+w()
+w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) |")
+w("|---|---|---|---|---|---|---|---|")
 for dp in os.environ.get("CANELAS_DPS", "0.04").split():
     for case in ("canelas1", "canelas3", "canelas6"):
         for key, stage in STAGES.items():
@@ -92,25 +96,42 @@ for dp in os.environ.get("CANELAS_DPS", "0.04").split():
             st, wall, n = status(d)
             rms = ""
             if st == "done" and case == "canelas1":
-                rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_canelas.py"), d,
-                                               os.path.join(DATA, "canelas-single-cube", "cube_x.csv")]).decode().strip()
+                rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                                               os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), "x",
+                                               "3.5"]).decode().strip()
             if st in ("done", "interrupted"):
                 png = os.path.join(IMG, "%s.png" % name)
                 subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, png, "--x0", "3.5",
                                 "--title", "%s, %s, dp = %s m" % (case, stage, dp)]
                                + (["--data", os.path.join(DATA, "canelas-single-cube", "cube_x.csv")]
                                   if case == "canelas1" else []), stdout=subprocess.DEVNULL)
-            w("| %s | %s | %s | %d | %s | %.0f | %s |" % (case, stage, dp, n, st, wall, rms))
+            marg = ""
+            if st in ("done", "interrupted"):
+                t = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "tunnel",
+                                                        d, "0.15", "0,0,0", "8,0.7,1"]))
+                marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
+            w("| %s | %s | %s | %d | %s | %.0f | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg))
 w()
 for f in sorted(os.listdir(IMG)):
     if f.startswith("canelas") and f.endswith(".png"):
         w("![%s](img/%s)" % (f[:-4], f))
 w()
-w("### Commands")
+w("### Qiu et al. 2017: a block rising and bobbing, a cube sinking")
 w()
-w("```")
-for c in cmds:
-    w(c)
-w("```")
-open(FRAG, "w").write("\n".join(lines) + "\n")
+w("z of the centre against the digitised data (target for the sinking cube: RMS <= 3 mm; its")
+w("density, 2120 or 2700 kg/m^3 in the source, is unconfirmed: 2120 used).")
+w()
+w("| case | coupling | dp (m) | status | wall s | z(t) RMS vs data (m) |")
+w("|---|---|---|---|---|---|")
+for case, data in (("qiu_sinking", "sinking_cube_z.csv"), ("qiu_floating", "floating_block_z.csv")):
+    for dp in os.environ.get("QIU_DPS", "0.0067 0.005").split():
+        d = run(case, "%s_dbc_dp%s" % (case, dp), ["dp=%s" % dp])
+        st, wall, _ = status(d)
+        rms = ""
+        if st in ("done", "interrupted"):
+            rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                                           os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
+        w("| %s | fsi.boundary_particles | %s | %s | %.0f | %s |" % (case, dp, st, wall, rms))
+w()
+doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
