@@ -11,6 +11,7 @@
 #include <stdio.h>
 
 #include "../../core/options.h"
+#include "../../core/stage.h"
 #include "hertz_mindlin.h"
 
 #define DEM_MAX_MATERIALS 32
@@ -91,6 +92,17 @@ typedef struct dem_state {
   FILE *log;
   size_t n_substeps; /**< sub-steps taken so far (summary) */
 } dem_state;
+
+/**
+ * Read the case's "materials", "walls" and "bodies" (dem_case.c): fill
+ * sim->bodies and D's bodies, spheres and walls, remove the fluid inside
+ * the bodies and, when D->f_offset >= 0, add their boundary particles
+ * (placed afterwards by the stage).  Errors name the JSON path.
+ */
+int dem_read_case(dem_state *D, struct sd_sim *sim, sd_error *err);
+
+/** The case sections dem.bodies reads, documented with it. */
+extern const sd_stage_section dem_sections[];
 
 /** Place every body's spheres from its pose (sw, and the bounding boxes). */
 void dem_place(dem_state *D, const struct sd_sim *sim);
