@@ -6,8 +6,9 @@ Markdown fragment docs/validation/fsi.md and plots in docs/img/.
   validate_fsi.py SPHDEM OUT_DIR DATA_DIR FRAGMENT IMG_DIR
 
 A run whose summary.json says done and is newer than its case file is
-reused (REUSE=1 in the environment); set FSI_DPS / CANELAS_DPS to choose
-the resolutions (defaults: "0.04 0.025" and "0.04").
+reused (REUSE=1 in the environment); FSI_DPS, CANELAS_DPS, QIU_DPS choose
+the resolutions (defaults "0.04 0.025", "0.04", "0.0067 0.005") and
+CANELAS_CASES the dam-break cases (default "canelas1 canelas3 canelas6").
 """
 import json
 import os
@@ -87,7 +88,7 @@ w()
 w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) |")
 w("|---|---|---|---|---|---|---|---|")
 for dp in os.environ.get("CANELAS_DPS", "0.04").split():
-    for case in ("canelas1", "canelas3", "canelas6"):
+    for case in os.environ.get("CANELAS_CASES", "canelas1 canelas3 canelas6").split():
         for key, stage in STAGES.items():
             if case != "canelas1" and key != "dbc":
                 continue
