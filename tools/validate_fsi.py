@@ -73,10 +73,13 @@ for dp in os.environ.get("FSI_DPS", "0.04 0.025").split():
             stage, dp, r["draft"], 100 * r["draft_err"], r["heave_amp"], r["drift"], r["spin"], wall,
             "met" if good else "**NOT met**"))
 w()
-w("With DBC the fluid keeps a gap of about one particle spacing from the body's particles, so the")
-w("box rides on a cushion and its draft is short by that gap (it shrinks with dp, first order);")
-w("the contact potential at its default K lets the fluid press closer than the box's surface, so")
-w("the box sinks too deep. Both need a wall treatment that places the fluid at the surface (mDBC).")
+w("With DBC the fluid keeps a gap of about 0.7 dp from the body's particles, so the box rides on a")
+w("cushion and its draft is short by that gap (the gap shrinks with dp, somewhat faster than first")
+w("order in the table). With the contact potential at its default K the fluid presses in past the")
+w("surface spheres and the box sinks too deep; at the coarser dp it gets behind them, where only")
+w("inward-facing repulsion is left, and the box sinks to the floor. Needed: mDBC for bodies (the")
+w("fluid then meets the body at its surface), and for the potential solid points to the depth of")
+w("the kernel support with K calibrated on this case.")
 w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
@@ -124,8 +127,11 @@ w("density, 2120 or 2700 kg/m^3 in the source, is unconfirmed: 2120 used).")
 w()
 w("| case | coupling | dp (m) | status | wall s | z(t) RMS vs data (m) |")
 w("|---|---|---|---|---|---|")
+qiu_dps = os.environ.get("QIU_DPS", "0.0067 0.005").split()
+if not qiu_dps:
+    w("| qiu_sinking, qiu_floating | fsi.boundary_particles | | not run (QIU_DPS empty) | | |")
 for case, data in (("qiu_sinking", "sinking_cube_z.csv"), ("qiu_floating", "floating_block_z.csv")):
-    for dp in os.environ.get("QIU_DPS", "0.0067 0.005").split():
+    for dp in qiu_dps:
         d = run(case, "%s_dbc_dp%s" % (case, dp), ["dp=%s" % dp])
         st, wall, _ = status(d)
         rms = ""
