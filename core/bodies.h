@@ -50,6 +50,15 @@ typedef struct sd_bodies {
   uint32_t *pts_body; /**< npts: owning body */
 } sd_bodies;
 
+/** Velocity of body b's material point x: V + omega x (x - X). */
+static inline void sd_body_point_velocity(const sd_body *b, const double x[3],
+                                          double v[3]) {
+  const double r[3] = {x[0] - b->x[0], x[1] - b->x[1], x[2] - b->x[2]};
+  v[0] = b->v[0] + b->w[1] * r[2] - b->w[2] * r[1];
+  v[1] = b->v[1] + b->w[2] * r[0] - b->w[0] * r[2];
+  v[2] = b->v[2] + b->w[0] * r[1] - b->w[1] * r[0];
+}
+
 /** Free the store (bodies and points). */
 void sd_bodies_free(sd_bodies *B);
 

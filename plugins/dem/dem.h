@@ -29,12 +29,11 @@ typedef struct dem_wall {
   char label[128]; /**< JSON path and face, for messages */
 } dem_wall;
 
-/** DEM data of one body (sim->bodies.b[i] holds its pose and velocity). */
+/** DEM data of one body (sim->bodies.b[i] holds its pose, velocity and
+ *  surface spheres: pt0, npts, pt_radius). */
 typedef struct dem_body {
   int mat;
   double Ib[3];        /**< principal moments (kg m^2) */
-  size_t s0, ns;       /**< its surface spheres in dem_state's arrays */
-  double r;            /**< sphere radius */
   double rbound;       /**< max |sphere centre - com| + r */
   double L[3];         /**< angular momentum, world (kg m^2/s) */
   double F[3], T[3];   /**< contact force and torque of the last evaluation */
@@ -66,11 +65,9 @@ typedef struct dem_state {
   double mat_density[DEM_MAX_MATERIALS];
 
   /* Bodies; their surface spheres are sim->bodies' points (body frame
-   * pts, world pts_world), aliased here as sb and sw while placing. */
+   * pts, world pts_world). */
   size_t nb;
   dem_body *b;
-  size_t ns;
-  double *sb, *sw;
 
   int nw;
   dem_wall *w;

@@ -69,23 +69,26 @@ static size_t face_spheres(const sd_sim *sim, size_t i) {
  * (tests/cases/dem_slide_over.json).  N: the smaller of the two faces.
  */
 static double min_contact_time(const dem_state *D, const sd_sim *sim) {
-  double th = INFINITY;
+  const sd_body *B = sim->bodies.b;
+  double th = INFINITY, *nface = sd_malloc((D->nb ? D->nb : 1) * sizeof *nface);
+  for (size_t i = 0; i < D->nb; i++)
+    nface[i] = (double)face_spheres(sim, i);
   for (size_t i = 0; i < D->nb; i++) {
-    const dem_body *a = &D->b[i];
-    const double ma = sim->bodies.b[i].mass;
-    const double na = (double)face_spheres(sim, i);
+    const int ma = D->b[i].mat;
     for (int w = 0; w < D->nw; w++) {
-      hm_pair p =
-          hm_pair_make(&D->mat[a->mat], &D->mat[D->w[w].mat], a->r, 0, ma, 0);
-      th = fmin(th, hm_contact_time(&p, 1.0) * pow(na, -0.4));
+      hm_pair p = hm_pair_make(&D->mat[ma], &D->mat[D->w[w].mat],
+                               B[i].pt_radius, 0, B[i].mass, 0);
+      th = fmin(th, hm_contact_time(&p, 1.0) * pow(nface[i], -0.4));
     }
     for (size_t j = i + 1; j < D->nb; j++) {
-      hm_pair p = hm_pair_make(&D->mat[a->mat], &D->mat[D->b[j].mat], a->r,
-                               D->b[j].r, ma, sim->bodies.b[j].mass);
-      const double n = fmin(na, (double)face_spheres(sim, j));
+      hm_pair p =
+          hm_pair_make(&D->mat[ma], &D->mat[D->b[j].mat], B[i].pt_radius,
+                       B[j].pt_radius, B[i].mass, B[j].mass);
+      const double n = fmin(nface[i], nface[j]);
       th = fmin(th, hm_contact_time(&p, 1.0) * pow(n, -0.4));
     }
   }
+  free(nface);
   return th;
 }
 
@@ -109,11 +112,9 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   if (rc)
     return rc;
   place_particles(D, sim);
-  sim->bodies.npts = D->ns;
+  const size_t np = sim->bodies.npts;
   sim->bodies.pts_world =
-      sd_malloc(3 * (D->ns ? D->ns : 1) * sizeof *sim->bodies.pts_world);
-  D->sb = sim->bodies.pts;
-  D->sw = sim->bodies.pts_world;
+      sd_malloc(3 * (np ? np : 1) * sizeof *sim->bodies.pts_world);
   D->th1 = min_contact_time(D, sim);
   D->energy_col = -1;
   if (*D->energy_probe &&

@@ -451,7 +451,6 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
   memcpy(sb->inertia, Ip, sizeof Ip);
   memcpy(db->Ib, Ip, sizeof Ip);
   db->mat = mat;
-  db->r = c.r;
   /* Centre of mass in the world: the shape frame's com, rotated. */
   double Rc[3][3], cw[3];
   q_to_mat(qc, Rc);
@@ -468,19 +467,18 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
   size_t nsurf = 0;
   for (size_t k = 0; k < c.n; k++)
     nsurf += c.surface[k];
-  db->s0 = D->ns;
-  db->ns = nsurf;
   sd_bodies *B = &sim->bodies;
-  B->pts = sd_realloc(B->pts, 3 * (D->ns + nsurf) * sizeof *B->pts);
-  B->pts_body = sd_realloc(B->pts_body, (D->ns + nsurf) * sizeof *B->pts_body);
-  sb->pt0 = D->ns;
+  B->pts = sd_realloc(B->pts, 3 * (B->npts + nsurf) * sizeof *B->pts);
+  B->pts_body =
+      sd_realloc(B->pts_body, (B->npts + nsurf) * sizeof *B->pts_body);
+  sb->pt0 = B->npts;
   sb->npts = nsurf;
   sb->pt_radius = c.r;
   for (int s = 0; s < 2; s++)
     for (int d = 0; d < 3; d++)
       sb->bbox_body[s][d] = s ? -INFINITY : INFINITY;
   db->rbound = 0;
-  for (size_t k = 0, m = D->ns; k < c.n; k++) {
+  for (size_t k = 0, m = B->npts; k < c.n; k++) {
     double rel[3], bf[3];
     for (int d = 0; d < 3; d++)
       rel[d] = c.c[3 * k + d] - mp.com[d];
@@ -495,7 +493,7 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
     memcpy(B->pts + 3 * m, bf, sizeof bf);
     B->pts_body[m++] = (uint32_t)i;
   }
-  D->ns += nsurf;
+  B->npts += nsurf;
   sd_log_detail("%s \"%s\": P(dim %d, R %g): %zu spheres (%zu on the surface) "
                 "of radius %.6g m; mass %.6g kg, volume %.6g m^3 (%s), "
                 "principal inertia %.6g %.6g %.6g kg m^2",

@@ -91,29 +91,21 @@ void dem_place(dem_state *D, const sd_sim *sim) {
       b->lo[d] = INFINITY;
       b->hi[d] = -INFINITY;
     }
-    for (size_t k = b->s0; k < b->s0 + b->ns; k++) {
+    const double *body = sim->bodies.pts, r = sb->pt_radius;
+    double *world = sim->bodies.pts_world;
+    for (size_t k = sb->pt0; k < sb->pt0 + sb->npts; k++) {
       double w[3];
-      mat_vec(R, D->sb + 3 * k, w);
+      mat_vec(R, body + 3 * k, w);
       for (int d = 0; d < 3; d++) {
-        D->sw[3 * k + d] = sb->x[d] + w[d];
-        b->lo[d] = fmin(b->lo[d], D->sw[3 * k + d] - b->r);
-        b->hi[d] = fmax(b->hi[d], D->sw[3 * k + d] + b->r);
+        world[3 * k + d] = sb->x[d] + w[d];
+        b->lo[d] = fmin(b->lo[d], world[3 * k + d] - r);
+        b->hi[d] = fmax(b->hi[d], world[3 * k + d] + r);
       }
     }
   }
 }
 
 /* ---- Forces ---- */
-
-/* Velocity of body b's material point x. */
-static void point_velocity(const sd_body *b, const double x[3], double v[3]) {
-  double r[3], wr[3];
-  for (int d = 0; d < 3; d++)
-    r[d] = x[d] - b->x[d];
-  cross(b->w, r, wr);
-  for (int d = 0; d < 3; d++)
-    v[d] = b->v[d] + wr[d];
-}
 
 /* Add force F at point x to body b (force and torque about its centre). */
 static void apply(dem_body *db, const sd_body *b, const double x[3],
@@ -174,7 +166,7 @@ static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k, int w,
   const dem_wall *W = &D->w[w];
   dem_body *db = &D->b[i];
   const sd_body *b = &sim->bodies.b[i];
-  const double *c = D->sw + 3 * k, r = db->r;
+  const double *c = sim->bodies.pts_world + 3 * k, r = b->pt_radius;
   double n[3], dist;
   if (W->type == DEM_WALL_PLANE) {
     dist = (c[0] - W->p[0]) * W->n[0] + (c[1] - W->p[1]) * W->n[1] +
@@ -212,7 +204,7 @@ static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k, int w,
   double xc[3], v1[3];
   for (int d = 0; d < 3; d++)
     xc[d] = c[d] - (r - 0.5 * delta) * n[d];
-  point_velocity(b, xc, v1);
+  sd_body_point_velocity(b, xc, v1);
   const hm_pair p =
       hm_pair_make(&D->mat[db->mat], &D->mat[W->mat], r, 0, b->mass, 0);
   double F[3], fn, ft;
@@ -226,6 +218,9 @@ static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k, int w,
 static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
                           double h, double t) {
   dem_body *A = &D->b[i], *B = &D->b[j];
+  const sd_body *ba = &sim->bodies.b[i], *bb = &sim->bodies.b[j];
+  const double *sw = sim->bodies.pts_world;
+  const double ra = ba->pt_radius, rb = bb->pt_radius;
   double lo[3], hi[3];
   for (int d = 0; d < 3; d++) {
     lo[d] = fmax(A->lo[d], B->lo[d]);
@@ -233,7 +228,7 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
     if (lo[d] > hi[d])
       return;
   }
-  const double cell = A->r + B->r;
+  const double cell = ra + rb;
   int nc[3];
   for (int d = 0; d < 3; d++) {
     lo[d] -= cell;
@@ -252,9 +247,9 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
   const size_t ncell = (size_t)nc[0] * nc[1] * nc[2];
   size_t *start = sd_calloc(ncell + 1, sizeof *start);
   size_t nin = 0;
-  size_t *cellof = sd_malloc((B->ns ? B->ns : 1) * sizeof *cellof);
-  for (size_t k = 0; k < B->ns; k++) {
-    const double *c = D->sw + 3 * (B->s0 + k);
+  size_t *cellof = sd_malloc((bb->npts ? bb->npts : 1) * sizeof *cellof);
+  for (size_t k = 0; k < bb->npts; k++) {
+    const double *c = sw + 3 * (bb->pt0 + k);
     int in = 1, ci[3];
     for (int d = 0; d < 3 && in; d++) {
       in = c[d] >= lo[d] && c[d] < hi[d];
@@ -278,16 +273,15 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
   size_t *fill = sd_malloc(ncell * sizeof *fill),
          *order = sd_malloc(nin * sizeof *order);
   memcpy(fill, start, ncell * sizeof *fill);
-  for (size_t k = 0; k < B->ns; k++)
+  for (size_t k = 0; k < bb->npts; k++)
     if (cellof[k] < ncell)
-      order[fill[cellof[k]]++] = B->s0 + k;
+      order[fill[cellof[k]]++] = bb->pt0 + k;
   free(fill);
-  const sd_body *ba = &sim->bodies.b[i], *bb = &sim->bodies.b[j];
-  const hm_pair p = hm_pair_make(&D->mat[A->mat], &D->mat[B->mat], A->r, B->r,
+  const hm_pair p = hm_pair_make(&D->mat[A->mat], &D->mat[B->mat], ra, rb,
                                  ba->mass, bb->mass);
-  const double reach = A->r + B->r;
-  for (size_t ka = A->s0; ka < A->s0 + A->ns; ka++) {
-    const double *ca = D->sw + 3 * ka;
+  const double reach = ra + rb;
+  for (size_t ka = ba->pt0; ka < ba->pt0 + ba->npts; ka++) {
+    const double *ca = sw + 3 * ka;
     int ci[3], in = 1;
     for (int d = 0; d < 3 && in; d++) {
       in = ca[d] >= lo[d] && ca[d] < hi[d];
@@ -303,7 +297,7 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
           const size_t c = ((size_t)z * nc[1] + y) * nc[0] + x;
           for (size_t s = start[c]; s < start[c + 1]; s++) {
             const size_t kb = order[s];
-            const double *cb = D->sw + 3 * kb;
+            const double *cb = sw + 3 * kb;
             double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
             const double d2 = dot(dv, dv);
             if (d2 >= reach * reach || d2 == 0)
@@ -312,10 +306,10 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
             double n[3], xc[3], va[3], vb[3], v12[3];
             for (int d = 0; d < 3; d++) {
               n[d] = dv[d] / dist; /* from b to a */
-              xc[d] = cb[d] + (B->r - 0.5 * delta) * n[d];
+              xc[d] = cb[d] + (rb - 0.5 * delta) * n[d];
             }
-            point_velocity(ba, xc, va);
-            point_velocity(bb, xc, vb);
+            sd_body_point_velocity(ba, xc, va);
+            sd_body_point_velocity(bb, xc, vb);
             for (int d = 0; d < 3; d++)
               v12[d] = va[d] - vb[d];
             double F[3], fn, ft;
@@ -358,7 +352,7 @@ void dem_contacts(dem_state *D, sd_sim *sim, double h, double t) {
         if (apart)
           continue;
       }
-      for (size_t k = b->s0; k < b->s0 + b->ns; k++)
+      for (size_t k = sb->pt0; k < sb->pt0 + sb->npts; k++)
         wall_contact(D, sim, i, k, w, h, t);
     }
   }

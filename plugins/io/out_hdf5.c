@@ -147,11 +147,7 @@ static int write_bodies(out_hdf5 *o, hid_t f, const char *gname,
   double *rad = sd_malloc((n ? n : 1) * sizeof *rad);
   for (size_t k = 0; k < n; k++) {
     const sd_body *b = &B->b[B->pts_body[k]];
-    const double *x = B->pts_world + 3 * k;
-    const double r[3] = {x[0] - b->x[0], x[1] - b->x[1], x[2] - b->x[2]};
-    o->buf[3 * k] = b->v[0] + b->w[1] * r[2] - b->w[2] * r[1];
-    o->buf[3 * k + 1] = b->v[1] + b->w[2] * r[0] - b->w[0] * r[2];
-    o->buf[3 * k + 2] = b->v[2] + b->w[0] * r[1] - b->w[1] * r[0];
+    sd_body_point_velocity(b, B->pts_world + 3 * k, o->buf + 3 * k);
     id[k] = (int32_t)B->pts_body[k];
     rad[k] = b->pt_radius;
   }

@@ -89,6 +89,15 @@ static inline double pow_series(double x, double a) {
                              x * (a * (a - 1.0) * (a - 2.0) / 6.0)));
 }
 
+/* Monaghan (1992) artificial viscosity Pi_ij for an approaching pair
+ * (v.r < 0), mu = h v.r/(r^2 + 0.01 h^2); rho_sum = rho_i + rho_j.  One
+ * definition for fluid pairs and for the body particles' mirror terms, so
+ * both sides of a fluid-body pair use the same term. */
+static inline double monaghan_pi(double mu, double alpha, double beta,
+                                 double c0, double rho_sum) {
+  return (-alpha * c0 * mu + beta * mu * mu) * 2.0 / rho_sum;
+}
+
 #define CHUNK 128 /* candidates filtered at a time */
 
 typedef struct loop_out {
@@ -164,12 +173,11 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
               D += m[j] * F * vr;
               if (!body_i)
                 continue;
-              double Pi = 0.0; /* the fluid side's viscosity, alpha_b */
-              if (vr < 0.0) {
-                const double mu = h * vr / (r2 + eta2);
-                Pi = (-alpha_b * c0 * mu + beta * mu * mu) * 2.0 /
-                     (rhoi + rho[j]);
-              }
+              /* the fluid side's viscosity: alpha_b, the same term */
+              const double Pi = vr < 0.0
+                                    ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
+                                                  beta, c0, rhoi + rho[j])
+                                    : 0.0;
               const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
               fx += s * dx;
               fy += s * dy;
@@ -220,9 +228,8 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
             D += mj * vr * F; /* eq. (2.3) */
             double Pi = 0.0;
             if (vr < 0.0) { /* Monaghan artificial viscosity */
-              const double mu = h * vr * ieta;
-              const double al = fluid_j ? alpha : alpha_b;
-              Pi = (-al * c0 * mu + beta * mu * mu) * 2.0 / (rhoi + rho[j]);
+              Pi = monaghan_pi(h * vr * ieta, fluid_j ? alpha : alpha_b, beta,
+                               c0, rhoi + rho[j]);
               visc_max = -vr * ieta > visc_max ? -vr * ieta : visc_max;
             }
             const double s = -mj * (pi2 + prho2[j] + Pi) * F; /* eq. (2.4) */
