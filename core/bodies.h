@@ -59,6 +59,21 @@ static inline void sd_body_point_velocity(const sd_body *b, const double x[3],
   v[2] = b->v[2] + b->w[0] * r[1] - b->w[1] * r[0];
 }
 
+/** Rotation matrix R(q) of a unit quaternion q = (w, x, y, z): body-frame
+ *  vectors to the world, v_world = R v_body. */
+static inline void sd_quat_matrix(const double q[4], double R[3][3]) {
+  const double w = q[0], x = q[1], y = q[2], z = q[3];
+  R[0][0] = 1 - 2 * (y * y + z * z);
+  R[0][1] = 2 * (x * y - w * z);
+  R[0][2] = 2 * (x * z + w * y);
+  R[1][0] = 2 * (x * y + w * z);
+  R[1][1] = 1 - 2 * (x * x + z * z);
+  R[1][2] = 2 * (y * z - w * x);
+  R[2][0] = 2 * (x * z - w * y);
+  R[2][1] = 2 * (y * z + w * x);
+  R[2][2] = 1 - 2 * (x * x + y * y);
+}
+
 /** Free the store (bodies and points). */
 void sd_bodies_free(sd_bodies *B);
 

@@ -219,7 +219,12 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
                             size < 0 ? "not an array" : "index out of range");
       }
       if (last) {
-        cJSON_ReplaceItemInArray(node, (int)k, value);
+        if (cJSON_IsNull(value)) { /* null removes the element */
+          cJSON_Delete(value);
+          cJSON_DeleteItemFromArray(node, (int)k);
+        } else {
+          cJSON_ReplaceItemInArray(node, (int)k, value);
+        }
         return SD_OK;
       }
       node = cJSON_GetArrayItem(node, (int)k);
@@ -235,7 +240,10 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
     }
     cJSON *child = cJSON_GetObjectItemCaseSensitive(node, tok);
     if (last) {
-      if (child)
+      if (cJSON_IsNull(value)) { /* null removes the key (if there) */
+        cJSON_Delete(value);
+        cJSON_DeleteItemFromObjectCaseSensitive(node, tok);
+      } else if (child)
         cJSON_ReplaceItemInObjectCaseSensitive(node, tok, value);
       else
         cJSON_AddItemToObject(node, tok, value);

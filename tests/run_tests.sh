@@ -227,6 +227,10 @@ run "fsi/momentum: boundary particles run" "$SD" run $FM --out "$TMP/fmb" --quie
 run "fsi/momentum: boundary particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmb" 1e-12
 run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
 run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
+FMD='pipeline.rates=[{"stage":"boundary.mdbc","kernel":"wendland"},{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","kernel":"wendland","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'
+run "fsi/momentum: mDBC body particles run" "$SD" run $FM --out "$TMP/fmm" --quiet --set "$FMD"
+run "fsi/momentum: mDBC body particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmm" 1e-12
+run "fsi/mDBC: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fmm1' --quiet --threads 1 --set '$FMD' && cmp '$TMP/fmm1/bodies.csv' '$TMP/fmm/bodies.csv'"
 run "fsi/1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fm1' --quiet --threads 1 && cmp '$TMP/fm1/bodies.csv' '$TMP/fmb/bodies.csv'"
 run "fsi/restart: stop at step 60" "$SD" run $FM --out "$TMP/fmr" --quiet --max-steps 60
 run "fsi/restart: continue" "$SD" run --restart "$TMP/fmr/checkpoint.h5" --out "$TMP/fmr" --quiet

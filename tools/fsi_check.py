@@ -7,7 +7,9 @@
   fsi_check.py draft DIR L S T0      floating box of height L, relative
                                      density S: mean draft (level probe minus
                                      the bottom of the box) after T0 s
-                                     against S L; drift and spin over the run
+                                     against S L; drift and spin over the run;
+                                     the fluid's stand-off from the bottom
+                                     face in the last snapshot
 """
 import csv
 import json
@@ -47,8 +49,34 @@ def draft(d, L, s, t0):
     c = np.clip(np.abs((B[sel, 4:8] * B[sel, 4:8][0]).sum(axis=1)), 0, 1)
     spin = (2 * np.arccos(c)).max()
     r = {"draft": d_mean, "draft_exact": s * L, "draft_err": d_mean / (s * L) - 1,
-         "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin}
+         "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin,
+         "standoff_dp": standoff(d, B[-1], L)}
     print(json.dumps(r))
+
+
+def standoff(d, last, L):
+    """Distance from the box's bottom face down to the mean height of the
+    top fluid layer beneath it (fluid under the box's surface spheres, more
+    than one dp in from their edge), in dp, in the last snapshot; dp/2 is a
+    fluid that meets the face.  None without snapshots."""
+    try:
+        import h5py
+        f = h5py.File(d + "/particles.h5", "r")
+    except (ImportError, OSError):
+        return None
+    dp = json.load(open(d + "/summary.json"))["dp"]
+    steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
+    g = f[steps[-1]]
+    pos, kind = g["position"][:], g["kind"][:]
+    b, fl = g["bodies"]["position"][:], pos[kind == 0]  # the clump's surface spheres
+    lo, hi = b[:, :2].min(axis=0) + dp, b[:, :2].max(axis=0) - dp
+    bottom = last[3] - L / 2
+    under = fl[(fl[:, 0] > lo[0]) & (fl[:, 0] < hi[0]) & (fl[:, 1] > lo[1]) & (fl[:, 1] < hi[1])
+               & (fl[:, 2] < bottom)]
+    if len(under) == 0:
+        return None
+    top = under[under[:, 2] > under[:, 2].max() - dp / 2]
+    return float((bottom - top[:, 2].mean()) / dp)
 
 
 def tunnel(d, L, lo, hi):

@@ -7,8 +7,14 @@ Markdown fragment docs/validation/fsi.md and plots in docs/img/.
 
 A run whose summary.json says done and is newer than its case file is
 reused (REUSE=1 in the environment); FSI_DPS, CANELAS_DPS, QIU_DPS choose
-the resolutions (defaults "0.04 0.025", "0.04", "0.0067 0.005") and
-CANELAS_CASES the dam-break cases (default "canelas1 canelas3 canelas6").
+the resolutions (defaults "0.04 0.025 0.02", "0.04", "0.0067 0.005"),
+FSI_DPS_OTHERS those of the floating box with DBC and the potential
+(default "0.04 0.025"), CANELAS_CASES the dam-break cases (default
+"canelas1 canelas3 canelas6").
+
+Three couplings: the cases' own (fsi.boundary_particles with mDBC body
+particles, boundary.mdbc at rates[1]), the same with DBC body particles
+(boundary.mdbc removed) and fsi.contact_potential (no body particles).
 """
 import json
 import os
@@ -21,7 +27,12 @@ from fragment import Fragment  # noqa: E402
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 HERE = os.path.dirname(os.path.abspath(__file__))
 REUSE = os.environ.get("REUSE") == "1"
-STAGES = {"dbc": "fsi.boundary_particles", "potential": "fsi.contact_potential"}
+# key: (label, --set list turning the case's coupling into this one)
+VARIANTS = {
+    "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
+    "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
+    "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
+}
 os.makedirs(OUT, exist_ok=True)
 doc = Fragment()
 w = doc.w
@@ -57,29 +68,38 @@ w("A 0.2 x 0.2 x 0.1 m box of relative density s = 0.5 released 0.02 m above its
 w("position; draft = level probe (away from the box) minus the box's bottom, averaged over")
 w("t >= 1 s. Exact: s L = 0.05 m. Targets: within 2 %; drift < 1e-3 m, spin < 0.01 rad.")
 w()
-w("| coupling | dp (m) | draft (m) | error | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
-w("|---|---|---|---|---|---|---|---|---|")
-for dp in os.environ.get("FSI_DPS", "0.04 0.025").split():
-    for key, stage in STAGES.items():
-        d = run("floating_box", "floating_%s_dp%s" % (key, dp), ["dp=%s" % dp, "pipeline.rates[3]=%s" % stage])
+w("Stand-off: from the box's bottom face down to the top fluid layer under it, last snapshot, in dp")
+w("(a fluid that meets the face: 0.5).")
+w()
+w("| coupling | dp (m) | draft (m) | error | stand-off (dp) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
+w("|---|---|---|---|---|---|---|---|---|---|")
+fsi_dps = os.environ.get("FSI_DPS", "0.04 0.025 0.02").split()
+other_dps = os.environ.get("FSI_DPS_OTHERS", "0.04 0.025").split()
+for key, (label, sets) in VARIANTS.items():
+    for dp in (fsi_dps if key == "mdbc" else other_dps):
+        d = run("floating_box", "floating_%s_dp%s" % (key, dp), ["dp=%s" % dp] + sets)
         st, wall, _ = status(d)
         if st != "done":
-            w("| %s | %s | run %s | | | | | | |" % (stage, dp, st))
+            w("| %s | %s | run %s | | | | | | | |" % (label, dp, st))
             continue
         r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
                                                 "0.1", "0.5", "1.0"]))
         good = abs(r["draft_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01
-        w("| %s | %s | %.4f | %+.1f%% | %.4f | %.1e | %.1e | %.0f | %s |" % (
-            stage, dp, r["draft"], 100 * r["draft_err"], r["heave_amp"], r["drift"], r["spin"], wall,
+        so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
+        w("| %s | %s | %.4f | %+.1f%% | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
+            label, dp, r["draft"], 100 * r["draft_err"], so, r["heave_amp"], r["drift"], r["spin"], wall,
             "met" if good else "**NOT met**"))
 w()
 w("With DBC the fluid keeps a gap of about 0.7 dp from the body's particles, so the box rides on a")
-w("cushion and its draft is short by that gap (the gap shrinks with dp, somewhat faster than first")
-w("order in the table). With the contact potential at its default K the fluid presses in past the")
-w("surface spheres and the box sinks too deep; at the coarser dp it gets behind them, where only")
-w("inward-facing repulsion is left, and the box sinks to the floor. Needed: mDBC for bodies (the")
-w("fluid then meets the body at its surface), and for the potential solid points to the depth of")
-w("the kernel support with K calibrated on this case.")
+w("cushion and its draft is short by that gap. mDBC (densities of the body particles extrapolated")
+w("from the fluid at their ghost nodes) closes most of that gap: the fluid stands about dp from")
+w("the body's outer particle layer, i.e. at the body's surface, and the error is halved at each")
+w("resolution; what is left falls with dp (the table) and comes from the fluid next to the body")
+w("being over-pressured with respect to the far field by 100-200 Pa at dp = 0.025 m (measured on")
+w("the snapshots), a pressure-gradient error of the symmetric SPH form near a boundary whose")
+w("particle layer is not at exactly dp from the fluid. With the contact potential at its default")
+w("K the fluid presses in past the surface spheres and the box sinks too deep; at the coarser dp")
+w("it gets behind them, where only inward-facing repulsion is left, and the box sinks to the floor.")
 w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
@@ -92,11 +112,11 @@ w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (
 w("|---|---|---|---|---|---|---|---|")
 for dp in os.environ.get("CANELAS_DPS", "0.04").split():
     for case in os.environ.get("CANELAS_CASES", "canelas1 canelas3 canelas6").split():
-        for key, stage in STAGES.items():
-            if case != "canelas1" and key != "dbc":
+        for key, (stage, sets) in VARIANTS.items():
+            if case != "canelas1" and key != "mdbc":
                 continue
             name = "%s_%s_dp%s" % (case, key, dp)
-            d = run(case, name, ["dp=%s" % dp, "pipeline.rates[3]=%s" % stage])
+            d = run(case, name, ["dp=%s" % dp] + sets)
             st, wall, n = status(d)
             rms = ""
             if st == "done" and case == "canelas1":
@@ -129,16 +149,18 @@ w("| case | coupling | dp (m) | status | wall s | z(t) RMS vs data (m) |")
 w("|---|---|---|---|---|---|")
 qiu_dps = os.environ.get("QIU_DPS", "0.0067 0.005").split()
 if not qiu_dps:
-    w("| qiu_sinking, qiu_floating | fsi.boundary_particles | | not run (QIU_DPS empty) | | |")
+    w("| qiu_sinking, qiu_floating | | | not run (QIU_DPS empty) | | |")
 for case, data in (("qiu_sinking", "sinking_cube_z.csv"), ("qiu_floating", "floating_block_z.csv")):
     for dp in qiu_dps:
-        d = run(case, "%s_dbc_dp%s" % (case, dp), ["dp=%s" % dp])
-        st, wall, _ = status(d)
-        rms = ""
-        if st in ("done", "interrupted"):
-            rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
-                                           os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
-        w("| %s | fsi.boundary_particles | %s | %s | %.0f | %s |" % (case, dp, st, wall, rms))
+        for key in ("mdbc", "dbc"):
+            label, sets = VARIANTS[key]
+            d = run(case, "%s_%s_dp%s" % (case, key, dp), ["dp=%s" % dp] + sets)
+            st, wall, _ = status(d)
+            rms = ""
+            if st in ("done", "interrupted"):
+                rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                                               os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
+            w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
 w()
 doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)

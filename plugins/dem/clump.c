@@ -57,6 +57,49 @@ double dem_shape_depth(const dem_shape *s, const double p[3]) {
   }
 }
 
+void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]) {
+  double c[3] = {p[0], p[1], p[2]}; /* nearest surface point */
+  switch (s->type) {
+  case DEM_SHAPE_BOX: {
+    /* The nearest face; a point as near to two or three faces (on the
+     * lattice: edges and corners) is mirrored through the edge or corner
+     * (English et al. 2021), so that the choice never rests on round-off
+     * and mirror-symmetric bodies get mirror-symmetric ghost nodes. */
+    double dmin = INFINITY, tol = 0;
+    for (int d = 0; d < 3; d++) {
+      dmin = fmin(dmin, 0.5 * s->size[d] - fabs(p[d]));
+      tol = fmax(tol, 1e-9 * s->size[d]);
+    }
+    for (int d = 0; d < 3; d++)
+      if (0.5 * s->size[d] - fabs(p[d]) <= dmin + tol)
+        c[d] = copysign(0.5 * s->size[d], p[d]);
+    break;
+  }
+  case DEM_SHAPE_SPHERE: {
+    const double r = sqrt(dot(p, p));
+    for (int d = 0; d < 3; d++)
+      c[d] = r > 0 ? p[d] * s->radius / r : (d == 2 ? s->radius : 0);
+    break;
+  }
+  case DEM_SHAPE_CYLINDER: {
+    const double rho = hypot(p[0], p[1]);
+    const double ds = s->radius - rho, dc = 0.5 * s->length - fabs(p[2]);
+    const double tol = 1e-9 * fmax(s->radius, s->length);
+    if (ds <= dc + tol) { /* the side (and the rim, if as near) */
+      c[0] = rho > 0 ? p[0] * s->radius / rho : s->radius;
+      c[1] = rho > 0 ? p[1] * s->radius / rho : 0;
+    }
+    if (dc <= ds + tol)
+      c[2] = copysign(0.5 * s->length, p[2]);
+    break;
+  }
+  default:
+    dem_mesh_closest(&s->mesh, p, c);
+  }
+  for (int d = 0; d < 3; d++)
+    g[d] = 2.0 * c[d] - p[d];
+}
+
 /* Largest sphere radius that fits: half the smallest extent of the box
  * (mesh: of its bounding box, an upper bound checked by the fill). */
 static double shape_inradius(const dem_shape *s) {

@@ -60,6 +60,13 @@ void dem_shape_bbox(const dem_shape *s, double lo[3], double hi[3]);
  *  (box and cylinder: exact inside, a lower bound outside). */
 double dem_shape_depth(const dem_shape *s, const double p[3]);
 
+/** Mirror image g = 2c - p of a point p inside the shape through the
+ *  nearest point c of its surface: the ghost node of a boundary particle
+ *  at p (mDBC, English et al. 2021; NOTES.md sec. 3.2).  Box and cylinder
+ *  points equally near two faces (within 1e-9 of the size) are mirrored
+ *  through the edge or corner. */
+void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]);
+
 /**
  * Boundary particles of a shape for the fluid: a lattice of spacing about
  * dp (adjusted to divide the bounding box exactly) at (i + 1/2) spacing

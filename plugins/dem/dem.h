@@ -73,10 +73,12 @@ typedef struct dem_state {
   dem_wall *w;
 
   /* Boundary particles for the fluid (only when a coupling stage asks):
-   * their offset in the body frame is the field f_offset.  bp holds them
-   * while the bodies are built. */
-  int f_offset;
-  double *bp, bp_mass;
+   * their offset in the body frame is the field f_offset, the vector to
+   * their ghost node (the mirror through the surface, for mDBC) the field
+   * f_ghost, also in the body frame.  bp (offsets), bg (ghost vectors)
+   * and bm (masses) hold them while the bodies are built. */
+  int f_offset, f_ghost;
+  double *bp, *bg, *bm;
   int32_t *bp_body;
   size_t nbp;
 

@@ -345,13 +345,20 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
   const size_t n =
       dem_shape_lattice(shape, sim->dp, 2.0 * sim->h, &pts, &cellv);
   D->bp = sd_realloc(D->bp, 3 * (D->nbp + n) * sizeof *D->bp);
+  D->bg = sd_realloc(D->bg, 3 * (D->nbp + n) * sizeof *D->bg);
+  D->bm = sd_realloc(D->bm, (D->nbp + n) * sizeof *D->bm);
   D->bp_body = sd_realloc(D->bp_body, (D->nbp + n) * sizeof *D->bp_body);
-  D->bp_mass = sim->rho0 * cellv;
   for (size_t k = 0; k < n; k++) {
-    double rel[3];
-    for (int a = 0; a < 3; a++)
-      rel[a] = pts[3 * k + a] - com[a];
+    const double *ps = pts + 3 * k;
+    double rel[3], g[3], ng[3];
+    dem_shape_mirror(shape, ps, g);
+    for (int a = 0; a < 3; a++) {
+      rel[a] = ps[a] - com[a];
+      ng[a] = g[a] - ps[a];
+    }
     mat_tvec(R0, rel, D->bp + 3 * (D->nbp + k));
+    mat_tvec(R0, ng, D->bg + 3 * (D->nbp + k));
+    D->bm[D->nbp + k] = sim->rho0 * cellv;
     D->bp_body[D->nbp + k] = (int32_t)i;
   }
   D->nbp += n;
@@ -369,18 +376,22 @@ static void add_body_particles(dem_state *D, sd_sim *sim) {
   sd_particles_resize(P, n0 + D->nbp);
   for (size_t k = 0; k < D->nbp; k++) {
     const size_t m = n0 + k;
-    for (int a = 0; a < 3; a++)
+    for (int a = 0; a < 3; a++) {
       sd_f64(P, D->f_offset, a)[m] = D->bp[3 * k + a];
+      sd_f64(P, D->f_ghost, a)[m] = D->bg[3 * k + a];
+    }
     sd_f64(P, SD_RHO, 0)[m] = sim->rho0;
-    sd_f64(P, SD_MASS, 0)[m] = D->bp_mass;
+    sd_f64(P, SD_MASS, 0)[m] = D->bm[k];
     sd_i8(P, SD_KINDF)[m] = SD_KIND_BODY;
     sd_i32(P, SD_BODY)[m] = D->bp_body[k];
     sd_i64(P, SD_ID)[m] = next_id + (int64_t)k;
   }
   sd_log_detail("dem.bodies: %zu boundary particles on the bodies", D->nbp);
   free(D->bp);
+  free(D->bg);
+  free(D->bm);
   free(D->bp_body);
-  D->bp = NULL;
+  D->bp = D->bg = D->bm = NULL;
   D->bp_body = NULL;
 }
 
@@ -555,14 +566,16 @@ int dem_read_case(dem_state *D, sd_sim *sim, sd_error *err) {
   if (rc || (rc = read_walls(D, sim, json, err)))
     return rc;
   /* Boundary particles only if a coupling stage in the pipeline uses them. */
-  D->f_offset = -1;
+  D->f_offset = D->f_ghost = -1;
   for (int ph = 0; ph < SD_NPHASES; ph++)
     for (int k = 0; k < sim->npipe[ph]; k++)
       if (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES)
         D->f_offset = 0;
   if (D->f_offset == 0 &&
-      (D->f_offset = sd_particles_add_field(&sim->P, "body.offset", SD_F64, 3,
-                                            SD_FIELD_CHECKPOINT)) < 0)
+      ((D->f_offset = sd_particles_add_field(&sim->P, "body.offset", SD_F64, 3,
+                                             SD_FIELD_CHECKPOINT)) < 0 ||
+       (D->f_ghost = sd_particles_add_field(&sim->P, "body.ghost", SD_F64, 3,
+                                            SD_FIELD_CHECKPOINT)) < 0))
     return sd_error_set(err, SD_ERR_FAIL, "dem.bodies: cannot add a field");
   D->nb = (size_t)cJSON_GetArraySize(bs);
   sim->bodies.n = D->nb;

@@ -228,12 +228,12 @@ double dem_mesh_winding(const dem_mesh *m, const double p[3]) {
   return s / (4.0 * M_PI);
 }
 
-/* Squared distance from p to triangle (a, b, c): the closest point is in
- * the face, on an edge or at a corner (Voronoi regions; Ericson,
- * Real-Time Collision Detection, sec. 5.1.5). */
+/* Squared distance from p to triangle (a, b, c), and the closest point
+ * (in the face, on an edge or at a corner: Voronoi regions; Ericson,
+ * Real-Time Collision Detection, sec. 5.1.5) in q. */
 static double tri_dist2(const double p[3], const double a[3], const double b[3],
-                        const double c[3]) {
-  double ab[3], ac[3], ap[3], q[3];
+                        const double c[3], double q[3]) {
+  double ab[3], ac[3], ap[3];
   for (int d = 0; d < 3; d++) {
     ab[d] = b[d] - a[d];
     ac[d] = c[d] - a[d];
@@ -267,18 +267,31 @@ static double tri_dist2(const double p[3], const double a[3], const double b[3],
     const double den = 1.0 / (va + vb + vc);
     u = vb * den, v = vc * den;
   }
-  for (int d = 0; d < 3; d++)
-    q[d] = a[d] + u * ab[d] + v * ac[d] - p[d];
-  return dot(q, q);
+  double e[3];
+  for (int d = 0; d < 3; d++) {
+    q[d] = a[d] + u * ab[d] + v * ac[d];
+    e[d] = q[d] - p[d];
+  }
+  return dot(e, e);
+}
+
+double dem_mesh_closest(const dem_mesh *m, const double p[3], double c[3]) {
+  double best = INFINITY, q[3];
+  c[0] = p[0], c[1] = p[1], c[2] = p[2];
+  for (size_t t = 0; t < m->ntri; t++) {
+    const double *v = m->v + 9 * t;
+    const double d2 = tri_dist2(p, v, v + 3, v + 6, q);
+    if (d2 < best) {
+      best = d2;
+      c[0] = q[0], c[1] = q[1], c[2] = q[2];
+    }
+  }
+  return sqrt(best);
 }
 
 double dem_mesh_distance(const dem_mesh *m, const double p[3]) {
-  double best = INFINITY;
-  for (size_t t = 0; t < m->ntri; t++) {
-    const double *v = m->v + 9 * t;
-    best = fmin(best, tri_dist2(p, v, v + 3, v + 6));
-  }
-  return sqrt(best);
+  double c[3];
+  return dem_mesh_closest(m, p, c);
 }
 
 /* Each triangle and the origin span a signed tetrahedron; with A = [a b c]

@@ -33,6 +33,9 @@ double dem_mesh_winding(const dem_mesh *m, const double p[3]);
 /** Distance from p to the mesh surface. */
 double dem_mesh_distance(const dem_mesh *m, const double p[3]);
 
+/** Distance from p to the mesh surface, and the closest surface point c. */
+double dem_mesh_closest(const dem_mesh *m, const double p[3], double c[3]);
+
 /** Volume, centroid and second moments C_ab = int x_a x_b dV (about the
  *  origin) of the solid, exact (divergence theorem over tetrahedra). */
 void dem_mesh_moments(const dem_mesh *m, double *vol, double c[3],

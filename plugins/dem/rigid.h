@@ -14,6 +14,8 @@
 
 #include <math.h>
 
+#include "../../core/bodies.h"
+
 static inline void q_normalize(double q[4]) {
   const double s =
       1.0 / sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
@@ -29,18 +31,10 @@ static inline void q_mul(const double a[4], const double b[4], double out[4]) {
   out[3] = a[0] * b[3] + a[1] * b[2] - a[2] * b[1] + a[3] * b[0];
 }
 
-/** Rotation matrix of a unit quaternion. */
+/** Rotation matrix of a unit quaternion (the core's, for the DEM's
+ *  short names). */
 static inline void q_to_mat(const double q[4], double R[3][3]) {
-  const double w = q[0], x = q[1], y = q[2], z = q[3];
-  R[0][0] = 1 - 2 * (y * y + z * z);
-  R[0][1] = 2 * (x * y - w * z);
-  R[0][2] = 2 * (x * z + w * y);
-  R[1][0] = 2 * (x * y + w * z);
-  R[1][1] = 1 - 2 * (x * x + z * z);
-  R[1][2] = 2 * (y * z - w * x);
-  R[2][0] = 2 * (x * z - w * y);
-  R[2][1] = 2 * (y * z + w * x);
-  R[2][2] = 1 - 2 * (x * x + y * y);
+  sd_quat_matrix(q, R);
 }
 
 /** Unit quaternion of a rotation matrix (Shepperd's method: divide by the

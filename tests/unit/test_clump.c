@@ -171,6 +171,10 @@ static void stl_box_moments_are_exact(void **state) {
     assert_true(fabs(dem_mesh_winding(&s.mesh, in) - 1) < 1e-9);
     assert_true(fabs(dem_mesh_winding(&s.mesh, out)) < 1e-9);
     assert_true(fabs(dem_mesh_distance(&s.mesh, in) - 0.1) < 1e-12);
+    double g[3]; /* nearest face z = 0: the ghost node is at z = -0.1 */
+    dem_shape_mirror(&s, in, g);
+    assert_true(fabs(g[0] - 0.3) < 1e-12 && fabs(g[1] - 0.2) < 1e-12 &&
+                fabs(g[2] + 0.1) < 1e-12);
     /* The clump of the mesh and of the box are the same spheres. */
     dem_clump cm, cb;
     assert_int_equal(dem_clump_build(&s, 6, 1.0, "m", &cm, &e), SD_OK);
@@ -199,6 +203,58 @@ static void stl_open_mesh_is_an_error(void **state) {
 }
 
 /* Principal axes of a rotated diagonal tensor come back, as a rotation. */
+/* Ghost nodes (mDBC): the mirror of an interior point through the nearest
+ * point of the surface, for each analytic shape. */
+static void mirror_through_nearest_surface(void **state) {
+  (void)state;
+  const struct {
+    dem_shape s;
+    double p[3], g[3];
+  } c[] = {
+      /* box 0.4 x 0.2 x 0.1: nearest face z = 0.05 (depth 0.01) */
+      {{.type = DEM_SHAPE_BOX, .size = {0.4, 0.2, 0.1}},
+       {0.1, -0.05, 0.04},
+       {0.1, -0.05, 0.06}},
+      /* nearest face x = -0.2 */
+      {{.type = DEM_SHAPE_BOX, .size = {0.4, 0.2, 0.1}},
+       {-0.19, 0.0, 0.0},
+       {-0.21, 0.0, 0.0}},
+      /* as near to x = 0.2 as to y = 0.1: through the edge */
+      {{.type = DEM_SHAPE_BOX, .size = {0.4, 0.2, 0.1}},
+       {0.19, -0.09, 0.0},
+       {0.21, -0.11, 0.0}},
+      /* a corner point: through the corner */
+      {{.type = DEM_SHAPE_BOX, .size = {0.2, 0.2, 0.2}},
+       {-0.09, 0.09, 0.09},
+       {-0.11, 0.11, 0.11}},
+      /* sphere r = 0.5: radial, 0.3 -> 0.7 */
+      {{.type = DEM_SHAPE_SPHERE, .radius = 0.5},
+       {0.18, 0.0, 0.24},
+       {0.42, 0.0, 0.56}},
+      /* cylinder r = 0.3, length 1: the side is nearer (0.1 vs 0.4) */
+      {{.type = DEM_SHAPE_CYLINDER, .radius = 0.3, .length = 1.0},
+       {0.0, 0.2, 0.1},
+       {0.0, 0.4, 0.1}},
+      /* the cap z = 0.5 is nearer (0.05 vs 0.3) */
+      {{.type = DEM_SHAPE_CYLINDER, .radius = 0.3, .length = 1.0},
+       {0.0, 0.0, 0.45},
+       {0.0, 0.0, 0.55}},
+  };
+  for (size_t k = 0; k < sizeof c / sizeof c[0]; k++) {
+    double g[3];
+    dem_shape_mirror(&c[k].s, c[k].p, g);
+    for (int d = 0; d < 3; d++)
+      if (fabs(g[d] - c[k].g[d]) > 1e-12)
+        fail_msg("case %zu axis %d: ghost %.15g, want %.15g", k, d, g[d],
+                 c[k].g[d]);
+    /* The ghost is as far outside as the point is inside (box and
+     * cylinder: the depth is exact only off edges and corners). */
+    if (k < 2 || k > 3)
+      assert_true(fabs(dem_shape_depth(&c[k].s, g) +
+                       dem_shape_depth(&c[k].s, c[k].p)) < 1e-12);
+  }
+}
+
 static void principal_axes_of_a_rotated_tensor(void **state) {
   (void)state;
   const double q[4] = {0.9, 0.3, -0.2, 0.1};
@@ -268,6 +324,7 @@ int main(void) {
       cmocka_unit_test(single_sphere_is_exact),
       cmocka_unit_test(stl_box_moments_are_exact),
       cmocka_unit_test(stl_open_mesh_is_an_error),
+      cmocka_unit_test(mirror_through_nearest_surface),
       cmocka_unit_test(principal_axes_of_a_rotated_tensor),
       cmocka_unit_test(free_rotation),
   };

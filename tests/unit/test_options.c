@@ -112,11 +112,17 @@ static void set_overrides_by_dotted_path(void **state) {
   assert_string_equal(cJSON_GetObjectItem(p0, "name")->valuestring, "block");
   cJSON *ph = cJSON_GetObjectItem(root, "physics");
   assert_true(cJSON_GetObjectItem(ph, "rho0")->valuedouble == 998);
+  /* null removes an array element (a stage from a pipeline) or a key. */
+  assert_int_equal(sd_case_set(root, "particles[0].min=null", &e), SD_OK);
+  assert_null(cJSON_GetObjectItem(p0, "min"));
+  assert_int_equal(sd_case_set(root, "particles[0]=null", &e), SD_OK);
+  assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(root, "particles")),
+                   0);
   /* Errors: missing '=', index out of range, through a number. */
   assert_int_equal(sd_case_set(root, "dp", &e), SD_ERR_INPUT);
   memset(&e, 0, sizeof e);
-  assert_int_equal(sd_case_set(root, "particles[3].min=1", &e), SD_ERR_INPUT);
-  assert_non_null(strstr(e.msg, "particles[3] does not exist"));
+  assert_int_equal(sd_case_set(root, "particles[0].min=1", &e), SD_ERR_INPUT);
+  assert_non_null(strstr(e.msg, "particles[0] does not exist"));
   memset(&e, 0, sizeof e);
   assert_int_equal(sd_case_set(root, "dp.x=1", &e), SD_ERR_INPUT);
   assert_non_null(strstr(e.msg, "dp is not an object"));

@@ -1,0 +1,217 @@
+/**
+ * @file mdbc.c
+ * @brief Stage boundary.mdbc: modified dynamic boundary particles (mDBC;
+ * English et al. 2021, Comp. Part. Mech. 9:911; NOTES.md sec. 3.2) for
+ * the boundary particles of bodies.
+ *
+ * A DBC particle's density is integrated from continuity and rises only
+ * when the fluid presses on it, so the fluid settles about h away from it
+ * and a floating body rides on that cushion.  mDBC instead sets the
+ * density of boundary particle b before every force evaluation from the
+ * fluid at its ghost node x_g = x_b + n_b, b mirrored through the body's
+ * surface (n_b rotates with the body):
+ *   A [rho_g, grad rho_g]^T = [sum_j m_j W_gj, sum_j m_j grad_g W_gj]^T,
+ *   A = sum_j V_j [[W_gj, d_j^T W_gj], [grad_g W_gj, grad_g W_gj d_j^T]],
+ *   d_j = x_j - x_g,
+ * the first-order corrected interpolation (a Taylor expansion of rho_j
+ * about x_g), and then rho_b = rho_g + (x_b - x_g) . grad rho_g (English
+ * et al. eqs. 12-16).  A ghost node at the edge of the fluid, where
+ * |det A| < det_min, takes the Shepard value sum m W / sum V W; one with
+ * no fluid within 2h takes rho0.  sph.eos, which must come after this
+ * stage, turns the density into the pressure the fluid feels, so the
+ * fluid meets the body at about dp/2 from its particles, which is at its
+ * surface.  Velocities stay the rigid ones (English et al.'s original
+ * mode).  Walls keep DBC: their ghost nodes need normals the particle
+ * generator does not give yet.
+ */
+#include <math.h>
+#include <stddef.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "../../core/kernel.h"
+#include "../../core/sim.h"
+
+typedef struct mdbc {
+  int kernel;
+  double det_min;
+  int clamp;
+  sd_kernel k;
+  int f_ghost; /**< the DEM's "body.ghost" (found at the first run) */
+} mdbc;
+
+/* clang-format off */
+static const sd_option mdbc_options[] = {
+    {"kernel", "smoothing kernel (the one sph.forces uses)", "", SD_OPT_CHOICE,
+      offsetof(mdbc, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
+    {"det_min", "smallest |det A| for the first-order extrapolation; below it: Shepard", "1",
+      SD_OPT_DOUBLE, offsetof(mdbc, det_min), 1e-3, 0, 1, 0, NULL, {0}},
+    {"clamp", "keep rho_b >= rho0 (a body only pushes, as with DBC); false: suction allowed", "",
+      SD_OPT_BOOL, offsetof(mdbc, clamp), 1, 0, 1, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+/* Position in the rates pipeline of this instance (name NULL) or of the
+ * first stage called name; -1 if absent. */
+static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
+  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
+    const sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
+    if (name ? strcmp(in->stage->name, name) == 0 : in->priv == priv)
+      return k;
+  }
+  return -1;
+}
+
+static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
+  mdbc *s = priv;
+  int makes_particles = 0;
+  for (int ph = 0; ph < SD_NPHASES; ph++)
+    for (int k = 0; k < sim->npipe[ph]; k++)
+      makes_particles |=
+          (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES) != 0;
+  if (!makes_particles)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "boundary.mdbc: no stage in the pipeline gives the "
+                        "bodies boundary particles (add "
+                        "fsi.boundary_particles)");
+  const int me = rates_index(sim, NULL, priv),
+            eos = rates_index(sim, "sph.eos", priv);
+  if (eos < 0 || eos < me)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "boundary.mdbc must come before sph.eos in "
+                        "pipeline.rates (it sets the densities sph.eos turns "
+                        "into pressures)");
+  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, s->k.support);
+  s->f_ghost = -1;
+  return SD_OK;
+}
+
+/* Solve the n x n system M u = b (n <= 4) by Gaussian elimination with
+ * partial pivoting; returns det M (0 when singular, u then unset). */
+static double solve_small(int n, double M[4][4], double b[4], double u[4]) {
+  double det = 1.0;
+  for (int c = 0; c < n; c++) {
+    int piv = c;
+    for (int r = c + 1; r < n; r++)
+      if (fabs(M[r][c]) > fabs(M[piv][c]))
+        piv = r;
+    if (M[piv][c] == 0.0)
+      return 0.0;
+    if (piv != c) {
+      for (int k = 0; k < n; k++) {
+        const double t = M[c][k];
+        M[c][k] = M[piv][k];
+        M[piv][k] = t;
+      }
+      const double t = b[c];
+      b[c] = b[piv];
+      b[piv] = t;
+      det = -det;
+    }
+    det *= M[c][c];
+    for (int r = c + 1; r < n; r++) {
+      const double f = M[r][c] / M[c][c];
+      for (int k = c; k < n; k++)
+        M[r][k] -= f * M[c][k];
+      b[r] -= f * b[c];
+    }
+  }
+  for (int r = n - 1; r >= 0; r--) {
+    double v = b[r];
+    for (int k = r + 1; k < n; k++)
+      v -= M[r][k] * u[k];
+    u[r] = v / M[r][r];
+  }
+  return det;
+}
+
+static int mdbc_run(sd_sim *sim, void *priv) {
+  mdbc *s = priv;
+  sd_particles *P = &sim->P;
+  if (s->f_ghost < 0 && (s->f_ghost = sd_particles_find(P, "body.ghost")) < 0)
+    return sd_sim_fail(sim, SD_ERR_INPUT,
+                       "boundary.mdbc: the bodies' particles carry no ghost "
+                       "nodes (field body.ghost)");
+  const size_t nb = sim->bodies.n;
+  double(*R)[3][3] = malloc((nb ? nb : 1) * sizeof *R);
+  if (!R)
+    return sd_sim_fail(sim, SD_ERR_FAIL, "boundary.mdbc: out of memory");
+  for (size_t b = 0; b < nb; b++)
+    sd_quat_matrix(sim->bodies.b[b].q, R[b]);
+  const sd_grid *g = &sim->grid;
+  const sd_kernel *k = &s->k;
+  const double r2max = k->support * k->support, rho0 = sim->rho0;
+  const double det_min = s->det_min;
+  const int clamp = s->clamp;
+  const double *restrict x[3] = {sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
+                                 sd_f64(P, SD_POS, 2)};
+  const double *restrict ng[3] = {sd_f64(P, s->f_ghost, 0),
+                                  sd_f64(P, s->f_ghost, 1),
+                                  sd_f64(P, s->f_ghost, 2)};
+  const double *restrict m = sd_f64(P, SD_MASS, 0);
+  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
+  const int32_t *restrict body = sd_i32(P, SD_BODY);
+  double *restrict rho = sd_f64(P, SD_RHO, 0);
+
+#pragma omp parallel for schedule(dynamic, 64)
+  for (size_t i = 0; i < P->n; i++) {
+    if (kind[i] != SD_KIND_BODY)
+      continue;
+    const double nl[3] = {ng[0][i], ng[1][i], ng[2][i]}; /* body frame */
+    double n[3], X[3];
+    for (int a = 0; a < 3; a++) {
+      const double *Ra = R[body[i]][a];
+      n[a] = Ra[0] * nl[0] + Ra[1] * nl[1] + Ra[2] * nl[2];
+      X[a] = x[a][i] + n[a];
+    }
+    double A[4][4] = {{0}}, rhs[4] = {0};
+    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+    const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
+    for (int q = 0; q < nr; q++)
+      for (size_t c = rf[q]; c <= rl[q]; c++)
+        for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
+          const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
+          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+          if (r2 >= r2max)
+            continue;
+          const double r = sqrt(r2), W = sd_kernel_w(k, r);
+          const double F = sd_kernel_f(k, r); /* grad_g W = F (x_g - x_j) */
+          const double V = m[j] / rho[j];
+          const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
+          A[0][0] += V * W;
+          rhs[0] += m[j] * W;
+          for (int a = 0; a < 3; a++) {
+            A[0][1 + a] += V * d[a] * W;
+            A[1 + a][0] += V * gw[a];
+            rhs[1 + a] += m[j] * gw[a];
+            for (int b = 0; b < 3; b++)
+              A[1 + a][1 + b] += V * gw[a] * d[b];
+          }
+        }
+    const double shepard_w = A[0][0], shepard = rhs[0];
+    double u[4];
+    double rb;
+    const double det = solve_small(4, A, rhs, u);
+    if (fabs(det) >= det_min) /* rho_g + (x_b - x_g) . grad, x_b - x_g = -n */
+      rb = u[0] - n[0] * u[1] - n[1] * u[2] - n[2] * u[3];
+    else
+      rb = shepard_w > 0 ? shepard / shepard_w : rho0;
+    rho[i] = clamp && rb < rho0 ? rho0 : rb;
+  }
+  free(R);
+  return SD_OK;
+}
+
+const sd_stage sd_stage_boundary_mdbc = {
+    .version = SD_STAGE_V1,
+    .name = "boundary.mdbc",
+    .description = "modified dynamic boundary (English et al. 2021) for "
+                   "bodies' particles: density extrapolated from the fluid "
+                   "at ghost nodes mirrored through the body surface",
+    .options = mdbc_options,
+    .priv_size = sizeof(mdbc),
+    .phases = 1u << SD_PHASE_RATES,
+    .init = mdbc_init,
+    .run = mdbc_run,
+};
