@@ -48,12 +48,22 @@ int sd_sim_probe_column(sd_sim *sim, const void *priv, sd_error *err) {
   return col;
 }
 
-const char *sd_sim_instance_name(const sd_sim *sim, const void *priv) {
+static const sd_instance *instance_of(const sd_sim *sim, const void *priv) {
   for (int p = 0; p < SD_NPHASES; p++)
     for (int k = 0; k < sim->npipe[p]; k++)
       if (sim->pipe[p][k].priv == priv)
-        return sim->pipe[p][k].name;
-  return "";
+        return &sim->pipe[p][k];
+  return NULL;
+}
+
+const char *sd_sim_instance_name(const sd_sim *sim, const void *priv) {
+  const sd_instance *in = instance_of(sim, priv);
+  return in ? in->name : "";
+}
+
+const char *sd_sim_instance_path(const sd_sim *sim, const void *priv) {
+  const sd_instance *in = instance_of(sim, priv);
+  return in ? in->path : "";
 }
 
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...) {

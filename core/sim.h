@@ -112,6 +112,10 @@ int sd_sim_probe_column(sd_sim *sim, const void *priv, sd_error *err);
 /** The case's "name" of the instance owning priv ("" if none). */
 const char *sd_sim_instance_name(const sd_sim *sim, const void *priv);
 
+/** The JSON path of the instance owning priv, e.g. "pipeline.rates[1]"
+ *  ("" if none), for messages. */
+const char *sd_sim_instance_path(const sd_sim *sim, const void *priv);
+
 /** Record a failure during run(); returns code. */
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

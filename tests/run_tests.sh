@@ -148,6 +148,43 @@ assert r["escaped"] == 0, r
 assert r["ke_ratio"] < 1e-4, r
 PYEOF
 
+# Moving walls (boundary.motion): the same tank carried at 0.5 m/s with its
+# water must meet the same criteria in its own frame (walls given the wrong
+# velocity blow this up within 0.2 s); a sine law places the walls exactly.
+MOVE="--set dp=0.02 --set time.end=1 --set domain.max=[1.4,0,0.8] --set particles[1].velocity=[0.5,0,0]"
+run "boundary/moving tank run" "$SD" run cases/hydrostatic2d.json $MOVE --set 'pipeline.after_step=[{"stage":"boundary.motion","target":"tank","velocity":[0.5,0,0]}]' --out "$TMP/mt" --quiet
+run "boundary/moving tank at rest in its frame" "$PY" - "$TMP/mt" <<'PYEOF'
+import json, subprocess, sys
+r = json.loads(subprocess.check_output(["/usr/bin/python3", "tools/check_hydrostatic.py", sys.argv[1], "cases/hydrostatic2d.json", "--frame-velocity", "0.5,0,0"]))
+assert r["t"] == 1.0, r
+assert r["p_layer_err"] < 0.02, r
+assert r["surface_err"] < 1.0, r
+assert r["escaped"] == 0, r
+assert r["ke_ratio"] < 1e-4, r
+PYEOF
+run "boundary/sine motion run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=0.35 --set 'pipeline.after_step=[{"stage":"boundary.motion","target":"tank","law":"sine","amplitude":[0.01,0,0.004],"period":0.5,"phase_deg":30,"start":0.05}]' --out "$TMP/ms" --quiet
+run "boundary/sine motion law" "$PY" - "$TMP/ms" <<'PYEOF'
+import sys
+import h5py, numpy as np
+f = h5py.File(sys.argv[1] + "/particles.h5", "r")
+steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
+def walls(g):
+    k = g["kind"][:] == 1
+    o = np.argsort(g["id"][:][k])
+    return g["position"][:][k][o], g["velocity"][:][k][o]
+x0, _ = walls(f[steps[0]])
+A, w, phi = np.array([0.01, 0, 0.004]), 2 * np.pi / 0.5, np.radians(30)
+assert len(steps) >= 4
+for s in steps[1:]:
+    t = f[s].attrs["time"]
+    x, v = walls(f[s])
+    tau = max(t - 0.05, 0)
+    d = A * (np.sin(w * tau + phi) - np.sin(phi)) if tau > 0 else 0 * A
+    u = A * w * np.cos(w * tau + phi) if tau > 0 else 0 * A
+    assert np.abs(x - x0 - d).max() < 1e-12, (t, np.abs(x - x0 - d).max())
+    assert np.abs(v - u).max() < 1e-12, (t, np.abs(v - u).max())
+PYEOF
+
 # The 2D dam break at dp = 0.04 m: front RMS against Koshizuka & Oka. The
 # convergence study (docs/validation.md) measured 7.6% at 0.04 m and 10.0%
 # at 0.02 m; a change of more than half that resolution effect (1.2 points)

@@ -1,6 +1,9 @@
 #!/usr/bin/python3
-"""check_hydrostatic.py OUT_DIR CASE [PNG]: the last snapshot of a tank at
-rest against hydrostatics.  Prints one JSON line:
+"""check_hydrostatic.py OUT_DIR CASE [PNG] [--frame-velocity UX,UY,UZ]: the
+last snapshot of a tank at rest against hydrostatics; with a frame velocity
+U, of a tank carried at constant velocity U (boundary.motion) with its
+water, seen in the tank's frame (positions x - U t, velocities v - U).
+Prints one JSON line:
 
   p_layer_err   max over horizontal layers (dp thick, more than 2h from the
                 free surface and the walls) of |mean p - rho0 g (H - z)| over
@@ -21,7 +24,13 @@ import sys
 import h5py
 import numpy as np
 
-out, case_path = sys.argv[1], sys.argv[2]
+args = sys.argv[1:]
+U = np.zeros(3)
+if "--frame-velocity" in args:
+    k = args.index("--frame-velocity")
+    U = np.array([float(c) for c in args[k + 1].split(",")])
+    del args[k:k + 2]
+out, case_path = args[0], args[1]
 case = json.load(open(case_path))
 summary = json.load(open(f"{out}/summary.json"))  # the run's dp, after --set
 dim, dp, h = case["dim"], summary["dp"], summary["h"]
@@ -39,6 +48,8 @@ with h5py.File(f"{out}/particles.h5", "r") as f:
     x = f[last]["position"][:][fl]
     v = f[last]["velocity"][:][fl]
     p = f[last]["pressure"][:][fl]
+x = x - U * t  # the tank's frame
+v = v - U
 axes = [0, 2] if dim == 2 else [0, 1, 2]
 inside = np.ones(len(x), bool)
 for d in axes:
@@ -71,7 +82,7 @@ res = {
     "ke_ratio": float(0.5 * (v ** 2).sum(axis=1).mean() / (g * H)),
 }
 print(json.dumps(res))
-if len(sys.argv) > 3:
+if len(args) > 2:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -84,4 +95,4 @@ if len(sys.argv) > 3:
     ax.set_title(f"{case['name']} at t = {t:.2f} s")
     ax.legend(loc="upper right", fontsize=8)
     fig.tight_layout()
-    fig.savefig(sys.argv[3])
+    fig.savefig(args[2])

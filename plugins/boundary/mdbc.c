@@ -71,16 +71,18 @@ static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
           (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES) != 0;
   if (!makes_particles)
     return sd_error_set(err, SD_ERR_INPUT,
-                        "boundary.mdbc: no stage in the pipeline gives the "
-                        "bodies boundary particles (add "
-                        "fsi.boundary_particles)");
+                        "%s: boundary.mdbc: no stage in the pipeline gives "
+                        "the bodies boundary particles (add "
+                        "fsi.boundary_particles)",
+                        sd_sim_instance_path(sim, priv));
   const int me = rates_index(sim, NULL, priv),
             eos = rates_index(sim, "sph.eos", priv);
   if (eos < 0 || eos < me)
     return sd_error_set(err, SD_ERR_INPUT,
-                        "boundary.mdbc must come before sph.eos in "
+                        "%s: boundary.mdbc must come before sph.eos in "
                         "pipeline.rates (it sets the densities sph.eos turns "
-                        "into pressures)");
+                        "into pressures)",
+                        sd_sim_instance_path(sim, priv));
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
   s->f_ghost = -1;
