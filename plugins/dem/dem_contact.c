@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../core/bins.h"
 #include "../../core/sim.h"
 #include "dem.h"
 #include "rigid.h"
@@ -229,74 +230,34 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
       return;
   }
   const double cell = ra + rb;
-  int nc[3];
   for (int d = 0; d < 3; d++) {
     lo[d] -= cell;
     hi[d] += cell;
-    /* Cells at least `cell` wide, so that the 27 around a sphere hold
-     * every sphere within reach. */
-    nc[d] = (int)floor((hi[d] - lo[d]) / cell);
-    if (nc[d] < 1)
-      nc[d] = 1;
-    if (nc[d] > 1024)
-      nc[d] = 1024; /* the cells only bin: larger ones stay correct */
   }
-  double csz[3];
-  for (int d = 0; d < 3; d++)
-    csz[d] = (hi[d] - lo[d]) / nc[d];
-  const size_t ncell = (size_t)nc[0] * nc[1] * nc[2];
-  size_t *start = sd_calloc(ncell + 1, sizeof *start);
-  size_t nin = 0;
-  size_t *cellof = sd_malloc((bb->npts ? bb->npts : 1) * sizeof *cellof);
-  for (size_t k = 0; k < bb->npts; k++) {
-    const double *c = sw + 3 * (bb->pt0 + k);
-    int in = 1, ci[3];
-    for (int d = 0; d < 3 && in; d++) {
-      in = c[d] >= lo[d] && c[d] < hi[d];
-      ci[d] = (int)((c[d] - lo[d]) / csz[d]);
-      if (ci[d] >= nc[d])
-        ci[d] = nc[d] - 1;
-    }
-    cellof[k] = in ? ((size_t)ci[2] * nc[1] + ci[1]) * nc[0] + ci[0] : ncell;
-    if (in) {
-      start[cellof[k] + 1]++;
-      nin++;
-    }
-  }
-  if (!nin) {
-    free(start);
-    free(cellof);
+  sd_bins bins;
+  if (!sd_bins_build(&bins, sw + 3 * bb->pt0, bb->npts, lo, hi, cell)) {
+    sd_bins_free(&bins);
     return;
   }
-  for (size_t c = 0; c < ncell; c++)
-    start[c + 1] += start[c];
-  size_t *fill = sd_malloc(ncell * sizeof *fill),
-         *order = sd_malloc(nin * sizeof *order);
-  memcpy(fill, start, ncell * sizeof *fill);
-  for (size_t k = 0; k < bb->npts; k++)
-    if (cellof[k] < ncell)
-      order[fill[cellof[k]]++] = bb->pt0 + k;
-  free(fill);
   const hm_pair p = hm_pair_make(&D->mat[A->mat], &D->mat[B->mat], ra, rb,
                                  ba->mass, bb->mass);
   const double reach = ra + rb;
   for (size_t ka = ba->pt0; ka < ba->pt0 + ba->npts; ka++) {
     const double *ca = sw + 3 * ka;
-    int ci[3], in = 1;
-    for (int d = 0; d < 3 && in; d++) {
+    int in = 1, ci[3];
+    for (int d = 0; d < 3 && in; d++)
       in = ca[d] >= lo[d] && ca[d] < hi[d];
-      ci[d] = (int)((ca[d] - lo[d]) / csz[d]);
-    }
     if (!in)
       continue;
+    sd_bins_coords(&bins, ca, ci);
     for (int z = ci[2] - 1; z <= ci[2] + 1; z++)
       for (int y = ci[1] - 1; y <= ci[1] + 1; y++)
         for (int x = ci[0] - 1; x <= ci[0] + 1; x++) {
-          if (x < 0 || y < 0 || z < 0 || x >= nc[0] || y >= nc[1] || z >= nc[2])
+          const long c = sd_bins_index(&bins, x, y, z);
+          if (c < 0)
             continue;
-          const size_t c = ((size_t)z * nc[1] + y) * nc[0] + x;
-          for (size_t s = start[c]; s < start[c + 1]; s++) {
-            const size_t kb = order[s];
+          for (size_t s = bins.start[c]; s < bins.start[c + 1]; s++) {
+            const size_t kb = bb->pt0 + bins.order[s];
             const double *cb = sw + 3 * kb;
             double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
             const double d2 = dot(dv, dv);
@@ -321,9 +282,7 @@ static void pair_contacts(dem_state *D, sd_sim *sim, size_t i, size_t j,
           }
         }
   }
-  free(start);
-  free(cellof);
-  free(order);
+  sd_bins_free(&bins);
 }
 
 void dem_contacts(dem_state *D, sd_sim *sim, double h, double t) {

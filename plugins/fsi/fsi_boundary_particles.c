@@ -4,7 +4,8 @@
  * that take part in the fluid's continuity and momentum as DBC walls do
  * (Canelas et al. 2015; NOTES.md sec. 6b).  sph.forces gives each body
  * particle the mirror of its fluid neighbours' momentum terms; this stage
- * sums them into the body's fluid load:
+ * sums them into the body's fluid load (with boundary.mdbc before sph.eos
+ * the particles' densities are mDBC ones, otherwise DBC):
  *   F_body = sum_k m_k a_k,   T_body = sum_k (x_k - X) x m_k a_k.
  * Run it in `rates` after sph.forces.  The body stage (dem.bodies) makes
  * the particles because this stage asks for them (SD_STAGE_BODY_PARTICLES)
@@ -13,22 +14,22 @@
  * bodies.
  */
 #include <cJSON.h>
-#include <stdio.h>
-#include <stdlib.h>
-#include <string.h>
 
 #include "../../core/sim.h"
 
 static int fsi_bp_init(sd_sim *sim, void *priv, sd_error *err) {
-  (void)priv;
+  const char *path = sd_sim_instance_path(sim, priv);
   if (!cJSON_GetObjectItemCaseSensitive(sim->case_json, "bodies"))
     return sd_error_set(err, SD_ERR_INPUT,
-                        "fsi.boundary_particles: the case has no \"bodies\"");
+                        "%s: fsi.boundary_particles: the case has no "
+                        "\"bodies\"",
+                        path);
   if (sd_particles_find(&sim->P, "sph.p_over_rho2") < 0)
     return sd_error_set(err, SD_ERR_INPUT,
-                        "fsi.boundary_particles must come after sph.forces "
-                        "in pipeline.rates (it sums the forces sph.forces "
-                        "puts on the body particles)");
+                        "%s: fsi.boundary_particles must come after "
+                        "sph.forces in pipeline.rates (it sums the forces "
+                        "sph.forces puts on the body particles)",
+                        path);
   return SD_OK;
 }
 
@@ -58,21 +59,15 @@ static int fsi_bp_run(sd_sim *sim, void *priv) {
     b->t_fluid[1] += r[2] * f[0] - r[0] * f[2];
     b->t_fluid[2] += r[0] * f[1] - r[1] * f[0];
   }
-  if (getenv("SD_DEBUG_FSI"))
-    for (size_t k = 0; k < sim->bodies.n; k++)
-      fprintf(stderr, "t %g F %g %g %g T %g %g %g\n", sim->t,
-              sim->bodies.b[k].f_fluid[0], sim->bodies.b[k].f_fluid[1],
-              sim->bodies.b[k].f_fluid[2], sim->bodies.b[k].t_fluid[0],
-              sim->bodies.b[k].t_fluid[1], sim->bodies.b[k].t_fluid[2]);
   return SD_OK;
 }
 
 const sd_stage sd_stage_fsi_boundary_particles = {
     .version = SD_STAGE_V2,
     .name = "fsi.boundary_particles",
-    .description = "bodies carry DBC boundary particles; the fluid's pair "
-                   "forces on them, summed, load the body (Canelas et al. "
-                   "2015; NOTES.md sec. 6b)",
+    .description = "bodies carry boundary particles (DBC, or mDBC with "
+                   "boundary.mdbc); the fluid's pair forces on them, summed, "
+                   "load the body (Canelas et al. 2015; NOTES.md sec. 6b)",
     .priv_size = 1,
     .phases = 1u << SD_PHASE_RATES,
     .flags = SD_STAGE_BODY_PARTICLES,

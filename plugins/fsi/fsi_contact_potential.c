@@ -23,6 +23,7 @@
 
 #include <cJSON.h>
 
+#include "../../core/bins.h"
 #include "../../core/kernel.h"
 #include "../../core/sim.h"
 
@@ -117,33 +118,8 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
           }
         }
     /* The body's spheres binned in cells of the support over its box. */
-    int nb[3];
-    for (int d = 0; d < 3; d++)
-      nb[d] = (int)fmax(1.0, floor((hi[d] - lo[d]) / sup));
-    double bs[3];
-    for (int d = 0; d < 3; d++)
-      bs[d] = (hi[d] - lo[d]) / nb[d];
-    const size_t nbc = (size_t)nb[0] * nb[1] * nb[2];
-    size_t *st = sd_calloc(nbc + 1, sizeof *st),
-           *ord = sd_malloc(np * sizeof *ord);
-    size_t *cof = sd_malloc(np * sizeof *cof);
-    for (size_t k = 0; k < np; k++) {
-      size_t id[3];
-      for (int d = 0; d < 3; d++) {
-        long v = (long)((pw[3 * k + d] - lo[d]) / bs[d]);
-        id[d] = (size_t)(v < 0 ? 0 : v >= nb[d] ? nb[d] - 1 : v);
-      }
-      cof[k] = (id[2] * nb[1] + id[1]) * nb[0] + id[0];
-      st[cof[k] + 1]++;
-    }
-    for (size_t q = 0; q < nbc; q++)
-      st[q + 1] += st[q];
-    size_t *fill = sd_malloc((nbc ? nbc : 1) * sizeof *fill);
-    memcpy(fill, st, nbc * sizeof *fill);
-    for (size_t k = 0; k < np; k++)
-      ord[fill[cof[k]]++] = k;
-    free(fill);
-    free(cof);
+    sd_bins bins;
+    sd_bins_build(&bins, pw, np, lo, hi, sup);
     const double Vj = body->pt_volume;
     const double *X = body->x;
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : amax2)
@@ -153,22 +129,17 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
       double *r6 = c->react + 6 * l;
       memset(r6, 0, 6 * sizeof *r6);
       int id[3];
-      for (int d = 0; d < 3; d++) {
-        id[d] = (int)((xi[d] - lo[d]) / bs[d]);
-        if (id[d] < 0 || id[d] >= nb[d])
-          id[d] = id[d] < 0 ? -2 : nb[d] + 1; /* outside: no neighbour */
-      }
+      sd_bins_coords(&bins, xi, id);
       const double Vi = m[i] / rho[i];
       double f[3] = {0, 0, 0};
       for (int zz = id[2] - 1; zz <= id[2] + 1; zz++)
         for (int yy = id[1] - 1; yy <= id[1] + 1; yy++)
           for (int xx = id[0] - 1; xx <= id[0] + 1; xx++) {
-            if (xx < 0 || yy < 0 || zz < 0 || xx >= nb[0] || yy >= nb[1] ||
-                zz >= nb[2])
+            const long q = sd_bins_index(&bins, xx, yy, zz);
+            if (q < 0)
               continue;
-            const size_t q = ((size_t)zz * nb[1] + yy) * nb[0] + xx;
-            for (size_t s = st[q]; s < st[q + 1]; s++) {
-              const double *xj = pw + 3 * ord[s];
+            for (size_t s = bins.start[q]; s < bins.start[q + 1]; s++) {
+              const double *xj = pw + 3 * bins.order[s];
               const double dx[3] = {xi[0] - xj[0], xi[1] - xj[1],
                                     xi[2] - xj[2]};
               const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
@@ -195,8 +166,7 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
       const double a2 = ai[0] * ai[0] + ai[1] * ai[1] + ai[2] * ai[2];
       amax2 = a2 > amax2 ? a2 : amax2;
     }
-    free(st);
-    free(ord);
+    sd_bins_free(&bins);
     for (size_t l = 0; l < nl; l++) /* in store order: thread-independent */
       for (int d = 0; d < 3; d++) {
         body->f_fluid[d] += c->react[6 * l + d];

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "bins.h"
 #include "grid.h"
 #include "test_util.h"
 
@@ -150,6 +151,59 @@ static void sort_is_stable_and_thread_independent(void **state) {
   free(order[1]);
 }
 
+/* sd_bins (core/bins.h): the 27 cells around any point hold every binned
+ * point within `cell` of it (brute force), points outside the box are
+ * left out, and each cell keeps the input order. */
+static void bins_find_every_near_point(void **state) {
+  (void)state;
+  enum { N = 3000 };
+  static double p[3 * N];
+  uint64_t s = 5;
+  for (size_t k = 0; k < 3 * N; k++)
+    p[k] = 1.2 * sd_test_rand(&s) - 0.1; /* some outside [0, 1) */
+  const double lo[3] = {0, 0, 0}, hi[3] = {1, 1, 1}, cell = 0.07;
+  sd_bins b;
+  size_t inside = 0;
+  for (size_t k = 0; k < N; k++)
+    inside += p[3 * k] >= 0 && p[3 * k] < 1 && p[3 * k + 1] >= 0 &&
+              p[3 * k + 1] < 1 && p[3 * k + 2] >= 0 && p[3 * k + 2] < 1;
+  assert_int_equal(sd_bins_build(&b, p, N, lo, hi, cell), inside);
+  for (size_t c = 0; c < b.ncell; c++)
+    for (size_t q = b.start[c] + 1; q < b.start[c + 1]; q++)
+      assert_true(b.order[q - 1] < b.order[q]);
+  for (int t = 0; t < 200; t++) {
+    const double x[3] = {sd_test_rand(&s), sd_test_rand(&s), sd_test_rand(&s)};
+    long want = 0, got = 0;
+    for (size_t k = 0; k < N; k++) {
+      const double *y = p + 3 * k;
+      const int in = y[0] >= 0 && y[0] < 1 && y[1] >= 0 && y[1] < 1 &&
+                     y[2] >= 0 && y[2] < 1;
+      const double d2 = (x[0] - y[0]) * (x[0] - y[0]) +
+                        (x[1] - y[1]) * (x[1] - y[1]) +
+                        (x[2] - y[2]) * (x[2] - y[2]);
+      want += in && d2 < cell * cell;
+    }
+    int c[3];
+    sd_bins_coords(&b, x, c);
+    for (int z = c[2] - 1; z <= c[2] + 1; z++)
+      for (int y = c[1] - 1; y <= c[1] + 1; y++)
+        for (int xx = c[0] - 1; xx <= c[0] + 1; xx++) {
+          const long q = sd_bins_index(&b, xx, y, z);
+          if (q < 0)
+            continue;
+          for (size_t r = b.start[q]; r < b.start[q + 1]; r++) {
+            const double *y3 = p + 3 * b.order[r];
+            const double d2 = (x[0] - y3[0]) * (x[0] - y3[0]) +
+                              (x[1] - y3[1]) * (x[1] - y3[1]) +
+                              (x[2] - y3[2]) * (x[2] - y3[2]);
+            got += d2 < cell * cell;
+          }
+        }
+    assert_int_equal(got, want);
+  }
+  sd_bins_free(&b);
+}
+
 static void non_finite_position_is_refused(void **state) {
   (void)state;
   sd_particles p;
@@ -172,6 +226,7 @@ int main(void) {
       cmocka_unit_test(far_outlier_keeps_grid_small_and_correct),
       cmocka_unit_test(sort_is_stable_and_thread_independent),
       cmocka_unit_test(non_finite_position_is_refused),
+      cmocka_unit_test(bins_find_every_near_point),
   };
   return cmocka_run_group_tests_name("grid", tests, NULL, NULL);
 }
