@@ -7,7 +7,8 @@
   fsi_check.py draft DIR L S T0      floating box of height L, relative
                                      density S: mean draft (level probe minus
                                      the bottom of the box) after T0 s
-                                     against S L; drift and spin over the run;
+                                     against S L, and over the last 0.5 s;
+                                     drift and spin over the run;
                                      the fluid's stand-off from the bottom
                                      face in the last snapshot
 """
@@ -48,7 +49,9 @@ def draft(d, L, s, t0):
     drift = np.sqrt(((B[sel, 1:3] - B[sel, 1:3][0]) ** 2).sum(axis=1)).max()
     c = np.clip(np.abs((B[sel, 4:8] * B[sel, 4:8][0]).sum(axis=1)), 0, 1)
     spin = (2 * np.arccos(c)).max()
+    late = B[sel, 0] >= B[-1, 0] - 0.5  # the last 0.5 s: still settling?
     r = {"draft": d_mean, "draft_exact": s * L, "draft_err": d_mean / (s * L) - 1,
+         "draft_last": float(zb[late].mean()), "draft_last_err": float(zb[late].mean() / (s * L) - 1),
          "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin,
          "standoff_dp": standoff(d, B[-1], L)}
     print(json.dumps(r))
