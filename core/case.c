@@ -316,19 +316,13 @@ static int read_pipeline_list(sd_sim *sim, const cJSON *list, int phase,
  * case has any of them, so that nothing in the case is silently ignored. */
 static int check_body_sections(const sd_sim *sim, const cJSON *json,
                                sd_error *err) {
-  const char *owner = NULL;
-  int owners = 0;
-  for (int p = 0; p < SD_NPHASES; p++)
-    for (int k = 0; k < sim->npipe[p]; k++)
-      if (sim->pipe[p][k].stage->flags & SD_STAGE_BODIES) {
-        owners++;
-        owner = sim->pipe[p][k].path;
-      }
+  const sd_instance *owner = NULL;
+  const int owners = sd_sim_count_flag(sim, SD_STAGE_BODIES, &owner);
   if (owners > 1)
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: a second stage that owns the bodies; the "
                         "pipeline may hold only one",
-                        owner);
+                        owner->path);
   static const char *const sections[] = {"bodies", "materials", "walls"};
   for (int k = 0; k < 3; k++)
     if (!owners && cJSON_GetObjectItemCaseSensitive(json, sections[k]))

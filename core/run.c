@@ -56,6 +56,19 @@ static const sd_instance *instance_of(const sd_sim *sim, const void *priv) {
   return NULL;
 }
 
+int sd_sim_count_flag(const sd_sim *sim, unsigned flag,
+                      const sd_instance **last) {
+  int n = 0;
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p]; k++)
+      if (sim->pipe[p][k].stage->flags & flag) {
+        n++;
+        if (last)
+          *last = &sim->pipe[p][k];
+      }
+  return n;
+}
+
 const char *sd_sim_instance_name(const sd_sim *sim, const void *priv) {
   const sd_instance *in = instance_of(sim, priv);
   return in ? in->name : "";

@@ -112,6 +112,11 @@ int sd_sim_probe_column(sd_sim *sim, const void *priv, sd_error *err);
 /** The case's "name" of the instance owning priv ("" if none). */
 const char *sd_sim_instance_name(const sd_sim *sim, const void *priv);
 
+/** How many stages in the pipeline carry `flag` (SD_STAGE_*); the last of
+ *  them in *last when last is not NULL and there is one. */
+int sd_sim_count_flag(const sd_sim *sim, unsigned flag,
+                      const sd_instance **last);
+
 /** The JSON path of the instance owning priv, e.g. "pipeline.rates[1]"
  *  ("" if none), for messages. */
 const char *sd_sim_instance_path(const sd_sim *sim, const void *priv);

@@ -64,12 +64,7 @@ static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
 
 static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
   mdbc *s = priv;
-  int makes_particles = 0;
-  for (int ph = 0; ph < SD_NPHASES; ph++)
-    for (int k = 0; k < sim->npipe[ph]; k++)
-      makes_particles |=
-          (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES) != 0;
-  if (!makes_particles)
+  if (!sd_sim_count_flag(sim, SD_STAGE_BODY_PARTICLES, NULL))
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: boundary.mdbc: no stage in the pipeline gives "
                         "the bodies boundary particles (add "

@@ -567,11 +567,7 @@ int dem_read_case(dem_state *D, sd_sim *sim, sd_error *err) {
     return rc;
   /* Boundary particles only if a coupling stage in the pipeline uses them. */
   D->f_offset = D->f_ghost = -1;
-  for (int ph = 0; ph < SD_NPHASES; ph++)
-    for (int k = 0; k < sim->npipe[ph]; k++)
-      if (sim->pipe[ph][k].stage->flags & SD_STAGE_BODY_PARTICLES)
-        D->f_offset = 0;
-  if (D->f_offset == 0 &&
+  if (sd_sim_count_flag(sim, SD_STAGE_BODY_PARTICLES, NULL) &&
       ((D->f_offset = sd_particles_add_field(&sim->P, "body.offset", SD_F64, 3,
                                              SD_FIELD_CHECKPOINT)) < 0 ||
        (D->f_ghost = sd_particles_add_field(&sim->P, "body.ghost", SD_F64, 3,
