@@ -21,10 +21,12 @@ LDSAN   :=
 endif
 
 # snprintf truncation is intended where buffers are bounded: no warning for it.
+# -fno-math-errno: no code reads errno after a libm call, and with errno
+# sqrt() is a branch that keeps the SPH pair loops from vectorising.
 PKG_CFLAGS = $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 PKG_LIBS   = $(shell pkg-config --libs $(PKGS) 2>/dev/null)
 CFLAGS  += -std=c11 -D_GNU_SOURCE $(OPT) -fopenmp -Wall -Wextra -Werror \
-           -Wno-unknown-pragmas -Wno-format-truncation -fPIC -Icore $(PKG_CFLAGS)
+           -Wno-unknown-pragmas -Wno-format-truncation -fno-math-errno -fPIC -Icore $(PKG_CFLAGS)
 LDLIBS  := $(PKG_LIBS) -ldl -lm
 LDFLAGS += -fopenmp $(LDSAN)
 

@@ -28,6 +28,7 @@
 #include <math.h>
 #include <stddef.h>
 
+#include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
 #include "../../core/sim.h"
 
@@ -98,8 +99,6 @@ static inline double monaghan_pi(double mu, double alpha, double beta,
   return (-alpha * c0 * mu + beta * mu * mu) * 2.0 / rho_sum;
 }
 
-#define CHUNK 128 /* candidates filtered at a time */
-
 typedef struct loop_out {
   double amax2, vmax2, visc_max;
 } loop_out;
@@ -160,28 +159,36 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
         double D = 0, fx = 0, fy = 0, fz = 0;
         for (int k = 0; k < nr; k++)
           for (size_t cc = rf[k]; cc <= rl[k]; cc++) {
-            const size_t j1 = sd_grid_fluid_end(g, cc);
-            for (size_t j = sd_grid_begin(g, cc); j < j1; j++) {
-              const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-              const double r2 = dx * dx + dy * dy + dz * dz;
-              if (r2 >= r2max)
-                continue;
-              const double F =
-                  sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
-              const double vr =
-                  (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
-              D += m[j] * F * vr;
-              if (!body_i)
-                continue;
-              /* the fluid side's viscosity: alpha_b, the same term */
-              const double Pi = vr < 0.0
-                                    ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
-                                                  beta, c0, rhoi + rho[j])
-                                    : 0.0;
-              const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
-              fx += s * dx;
-              fy += s * dy;
-              fz += s * dz;
+            const size_t j0 = sd_grid_begin(g, cc);
+            const size_t nf = sd_grid_fluid_end(g, cc) - j0;
+            for (size_t jc = 0; jc < nf; jc += SD_NEAR_CHUNK) {
+              int32_t off[SD_NEAR_CAP];
+              double r2h[SD_NEAR_CAP];
+              const int nh = sd_near_filter(
+                  x, y, z, xi, yi, zi, r2max, j0 + jc,
+                  (int)(nf - jc < SD_NEAR_CHUNK ? nf - jc : SD_NEAR_CHUNK), off,
+                  r2h);
+              for (int u = 0; u < nh; u++) {
+                const size_t j = j0 + jc + (size_t)off[u];
+                const double r2 = r2h[u];
+                const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+                const double F =
+                    sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
+                const double vr = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
+                                  (vzi - vz[j]) * dz;
+                D += m[j] * F * vr;
+                if (!body_i)
+                  continue;
+                /* the fluid side's viscosity: alpha_b, the same term */
+                const double Pi =
+                    vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b, beta,
+                                           c0, rhoi + rho[j])
+                             : 0.0;
+                const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
+                fx += s * dx;
+                fy += s * dy;
+                fz += s * dz;
+              }
             }
           }
         drho[i] += D; /* eq. (2.3) */
@@ -196,25 +203,19 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
       const double pi2 = prho2[i];
       for (int k = 0; k < nr; k++) {
         const size_t jend = sd_grid_end(g, rl[k]);
-        for (size_t jb = sd_grid_begin(g, rf[k]); jb < jend; jb += CHUNK) {
-          /* Filter the row first: the distance loop vectorises, and the
-           * pair loop below then runs without rejections (branch misses
-           * dominated the single loop: 3 of 4 candidates are rejected). */
-          const int nc = (int)(jend - jb < CHUNK ? jend - jb : CHUNK);
-          double r2b[CHUNK];
-          int hit[CHUNK], nh = 0;
-          for (int t = 0; t < nc; t++) {
-            const double dx = xi - x[jb + t], dy = yi - y[jb + t],
-                         dz = zi - z[jb + t];
-            r2b[t] = dx * dx + dy * dy + dz * dz;
-          }
-          for (int t = 0; t < nc; t++) {
-            hit[nh] = t;
-            nh += (r2b[t] < r2max) & (r2b[t] > 1e-24 * r2max);
-          }
+        for (size_t jb = sd_grid_begin(g, rf[k]); jb < jend;
+             jb += SD_NEAR_CHUNK) {
+          /* Filter the row first (core/grid_filter.h): the pair loop
+           * below then runs without rejections. */
+          int32_t off[SD_NEAR_CAP];
+          double r2h[SD_NEAR_CAP];
+          const int nh = sd_near_filter(
+              x, y, z, xi, yi, zi, r2max, jb,
+              (int)(jend - jb < SD_NEAR_CHUNK ? jend - jb : SD_NEAR_CHUNK), off,
+              r2h);
           for (int u = 0; u < nh; u++) {
-            const size_t j = jb + (size_t)hit[u];
-            const double r2 = r2b[hit[u]];
+            const size_t j = jb + (size_t)off[u];
+            const double r2 = r2h[u];
             const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
             const int fluid_j = kind[j] == SD_KIND_FLUID;
             /* Divisions are the dear part: one for 1/r, one for

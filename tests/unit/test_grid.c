@@ -11,6 +11,7 @@
 
 #include "bins.h"
 #include "grid.h"
+#include "grid_filter.h"
 #include "test_util.h"
 
 /* Random particles in a box (y = 0 in 2D), with ids 0..n-1. */
@@ -204,6 +205,53 @@ static void bins_find_every_near_point(void **state) {
   sd_bins_free(&b);
 }
 
+/* sd_near_filter (the vector path where the build has AVX-512) and the
+ * portable sd_near_filter_scalar against a plain loop, for every range
+ * length 0..SD_NEAR_CHUNK (the vector path's tails) and unaligned starts:
+ * the same offsets in the same order, r^2 to round-off, the point itself
+ * and a particle on top of it left out. */
+static void near_filter_matches_plain_loop(void **state) {
+  (void)state;
+  enum { N = 3 * SD_NEAR_CHUNK };
+  double x[N], y[N], z[N];
+  uint64_t seed = 7;
+  for (int i = 0; i < N; i++) {
+    x[i] = sd_test_rand(&seed);
+    y[i] = sd_test_rand(&seed);
+    z[i] = sd_test_rand(&seed);
+  }
+  x[11] = x[10], y[11] = y[10], z[11] = z[10]; /* on top of point 10 */
+  const double r2max = 0.16;
+  for (int start = 0; start < 9; start++)
+    for (int nc = 0; nc <= SD_NEAR_CHUNK; nc++) {
+      const size_t j0 = (size_t)start;
+      const double xi = x[10], yi = y[10], zi = z[10];
+      int32_t want[SD_NEAR_CAP], o1[SD_NEAR_CAP], o2[SD_NEAR_CAP];
+      double w2[SD_NEAR_CAP], r1[SD_NEAR_CAP], r2[SD_NEAR_CAP];
+      int nw = 0;
+      for (int t = 0; t < nc; t++) {
+        const double dx = xi - x[j0 + t], dy = yi - y[j0 + t],
+                     dz = zi - z[j0 + t];
+        const double d2 = dx * dx + dy * dy + dz * dz;
+        if (d2 < r2max && d2 > 0) {
+          want[nw] = t;
+          w2[nw++] = d2;
+        }
+      }
+      const int n1 = sd_near_filter(x, y, z, xi, yi, zi, r2max, j0, nc, o1, r1);
+      const int n2 =
+          sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, j0, nc, o2, r2);
+      assert_int_equal(n1, nw);
+      assert_int_equal(n2, nw);
+      for (int u = 0; u < nw; u++) {
+        assert_int_equal(o1[u], want[u]);
+        assert_int_equal(o2[u], want[u]);
+        assert_true(fabs(r1[u] - w2[u]) <= 1e-15 * r2max);
+        assert_true(r2[u] == w2[u]);
+      }
+    }
+}
+
 static void non_finite_position_is_refused(void **state) {
   (void)state;
   sd_particles p;
@@ -227,6 +275,7 @@ int main(void) {
       cmocka_unit_test(sort_is_stable_and_thread_independent),
       cmocka_unit_test(non_finite_position_is_refused),
       cmocka_unit_test(bins_find_every_near_point),
+      cmocka_unit_test(near_filter_matches_plain_loop),
   };
   return cmocka_run_group_tests_name("grid", tests, NULL, NULL);
 }
