@@ -83,13 +83,6 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
   return SD_OK;
 }
 
-/* (1 + x)^a to third order: x = rho0 |g| dz / B is below 1e-2 within a
- * kernel support, so the error (~x^4) is far below round-off of rho. */
-static inline double pow_series(double x, double a) {
-  return 1.0 + x * (a + x * (0.5 * a * (a - 1.0) +
-                             x * (a * (a - 1.0) * (a - 2.0) / 6.0)));
-}
-
 /* Monaghan (1992) artificial viscosity Pi_ij for an approaching pair
  * (v.r < 0), mu = h v.r/(r^2 + 0.01 h^2); rho_sum = rho_i + rho_j.  One
  * definition for fluid pairs and for the body particles' mirror terms, so
@@ -112,7 +105,13 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
   const double eta2 = 0.01 * h * h, c0 = sim->c0;
   const double dcoef = 2.0 * f->delta * h * c0;
   const double hyd = sim->rho0 * fabs(sim->gravity[2]) / sim->B;
-  const double inv_gamma = 1.0 / sim->gamma, rho0 = sim->rho0;
+  /* Fourtakas' hydrostatic density difference rho0 ((1 + x)^(1/gamma) - 1)
+   * with x = rho0 |g| dz / B, as its series to third order: x < 1e-2
+   * within a kernel support, so the error (~x^4) is far below round-off
+   * of rho.  Coefficients h1..h3 of x, x^2, x^3, fixed for the call. */
+  const double ig = 1.0 / sim->gamma, rho0 = sim->rho0;
+  const double h1 = rho0 * ig, h2 = h1 * (ig - 1.0) / 2.0,
+               h3 = h2 * (ig - 2.0) / 3.0;
   const int diffusion = f->diffusion;
   const double xs = f->xsph, alpha = f->alpha, beta = f->beta,
                alpha_b = f->alpha * f->visc_boundary;
@@ -241,8 +240,10 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
               continue;
             if (diffusion != DIFF_NONE) {
               double drh = rhoi - rho[j];
-              if (diffusion == DIFF_FOURTAKAS) /* + rho^H_ji */
-                drh += rho0 * (pow_series(hyd * (zi - z[j]), inv_gamma) - 1.0);
+              if (diffusion == DIFF_FOURTAKAS) { /* + rho^H_ji */
+                const double xh = hyd * (zi - z[j]);
+                drh += xh * (h1 + xh * (h2 + xh * h3));
+              }
               D += dcoef * drh * vol[j] * F * r2 * ieta;
             }
             if (xs > 0) {
