@@ -95,7 +95,8 @@ rm -f "$tmp.db" "$tmp.base"
   echo
   if [ -n "$base_med" ]; then
     echo "The same runs, alternated with the core at commit $BASE (before DEM and coupling): median"
-    echo "$base_med s there against $1 s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost)."
+    echo "$base_med s there against $1 s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost;"
+    echo "below 1 where the fluid's pair loop has been made faster since that commit)."
   else
     echo "Not measured (commit $BASE not available)."
   fi
