@@ -173,6 +173,45 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
   return count;
 }
 
+void sd_box_surface_point(const double lo[3], const double hi[3], int dim,
+                          const double p[3], double c[3]) {
+  int inside = 1;
+  for (int d = 0; d < 3; d++) {
+    c[d] = p[d];
+    if (dim == 2 && d == 1)
+      continue;
+    if (p[d] < lo[d] || p[d] > hi[d]) {
+      inside = 0;
+      c[d] = p[d] < lo[d] ? lo[d] : hi[d];
+    }
+  }
+  if (!inside)
+    return;
+  double dmin = INFINITY, tol = 0;
+  for (int d = 0; d < 3; d++) {
+    if (dim == 2 && d == 1)
+      continue;
+    dmin = fmin(dmin, fmin(p[d] - lo[d], hi[d] - p[d]));
+    tol = fmax(tol, 1e-9 * (hi[d] - lo[d]));
+  }
+  for (int d = 0; d < 3; d++) {
+    if (dim == 2 && d == 1)
+      continue;
+    const double dl = p[d] - lo[d], dh = hi[d] - p[d];
+    if (fmin(dl, dh) <= dmin + tol)
+      c[d] = dh <= dl ? hi[d] : lo[d];
+  }
+}
+
+void sd_geom_ghost(const sd_geom *g, int dim, const double p[3],
+                   double off[3]) {
+  double c[3] = {p[0], p[1], p[2]};
+  if (g->type != SD_GEOM_FLUID_BOX)
+    sd_box_surface_point(g->min, g->max, dim, p, c);
+  for (int d = 0; d < 3; d++)
+    off[d] = 2.0 * (c[d] - p[d]);
+}
+
 /* Outer box of an entry: where its particles can be. */
 static void outer_box(const sd_geom *g, const sd_sim *sim, double lo[3],
                       double hi[3]) {

@@ -50,4 +50,23 @@ int sd_geom_check(const sd_geom *g, int n, const struct sd_sim *sim,
  */
 size_t sd_geom_generate(const sd_geom *g, struct sd_sim *sim, int write);
 
+/**
+ * The point of the surface of the box [lo, hi] nearest to p, into c.  For p
+ * outside, the clamp of p to the box; for p inside, its projection on the
+ * nearest face, or, when two or three faces are as near (within 1e-9 of
+ * the box's size: the edges and corners of a lattice), on their edge or
+ * corner, so that mirror images never hang on round-off and a symmetric
+ * lattice gets symmetric mirrors.  In 2D (dim 2) the y axis is left as is.
+ */
+void sd_box_surface_point(const double lo[3], const double hi[3], int dim,
+                          const double p[3], double c[3]);
+
+/**
+ * For boundary particle p of wall entry g (tank or box obstacle): the
+ * vector from p to its ghost node, its mirror image through the wall's
+ * surface (the region's faces, see above), 2 (c - p) with c from
+ * sd_box_surface_point().  Fluid boxes: zero.
+ */
+void sd_geom_ghost(const sd_geom *g, int dim, const double p[3], double off[3]);
+
 #endif

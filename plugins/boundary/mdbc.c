@@ -15,14 +15,19 @@
  *   d_j = x_j - x_g,
  * the first-order corrected interpolation (a Taylor expansion of rho_j
  * about x_g), and then rho_b = rho_g + (x_b - x_g) . grad rho_g (English
- * et al. eqs. 12-16).  A ghost node at the edge of the fluid, where
- * |det A| < det_min, takes the Shepard value sum m W / sum V W; one with
- * no fluid within 2h takes rho0.  sph.eos, which must come after this
- * stage, turns the density into the pressure the fluid feels, so the
- * fluid meets the body at about dp/2 from its particles, which is at its
+ * et al. eqs. 12-16; in 2D the 3 x 3 system of the x-z plane).  A ghost node at
+ * the edge of the fluid, where |det A| < det_min, takes the Shepard value sum m
+ * W / sum V W; one with no fluid within 2h takes rho0.  sph.eos, which must
+ * come after this stage, turns the density into the pressure the fluid feels,
+ * so the fluid meets the body at about dp/2 from its particles, which is at its
  * surface.  Velocities stay the rigid ones (English et al.'s original
- * mode).  Walls keep DBC: their ghost nodes need normals the particle
- * generator does not give yet.
+ * mode).
+ *
+ * Option `on` picks the particles: the bodies' (ghost vectors in the DEM's
+ * field body.ghost, body frame), the walls' (tanks and box obstacles:
+ * their mirror through the entry's faces, sd_geom_ghost(), kept in the
+ * checkpointed field wall.ghost; walls only translate, see
+ * boundary.motion, so the vector stays), or both.
  */
 #include <math.h>
 #include <stddef.h>
@@ -32,12 +37,16 @@
 #include "../../core/kernel.h"
 #include "../../core/sim.h"
 
+enum { ON_BODIES, ON_WALLS, ON_BOTH };
+
 typedef struct mdbc {
   int kernel;
   double det_min;
   int clamp;
+  int on;
   sd_kernel k;
-  int f_ghost; /**< the DEM's "body.ghost" (found at the first run) */
+  int f_ghost;      /**< the DEM's "body.ghost" (found at the first run) */
+  int f_wall_ghost; /**< "wall.ghost", made at init; -1 if walls are off */
 } mdbc;
 
 /* clang-format off */
@@ -48,6 +57,8 @@ static const sd_option mdbc_options[] = {
       SD_OPT_DOUBLE, offsetof(mdbc, det_min), 1e-3, 0, 1, 0, NULL, {0}},
     {"clamp", "keep rho_b >= rho0 (a body only pushes, as with DBC); false: suction allowed", "",
       SD_OPT_BOOL, offsetof(mdbc, clamp), 1, 0, 1, 0, NULL, {0}},
+    {"on", "which boundary particles: the bodies', the walls' (tanks, box obstacles) or both", "",
+      SD_OPT_CHOICE, offsetof(mdbc, on), 0, 0, 0, 0, "bodies|walls|both", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -62,13 +73,48 @@ static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
   return -1;
 }
 
+/* wall.ghost: each wall particle's vector to its mirror through the faces
+ * of the entry that made it (ids are given in entry order at generation,
+ * and the store carries them through every sort). */
+static int make_wall_ghosts(sd_sim *sim, mdbc *s, sd_error *err) {
+  sd_particles *P = &sim->P;
+  if ((s->f_wall_ghost = sd_particles_add_field(P, "wall.ghost", SD_F64, 3,
+                                                SD_FIELD_CHECKPOINT)) < 0)
+    return sd_error_set(err, SD_ERR_FAIL, "boundary.mdbc: cannot add a field");
+  int64_t *first = malloc((size_t)(sim->ngeom + 1) * sizeof *first);
+  if (!first)
+    return sd_error_set(err, SD_ERR_FAIL, "boundary.mdbc: out of memory");
+  first[0] = 0;
+  for (int e = 0; e < sim->ngeom; e++)
+    first[e + 1] = first[e] + (int64_t)sd_geom_generate(&sim->geom[e], sim, 0);
+  const int64_t *id = sd_i64(P, SD_ID);
+  const int8_t *kind = sd_i8(P, SD_KINDF);
+  for (size_t i = 0; i < P->n; i++) {
+    double p[3], off[3] = {0, 0, 0};
+    for (int a = 0; a < 3; a++)
+      p[a] = sd_f64(P, SD_POS, a)[i];
+    if (kind[i] == SD_KIND_WALL) {
+      int e = 0;
+      while (e < sim->ngeom && id[i] >= first[e + 1])
+        e++;
+      if (e < sim->ngeom)
+        sd_geom_ghost(&sim->geom[e], sim->dim, p, off);
+    }
+    for (int a = 0; a < 3; a++)
+      sd_f64(P, s->f_wall_ghost, a)[i] = off[a];
+  }
+  free(first);
+  return SD_OK;
+}
+
 static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
   mdbc *s = priv;
-  if (!sd_sim_count_flag(sim, SD_STAGE_BODY_PARTICLES, NULL))
+  if (s->on != ON_WALLS &&
+      !sd_sim_count_flag(sim, SD_STAGE_BODY_PARTICLES, NULL))
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: boundary.mdbc: no stage in the pipeline gives "
                         "the bodies boundary particles (add "
-                        "fsi.boundary_particles)",
+                        "fsi.boundary_particles, or set \"on\": \"walls\")",
                         sd_sim_instance_path(sim, priv));
   const int me = rates_index(sim, NULL, priv),
             eos = rates_index(sim, "sph.eos", priv);
@@ -81,7 +127,8 @@ static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
   s->f_ghost = -1;
-  return SD_OK;
+  s->f_wall_ghost = -1;
+  return s->on != ON_BODIES ? make_wall_ghosts(sim, s, err) : SD_OK;
 }
 
 /* Solve the n x n system M u = b (n <= 4) by Gaussian elimination with
@@ -123,77 +170,108 @@ static double solve_small(int n, double M[4][4], double b[4], double u[4]) {
   return det;
 }
 
+/* The density of a boundary particle at x_b whose ghost node is x_b + n:
+ * the corrected interpolation of the fluid at the ghost node, extrapolated
+ * back (see the file comment). */
+static double ghost_density(const sd_sim *sim, const mdbc *s,
+                            const double *const x[3], const double xb[3],
+                            const double n[3]) {
+  const sd_particles *P = &sim->P;
+  const sd_grid *g = &sim->grid;
+  const sd_kernel *k = &s->k;
+  const double r2max = k->support * k->support;
+  const double *restrict m = sd_f64(P, SD_MASS, 0);
+  const double *restrict rho = sd_f64(P, SD_RHO, 0);
+  const double X[3] = {xb[0] + n[0], xb[1] + n[1], xb[2] + n[2]};
+  double A[4][4] = {{0}}, rhs[4] = {0};
+  size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
+  const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
+  for (int q = 0; q < nr; q++)
+    for (size_t c = rf[q]; c <= rl[q]; c++)
+      for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
+        const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
+        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        if (r2 >= r2max)
+          continue;
+        const double r = sqrt(r2), W = sd_kernel_w(k, r);
+        const double F = sd_kernel_f(k, r); /* grad_g W = F (x_g - x_j) */
+        const double V = m[j] / rho[j];
+        const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
+        A[0][0] += V * W;
+        rhs[0] += m[j] * W;
+        for (int a = 0; a < 3; a++) {
+          A[0][1 + a] += V * d[a] * W;
+          A[1 + a][0] += V * gw[a];
+          rhs[1 + a] += m[j] * gw[a];
+          for (int b = 0; b < 3; b++)
+            A[1 + a][1 + b] += V * gw[a] * d[b];
+        }
+      }
+  const double shepard_w = A[0][0], shepard = rhs[0];
+  /* the unknowns rho_g and its gradient's components along the axes the
+   * case has: x, z in 2D (the y row and column are all zero there) */
+  const int ax[4] = {0, 1, 2, 3}, ax2[3] = {0, 1, 3};
+  const int *use = sim->dim == 2 ? ax2 : ax, nu = sim->dim == 2 ? 3 : 4;
+  double M[4][4], b[4], u[4];
+  for (int r = 0; r < nu; r++) {
+    b[r] = rhs[use[r]];
+    for (int c = 0; c < nu; c++)
+      M[r][c] = A[use[r]][use[c]];
+  }
+  const double det = solve_small(nu, M, b, u);
+  if (fabs(det) >= s->det_min) { /* rho_g + (x_b - x_g) . grad, = -n */
+    double rb = u[0];
+    for (int r = 1; r < nu; r++)
+      rb -= n[use[r] - 1] * u[r];
+    return rb;
+  }
+  return shepard_w > 0 ? shepard / shepard_w : sim->rho0;
+}
+
 static int mdbc_run(sd_sim *sim, void *priv) {
   mdbc *s = priv;
   sd_particles *P = &sim->P;
-  if (s->f_ghost < 0 && (s->f_ghost = sd_particles_find(P, "body.ghost")) < 0)
+  const int bodies = s->on != ON_WALLS, walls = s->on != ON_BODIES;
+  if (bodies && s->f_ghost < 0 &&
+      (s->f_ghost = sd_particles_find(P, "body.ghost")) < 0)
     return sd_sim_fail(sim, SD_ERR_INPUT,
                        "boundary.mdbc: the bodies' particles carry no ghost "
                        "nodes (field body.ghost)");
-  const size_t nb = sim->bodies.n;
+  const size_t nb = bodies ? sim->bodies.n : 0;
   double(*R)[3][3] = malloc((nb ? nb : 1) * sizeof *R);
   if (!R)
     return sd_sim_fail(sim, SD_ERR_FAIL, "boundary.mdbc: out of memory");
   for (size_t b = 0; b < nb; b++)
     sd_quat_matrix(sim->bodies.b[b].q, R[b]);
-  const sd_grid *g = &sim->grid;
-  const sd_kernel *k = &s->k;
-  const double r2max = k->support * k->support, rho0 = sim->rho0;
-  const double det_min = s->det_min;
+  const double rho0 = sim->rho0;
   const int clamp = s->clamp;
-  const double *restrict x[3] = {sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
-                                 sd_f64(P, SD_POS, 2)};
-  const double *restrict ng[3] = {sd_f64(P, s->f_ghost, 0),
-                                  sd_f64(P, s->f_ghost, 1),
-                                  sd_f64(P, s->f_ghost, 2)};
-  const double *restrict m = sd_f64(P, SD_MASS, 0);
+  const double *const x[3] = {sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
+                              sd_f64(P, SD_POS, 2)};
+  const int fg = bodies ? s->f_ghost : -1, fw = walls ? s->f_wall_ghost : -1;
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   const int32_t *restrict body = sd_i32(P, SD_BODY);
   double *restrict rho = sd_f64(P, SD_RHO, 0);
 
+  /* Densities are written only at boundary particles and read only at
+   * fluid ones, so the loop's order does not matter. */
 #pragma omp parallel for schedule(dynamic, 64)
   for (size_t i = 0; i < P->n; i++) {
-    if (kind[i] != SD_KIND_BODY)
+    double n[3];
+    if (bodies && kind[i] == SD_KIND_BODY) {
+      const double nl[3] = {sd_f64(P, fg, 0)[i], sd_f64(P, fg, 1)[i],
+                            sd_f64(P, fg, 2)[i]}; /* body frame */
+      for (int a = 0; a < 3; a++) {
+        const double *Ra = R[body[i]][a];
+        n[a] = Ra[0] * nl[0] + Ra[1] * nl[1] + Ra[2] * nl[2];
+      }
+    } else if (walls && kind[i] == SD_KIND_WALL) {
+      for (int a = 0; a < 3; a++)
+        n[a] = sd_f64(P, fw, a)[i];
+    } else {
       continue;
-    const double nl[3] = {ng[0][i], ng[1][i], ng[2][i]}; /* body frame */
-    double n[3], X[3];
-    for (int a = 0; a < 3; a++) {
-      const double *Ra = R[body[i]][a];
-      n[a] = Ra[0] * nl[0] + Ra[1] * nl[1] + Ra[2] * nl[2];
-      X[a] = x[a][i] + n[a];
     }
-    double A[4][4] = {{0}}, rhs[4] = {0};
-    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
-    const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
-    for (int q = 0; q < nr; q++)
-      for (size_t c = rf[q]; c <= rl[q]; c++)
-        for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
-          const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
-          const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-          if (r2 >= r2max)
-            continue;
-          const double r = sqrt(r2), W = sd_kernel_w(k, r);
-          const double F = sd_kernel_f(k, r); /* grad_g W = F (x_g - x_j) */
-          const double V = m[j] / rho[j];
-          const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
-          A[0][0] += V * W;
-          rhs[0] += m[j] * W;
-          for (int a = 0; a < 3; a++) {
-            A[0][1 + a] += V * d[a] * W;
-            A[1 + a][0] += V * gw[a];
-            rhs[1 + a] += m[j] * gw[a];
-            for (int b = 0; b < 3; b++)
-              A[1 + a][1 + b] += V * gw[a] * d[b];
-          }
-        }
-    const double shepard_w = A[0][0], shepard = rhs[0];
-    double u[4];
-    double rb;
-    const double det = solve_small(4, A, rhs, u);
-    if (fabs(det) >= det_min) /* rho_g + (x_b - x_g) . grad, x_b - x_g = -n */
-      rb = u[0] - n[0] * u[1] - n[1] * u[2] - n[2] * u[3];
-    else
-      rb = shepard_w > 0 ? shepard / shepard_w : rho0;
+    const double xb[3] = {x[0][i], x[1][i], x[2][i]};
+    const double rb = ghost_density(sim, s, x, xb, n);
     rho[i] = clamp && rb < rho0 ? rho0 : rb;
   }
   free(R);
@@ -204,8 +282,9 @@ const sd_stage sd_stage_boundary_mdbc = {
     .version = SD_STAGE_V1,
     .name = "boundary.mdbc",
     .description = "modified dynamic boundary (English et al. 2021) for "
-                   "bodies' particles: density extrapolated from the fluid "
-                   "at ghost nodes mirrored through the body surface",
+                   "bodies' and/or walls' particles: density extrapolated "
+                   "from the fluid at ghost nodes mirrored through the "
+                   "surface",
     .options = mdbc_options,
     .priv_size = sizeof(mdbc),
     .phases = 1u << SD_PHASE_RATES,

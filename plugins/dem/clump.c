@@ -11,6 +11,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../core/geometry.h"
 #include "rigid.h"
 
 void dem_shape_bbox(const dem_shape *s, double lo[3], double hi[3]) {
@@ -65,14 +66,9 @@ void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]) {
      * lattice: edges and corners) is mirrored through the edge or corner
      * (English et al. 2021), so that the choice never rests on round-off
      * and mirror-symmetric bodies get mirror-symmetric ghost nodes. */
-    double dmin = INFINITY, tol = 0;
-    for (int d = 0; d < 3; d++) {
-      dmin = fmin(dmin, 0.5 * s->size[d] - fabs(p[d]));
-      tol = fmax(tol, 1e-9 * s->size[d]);
-    }
-    for (int d = 0; d < 3; d++)
-      if (0.5 * s->size[d] - fabs(p[d]) <= dmin + tol)
-        c[d] = copysign(0.5 * s->size[d], p[d]);
+    const double hi[3] = {0.5 * s->size[0], 0.5 * s->size[1], 0.5 * s->size[2]};
+    const double lo[3] = {-hi[0], -hi[1], -hi[2]};
+    sd_box_surface_point(lo, hi, 3, p, c);
     break;
   }
   case DEM_SHAPE_SPHERE: {

@@ -130,12 +130,44 @@ static void overlaps_and_domain_are_refused(void **state) {
   sd_particles_free(&s.P);
 }
 
+/* Ghost vectors of wall particles: a box obstacle's inner particle is
+ * mirrored through its nearest face, or through the edge or corner when
+ * two or three faces are as near; a tank's outer particle through the
+ * nearest point of the inner box.  2D leaves y alone. */
+static void ghosts_mirror_through_faces_edges_corners(void **state) {
+  (void)state;
+  sd_geom box = {
+      .type = SD_GEOM_BOX_OBSTACLE, .min = {0, 0, 0}, .max = {1, 2, 1}};
+  const double cases[][6] = {
+      /* p, expected ghost */
+      {0.05, 1.0, 0.3, -0.05, 1.0, 0.3},    /* face x = 0 */
+      {0.05, 1.0, 0.05, -0.05, 1.0, -0.05}, /* edge x = z = 0 */
+      {0.95, 1.95, 0.95, 1.05, 2.05, 1.05}, /* corner */
+  };
+  for (int k = 0; k < 3; k++) {
+    double off[3];
+    sd_geom_ghost(&box, 3, cases[k], off);
+    for (int d = 0; d < 3; d++)
+      assert_true(fabs(cases[k][d] + off[d] - cases[k][3 + d]) < 1e-12);
+  }
+  sd_geom tank = {.type = SD_GEOM_TANK, .min = {0, 0, 0}, .max = {1, 0, 1}};
+  const double p[3] = {-0.03, 0.0, -0.01}, want[3] = {0.03, 0.0, 0.01};
+  double off[3];
+  sd_geom_ghost(&tank, 2, p, off);
+  for (int d = 0; d < 3; d++)
+    assert_true(fabs(p[d] + off[d] - want[d]) < 1e-12);
+  sd_geom fluid = {.type = SD_GEOM_FLUID_BOX, .max = {1, 1, 1}};
+  sd_geom_ghost(&fluid, 3, p, off);
+  assert_true(off[0] == 0 && off[1] == 0 && off[2] == 0);
+}
+
 int main(void) {
   sd_test_trap_fp();
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(counts_3d),
       cmocka_unit_test(counts_2d_and_wall_spacing),
       cmocka_unit_test(overlaps_and_domain_are_refused),
+      cmocka_unit_test(ghosts_mirror_through_faces_edges_corners),
   };
   return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);
 }

@@ -2,15 +2,19 @@
  * @file test_mdbc.c
  * @brief boundary.mdbc (plugins/boundary/mdbc.c): the first-order
  * corrected extrapolation reproduces a linear density field exactly at
- * the boundary particles, for a disordered fluid and a rotated body; the
- * clamp and the no-fluid fallback; the pipeline-order errors.
+ * the boundary particles, for a disordered fluid and a rotated body, and
+ * at a tank's wall particles in 3D and 2D; the clamp and the no-fluid
+ * fallback; the pipeline-order errors.
  */
 #include <cJSON.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "geometry.h"
 #include "sim.h"
+#include "stage.h"
 #include "test_util.h"
 
 #define DP 0.02
@@ -29,17 +33,11 @@ typedef struct scene {
   int f_ghost;
 } scene;
 
-/*
- * Fluid fills z > 0 on a jittered lattice with rho = field(x); a body
- * (one, rotated by q) carries boundary particles in z < 0 whose ghost
- * nodes lie in the fluid (any node with a full kernel support must give
- * the exact linear value), given in the body frame.
- */
-static void build(scene *S, const double q[4], double base,
-                  const char *options) {
+/* An empty scene: water (rho0 1000, c0 20, gamma 7) at spacing DP. */
+static sd_sim *start(scene *S, int dim) {
   memset(S, 0, sizeof *S);
   sd_sim *sim = &S->sim;
-  sim->dim = 3;
+  sim->dim = dim;
   sim->dp = DP;
   sim->h = 1.7320508 * DP;
   sim->rho0 = 1000;
@@ -48,6 +46,18 @@ static void build(scene *S, const double q[4], double base,
   sim->B = sim->rho0 * sim->c0 * sim->c0 / sim->gamma;
   sd_particles_init(&sim->P);
   sd_grid_init(&sim->grid);
+  return sim;
+}
+
+/*
+ * Fluid fills z > 0 on a jittered lattice with rho = field(x); a body
+ * (one, rotated by q) carries boundary particles in z < 0 whose ghost
+ * nodes lie in the fluid (any node with a full kernel support must give
+ * the exact linear value), given in the body frame.
+ */
+static void build(scene *S, const double q[4], double base,
+                  const char *options) {
+  sd_sim *sim = start(S, 3);
   S->f_ghost = sd_particles_add_field(&sim->P, "body.ghost", SD_F64, 3, 0);
   assert_true(S->f_ghost >= 0);
   const int nx = 16, nzf = 8, nzb = 4;
@@ -159,6 +169,95 @@ static void linear_field_is_exact(void **state) {
   }
 }
 
+/*
+ * Walls ("on": "walls"): a tank of the generator (full layers) filled with
+ * a disordered fluid carrying the linear field.  Every wall particle whose
+ * ghost node (its mirror through the tank's faces, edges and corners) lies
+ * below the fluid's top by more than the support must get the field's
+ * value at its own position, in 3D and in 2D (the x-z system).
+ */
+static void tank_walls_reproduce_linear_field(void **state) {
+  (void)state;
+  for (int dim = 3; dim >= 2; dim--) {
+    scene S;
+    sd_sim *sim = start(&S, dim);
+    const double L = 12 * DP, H = 10 * DP;
+    sim->geom = calloc(1, sizeof *sim->geom);
+    sim->ngeom = 1;
+    *sim->geom = (sd_geom){.type = SD_GEOM_TANK,
+                           .min = {0, 0, 0},
+                           .max = {L, dim == 3 ? L : 0, H},
+                           .open_top = 1};
+    snprintf(sim->geom->name, sizeof sim->geom->name, "tank");
+    const size_t nw = sd_geom_generate(sim->geom, sim, 1);
+    const int ny = dim == 3 ? 12 : 1;
+    sd_particles_resize(&sim->P, nw + (size_t)12 * ny * 10);
+    uint64_t seed = 5;
+    size_t i = nw;
+    for (int k = 0; k < 10; k++)
+      for (int j = 0; j < ny; j++)
+        for (int l = 0; l < 12; l++, i++) {
+          double x[3] = {(l + 0.5) * DP, dim == 3 ? (j + 0.5) * DP : 0,
+                         (k + 0.5) * DP};
+          for (int d = 0; d < 3; d++)
+            if (dim == 3 || d != 1)
+              x[d] += 0.15 * DP * (sd_test_rand(&seed) - 0.5);
+          for (int d = 0; d < 3; d++)
+            sd_f64(&sim->P, SD_POS, d)[i] = x[d];
+          sd_f64(&sim->P, SD_RHO, 0)[i] = field(x, 1020.0);
+          sd_f64(&sim->P, SD_MASS, 0)[i] =
+              sim->rho0 * DP * DP * (dim == 3 ? DP : 1.0);
+          sd_i8(&sim->P, SD_KINDF)[i] = SD_KIND_FLUID;
+          sd_i32(&sim->P, SD_BODY)[i] = -1;
+          sd_i64(&sim->P, SD_ID)[i] = (int64_t)i;
+        }
+    S.st = sd_stage_find("boundary.mdbc");
+    const sd_stage *eos = sd_stage_find("sph.eos");
+    S.priv = calloc(1, S.st->priv_size);
+    S.eos_priv = calloc(1, eos->priv_size);
+    cJSON *o = cJSON_Parse("{\"kernel\":\"wendland\",\"on\":\"walls\"}");
+    sd_error e = {0};
+    assert_int_equal(sd_options_apply(S.st->options, o, "t", NULL, S.priv, &e),
+                     0);
+    cJSON_Delete(o);
+    S.rates[0] = (sd_instance){.stage = S.st, .priv = S.priv};
+    S.rates[1] = (sd_instance){.stage = eos, .priv = S.eos_priv};
+    sim->pipe[SD_PHASE_RATES] = S.rates;
+    sim->npipe[SD_PHASE_RATES] = 2;
+    run(&S); /* no body-particle stage: fine for walls only */
+    const sd_particles *P = &sim->P;
+    const int fw = sd_particles_find(P, "wall.ghost");
+    assert_true(fw >= 0);
+    double worst = 0;
+    int counted = 0, corners = 0;
+    for (size_t b = 0; b < P->n; b++) {
+      if (sd_i8(P, SD_KINDF)[b] != SD_KIND_WALL)
+        continue;
+      double x[3], g[3];
+      int out = 0;
+      for (int d = 0; d < 3; d++) {
+        x[d] = sd_f64(P, SD_POS, d)[b];
+        g[d] = x[d] + sd_f64(P, fw, d)[b];
+        out += (dim == 3 || d != 1) && (x[d] < 0 || x[d] > sim->geom->max[d]);
+      }
+      /* the ghost is the mirror through the tank's inner box */
+      for (int d = 0; d < 3; d++)
+        if (dim == 3 || d != 1)
+          assert_true(g[d] >= 0 && g[d] <= sim->geom->max[d]);
+      if (g[2] > H - 2.0 * sim->h)
+        continue;
+      worst = fmax(worst, fabs(sd_f64(P, SD_RHO, 0)[b] - field(x, 1020.0)));
+      counted++;
+      corners += out >= 2;
+    }
+    assert_true(counted > 100 && corners > 10);
+    if (worst > 1e-9)
+      fail_msg("dim %d: |rho_b - linear| = %g at the walls", dim, worst);
+    free(sim->geom);
+    done(&S);
+  }
+}
+
 /* A field below rho0 (suction): kept with clamp false, raised to rho0 by
  * the default clamp. */
 static void clamp_keeps_rho0(void **state) {
@@ -220,6 +319,7 @@ int main(void) {
   sd_test_trap_fp();
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(linear_field_is_exact),
+      cmocka_unit_test(tank_walls_reproduce_linear_field),
       cmocka_unit_test(clamp_keeps_rho0),
       cmocka_unit_test(dry_ghost_takes_rho0),
       cmocka_unit_test(order_is_checked),
