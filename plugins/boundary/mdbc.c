@@ -34,6 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
 #include "../../core/sim.h"
 
@@ -173,40 +174,51 @@ static double solve_small(int n, double M[4][4], double b[4], double u[4]) {
 /* The density of a boundary particle at x_b whose ghost node is x_b + n:
  * the corrected interpolation of the fluid at the ghost node, extrapolated
  * back (see the file comment). */
-static double ghost_density(const sd_sim *sim, const mdbc *s,
-                            const double *const x[3], const double xb[3],
-                            const double n[3]) {
+static inline __attribute__((always_inline)) double
+ghost_density(const sd_sim *sim, const mdbc *s, const int KT,
+              const double *const x[3], const double *restrict vol,
+              const double xb[3], const double n[3]) {
   const sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const sd_kernel *k = &s->k;
   const double r2max = k->support * k->support;
   const double *restrict m = sd_f64(P, SD_MASS, 0);
-  const double *restrict rho = sd_f64(P, SD_RHO, 0);
   const double X[3] = {xb[0] + n[0], xb[1] + n[1], xb[2] + n[2]};
   double A[4][4] = {{0}}, rhs[4] = {0};
   size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
   const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
+  const double ih = 1.0 / k->h, ih2 = ih * ih;
   for (int q = 0; q < nr; q++)
-    for (size_t c = rf[q]; c <= rl[q]; c++)
-      for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
-        const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
-        const double r2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        if (r2 >= r2max)
-          continue;
-        const double r = sqrt(r2), W = sd_kernel_w(k, r);
-        const double F = sd_kernel_f(k, r); /* grad_g W = F (x_g - x_j) */
-        const double V = m[j] / rho[j];
-        const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
-        A[0][0] += V * W;
-        rhs[0] += m[j] * W;
-        for (int a = 0; a < 3; a++) {
-          A[0][1 + a] += V * d[a] * W;
-          A[1 + a][0] += V * gw[a];
-          rhs[1 + a] += m[j] * gw[a];
-          for (int b = 0; b < 3; b++)
-            A[1 + a][1 + b] += V * gw[a] * d[b];
+    for (size_t c = rf[q]; c <= rl[q]; c++) {
+      /* the cell's fluid, filtered first (core/grid_filter.h) */
+      const size_t j0 = sd_grid_begin(g, c), j1 = sd_grid_fluid_end(g, c);
+      for (size_t jc = j0; jc < j1; jc += SD_NEAR_CHUNK) {
+        int32_t off[SD_NEAR_CAP];
+        double r2l[SD_NEAR_CAP];
+        const int nh = sd_near_filter(
+            x[0], x[1], x[2], X[0], X[1], X[2], r2max, jc,
+            (int)(j1 - jc < SD_NEAR_CHUNK ? j1 - jc : SD_NEAR_CHUNK), off, r2l);
+        for (int u = 0; u < nh; u++) {
+          const size_t j = jc + (size_t)off[u];
+          const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
+          const double q_ = sqrt(r2l[u]) * ih;
+          const double W = sd_kernel_w_t(KT, k->alpha, q_);
+          /* grad_g W = F (x_g - x_j) */
+          const double F = sd_kernel_f_t(KT, k->alpha, ih2, q_);
+          const double V = vol[j];
+          const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
+          A[0][0] += V * W;
+          rhs[0] += m[j] * W;
+          for (int a = 0; a < 3; a++) {
+            A[0][1 + a] += V * d[a] * W;
+            A[1 + a][0] += V * gw[a];
+            rhs[1 + a] += m[j] * gw[a];
+            for (int b = 0; b < 3; b++)
+              A[1 + a][1 + b] += V * gw[a] * d[b];
+          }
         }
       }
+    }
   const double shepard_w = A[0][0], shepard = rhs[0];
   /* the unknowns rho_g and its gradient's components along the axes the
    * case has: x, z in 2D (the y row and column are all zero there) */
@@ -247,6 +259,20 @@ static int mdbc_run(sd_sim *sim, void *priv) {
   const int clamp = s->clamp;
   const double *const x[3] = {sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
                               sd_f64(P, SD_POS, 2)};
+  /* the fluid's volumes m/rho, once per call: a division per pair was a
+   * good part of the stage's cost */
+  double *vol = malloc((P->n ? P->n : 1) * sizeof *vol);
+  if (!vol) {
+    free(R);
+    return sd_sim_fail(sim, SD_ERR_FAIL, "boundary.mdbc: out of memory");
+  }
+  {
+    const double *restrict m = sd_f64(P, SD_MASS, 0), *restrict r =
+                                                          sd_f64(P, SD_RHO, 0);
+#pragma omp parallel for schedule(static)
+    for (size_t i = 0; i < P->n; i++)
+      vol[i] = m[i] / r[i];
+  }
   const int fg = bodies ? s->f_ghost : -1, fw = walls ? s->f_wall_ghost : -1;
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   const int32_t *restrict body = sd_i32(P, SD_BODY);
@@ -271,10 +297,15 @@ static int mdbc_run(sd_sim *sim, void *priv) {
       continue;
     }
     const double xb[3] = {x[0][i], x[1][i], x[2][i]};
-    const double rb = ghost_density(sim, s, x, xb, n);
+    /* the kernel resolved here, once per particle, not per pair */
+    const double rb =
+        s->k.type == SD_KERNEL_CUBIC
+            ? ghost_density(sim, s, SD_KERNEL_CUBIC, x, vol, xb, n)
+            : ghost_density(sim, s, SD_KERNEL_WENDLAND, x, vol, xb, n);
     rho[i] = clamp && rb < rho0 ? rho0 : rb;
   }
   free(R);
+  free(vol);
   return SD_OK;
 }
 
