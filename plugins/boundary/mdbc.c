@@ -79,6 +79,21 @@ static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
  * and the store carries them through every sort). */
 static int make_wall_ghosts(sd_sim *sim, mdbc *s, sd_error *err) {
   sd_particles *P = &sim->P;
+  /* The fluid's first layer sits dp/2 from a face and the walls' layer k
+   * at k dp from it: layers up to 2h/dp must be there, or the fluid
+   * beside the wall has a kernel with a hole, nothing pushes back, and it
+   * runs through (as a run with one layer did within 0.2 s). */
+  const int need = (int)ceil(2.0 * sim->h / sim->dp - 1e-9) - 1;
+  for (int e = 0; e < sim->ngeom; e++) {
+    const sd_geom *g = &sim->geom[e];
+    if (g->type != SD_GEOM_FLUID_BOX && g->layers > 0 && g->layers < need)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s.layers = %d: %s (mDBC walls) needs at least "
+                          "%d layers to fill the kernel support 2h = %.3g "
+                          "dp (or 0: enough)",
+                          g->path, g->layers, sd_sim_instance_path(sim, s),
+                          need, 2.0 * sim->h / sim->dp);
+  }
   if ((s->f_wall_ghost = sd_particles_add_field(P, "wall.ghost", SD_F64, 3,
                                                 SD_FIELD_CHECKPOINT)) < 0)
     return sd_error_set(err, SD_ERR_FAIL, "boundary.mdbc: cannot add a field");
