@@ -24,11 +24,12 @@ doc=docs/validation/fluid.md
 want() { case " $SECTIONS " in *" $1 "*) return 0 ;; esac; return 1; }
 status=0
 
-# run CASE DP [extra --set...]: run into $OUT/<case>_dp<dp>, print the dir
+# run CASE DP [extra --set...]: run into $OUT/<case>_dp<dp>$TAG (TAG: a
+# variant's suffix, empty by default), print the dir
 run() {
   c=$1 dp=$2
   shift 2
-  dir="$OUT/${c}_dp$dp"
+  dir="$OUT/${c}_dp$dp${TAG:-}"
   if [ "$REUSE" = 1 ] && [ "$dir/summary.json" -nt "cases/$c.json" ] &&
     grep -qE '"status":[[:space:]]*"(done|interrupted)"' "$dir/summary.json" 2>/dev/null; then
     echo "$dir"
@@ -146,6 +147,24 @@ printf '\n![Koshizuka front](img/koshizuka.png)\n' >>"$doc"
 front_rows $DATA/dambreak-2d/martin_moyce_1952_surge_front.csv 1 0.22576 \
   docs/img/koshizuka_mm_units.png dambreak2d_koshizuka $args >>"$doc"
 printf '\n![Koshizuka runs in Martin-Moyce units](img/koshizuka_mm_units.png)\n' >>"$doc"
+# The two experiments against each other, in the same units: how far apart
+# the references are bounds what a target on either one can mean.
+$PY - "$DATA/dambreak-2d" >>"$doc" <<'PYEOF'
+import sys
+import numpy as np
+d = sys.argv[1]
+k = np.genfromtxt(d + "/koshizuka_oka_1996_front.csv", delimiter=",", names=True)
+m = np.genfromtxt(d + "/martin_moyce_1952_surge_front.csv", delimiter=",", names=True)
+zk = np.interp(m["T"], k["t_s"] * np.sqrt(2 * 9.81 / 1.0), k["front_x_m"] / 1.0)
+rel = (zk - m["Z"]) / m["Z"]
+print()
+print("The two experiments disagree with each other: Koshizuka & Oka's front, in these units and")
+print("interpolated at Martin & Moyce's times, differs from theirs by %.1f%% RMS (%.1f%% at most;"
+      % (100 * np.sqrt(np.mean(rel ** 2)), 100 * np.max(np.abs(rel))))
+print("Koshizuka & Oka's front is the slower). The simulated fronts lie between the two; compare")
+print("the two tables for the trend with dp. A run within 5% of one reference is necessarily")
+print("far from the other over most of the data.")
+PYEOF
 
 echo "== Martin & Moyce" >&2
 {
@@ -174,20 +193,31 @@ echo "== SPHERIC Test 2" >&2
   echo "### SPHERIC Test 2, 3D dam break on a box (spheric2.json), 0-2 s"
   echo
   echo "Targets at dp <= 0.02 m: RMS error of H2 and H4 at most 0.02 m; first P1 peak within"
-  echo "0.02 s of the experiment's time and 25% of its value."
+  echo "0.02 s of the experiment's time and 25% of its value. The case has mDBC walls"
+  echo "(\`boundary.mdbc\` on the walls, 3 layers); the *DBC* rows are the same case with DBC walls"
+  echo "of one layer, as a DualSPHysics user would set it up: \`--set 'pipeline.rates[1]=null'"
+  echo "--set 'particles[0].layers=1' --set 'particles[1].layers=1'\`. The fluid box fills whole"
+  echo "multiples of dp: at dp = 0.04 m the column is 1.2 x 0.52 m instead of 1.228 x 0.55 m (7.6%"
+  echo "less water), at 0.02 m 1.22 x 0.54 m (2.5% less)."
   echo
-  echo "| dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s |"
-  echo "|---|---|---|---|---|---|---|"
+  echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s |"
+  echo "|---|---|---|---|---|---|---|---|"
 } >>"$doc"
 args=""
 for dp in ${SPHERIC_DPS:-0.04 0.02}; do
   dir=$(run spheric2 $dp)
-  args="$args dp$dp=$dir"
+  args="$args mDBC_dp$dp=$dir"
+done
+for dp in ${SPHERIC_DBC_DPS:-0.04}; do
+  dir=$(TAG=_dbc run spheric2 $dp --set 'pipeline.rates[1]=null' \
+    --set 'particles[0].layers=1' --set 'particles[1].layers=1')
+  args="$args DBC_dp$dp=$dir"
 done
 $PY tools/compare_spheric2.py $DATA/spheric-test2 docs/img/spheric2.png $args |
   while read -r line; do
-    lab=$(printf '%s' "$line" | sed 's/.*"run": "dp\([0-9.]*\)".*/\1/')
-    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$OUT/spheric2_dp$lab") |" >>"$doc"
+    lab=$(printf '%s' "$line" | sed 's/.*"run": "\([A-Za-z]*\)_dp\([0-9.]*\)".*/\1 | \2/')
+    d=$(printf '%s' "$line" | sed 's/.*"out": "\([^"]*\)".*/\1/')
+    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$d") |" >>"$doc"
   done
 printf '\n![SPHERIC Test 2](img/spheric2.png)\n' >>"$doc"
 echo "wrote $doc" >&2
