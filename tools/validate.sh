@@ -200,8 +200,8 @@ echo "== SPHERIC Test 2" >&2
   echo "multiples of dp: at dp = 0.04 m the column is 1.2 x 0.52 m instead of 1.228 x 0.55 m (7.6%"
   echo "less water), at 0.02 m 1.22 x 0.54 m (2.5% less)."
   echo
-  echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s |"
-  echo "|---|---|---|---|---|---|---|---|"
+  echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s | threads |"
+  echo "|---|---|---|---|---|---|---|---|---|"
 } >>"$doc"
 args=""
 for dp in ${SPHERIC_DPS:-0.04 0.02}; do
@@ -217,7 +217,7 @@ $PY tools/compare_spheric2.py $DATA/spheric-test2 docs/img/spheric2.png $args |
   while read -r line; do
     lab=$(printf '%s' "$line" | sed 's/.*"run": "\([A-Za-z]*\)_dp\([0-9.]*\)".*/\1 | \2/')
     d=$(printf '%s' "$line" | sed 's/.*"out": "\([^"]*\)".*/\1/')
-    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$d") |" >>"$doc"
+    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$d") | $(sed -n 's/.*"threads":[[:space:]]*\([0-9]*\).*/\1/p' "$d/summary.json") |" >>"$doc"
   done
 printf '\n![SPHERIC Test 2](img/spheric2.png)\n' >>"$doc"
 echo "wrote $doc" >&2
