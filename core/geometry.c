@@ -173,6 +173,13 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
   return count;
 }
 
+int64_t sd_geom_first_id(sd_sim *sim, int k) {
+  int64_t id = 0;
+  for (int e = 0; e < k; e++)
+    id += (int64_t)sd_geom_generate(&sim->geom[e], sim, 0);
+  return id;
+}
+
 void sd_box_surface_point(const double lo[3], const double hi[3], int dim,
                           const double p[3], double c[3]) {
   int inside = 1;

@@ -14,6 +14,7 @@
 #define SD_GEOMETRY_H
 
 #include <stddef.h>
+#include <stdint.h>
 
 #include "sd_error.h"
 
@@ -49,6 +50,13 @@ int sd_geom_check(const sd_geom *g, int n, const struct sd_sim *sim,
  * count them, in closed form (write = 0).  Returns the number of particles.
  */
 size_t sd_geom_generate(const sd_geom *g, struct sd_sim *sim, int write);
+
+/**
+ * The id of the first particle entry k of sim->geom made (0 <= k <=
+ * ngeom): ids are given in generation order, entry after entry, so entry
+ * k holds ids [sd_geom_first_id(k), sd_geom_first_id(k + 1)).
+ */
+int64_t sd_geom_first_id(struct sd_sim *sim, int k);
 
 /**
  * The point of the surface of the box [lo, hi] nearest to p, into c.  For p

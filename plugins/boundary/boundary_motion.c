@@ -105,9 +105,8 @@ static void place(const boundary_motion *m, sd_sim *sim) {
 static int boundary_motion_init(sd_sim *sim, void *priv, sd_error *err) {
   boundary_motion *m = priv;
   int k = 0;
-  int64_t id0 = 0;
-  for (; k < sim->ngeom && strcmp(sim->geom[k].name, m->target); k++)
-    id0 += (int64_t)sd_geom_generate(&sim->geom[k], sim, 0);
+  while (k < sim->ngeom && strcmp(sim->geom[k].name, m->target))
+    k++;
   if (k == sim->ngeom || sim->geom[k].type == SD_GEOM_FLUID_BOX)
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s.target = \"%s\": no tank or box entry of that "
@@ -124,8 +123,8 @@ static int boundary_motion_init(sd_sim *sim, void *priv, sd_error *err) {
                           "moves that entry, but DEM walls do not move",
                           w, m->target, sd_sim_instance_path(sim, priv));
   }
-  m->id0 = id0;
-  m->id1 = id0 + (int64_t)sd_geom_generate(&sim->geom[k], sim, 0);
+  m->id0 = sd_geom_first_id(sim, k);
+  m->id1 = sd_geom_first_id(sim, k + 1);
   if (sim->dim == 2) /* the x-z plane */
     m->velocity[1] = m->amplitude[1] = 0.0;
   if ((m->f_ref = sd_particles_add_field(&sim->P, "motion.x_ref", SD_F64, 3,

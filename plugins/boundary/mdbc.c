@@ -75,8 +75,8 @@ static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
 }
 
 /* wall.ghost: each wall particle's vector to its mirror through the faces
- * of the entry that made it (ids are given in entry order at generation,
- * and the store carries them through every sort). */
+ * of the entry that made it (found by id, sd_geom_first_id(); the store
+ * carries ids through every sort). */
 static int make_wall_ghosts(sd_sim *sim, mdbc *s, sd_error *err) {
   sd_particles *P = &sim->P;
   /* The fluid's first layer sits dp/2 from a face and the walls' layer k
@@ -100,9 +100,8 @@ static int make_wall_ghosts(sd_sim *sim, mdbc *s, sd_error *err) {
   int64_t *first = malloc((size_t)(sim->ngeom + 1) * sizeof *first);
   if (!first)
     return sd_error_set(err, SD_ERR_FAIL, "boundary.mdbc: out of memory");
-  first[0] = 0;
-  for (int e = 0; e < sim->ngeom; e++)
-    first[e + 1] = first[e] + (int64_t)sd_geom_generate(&sim->geom[e], sim, 0);
+  for (int e = 0; e <= sim->ngeom; e++)
+    first[e] = sd_geom_first_id(sim, e);
   const int64_t *id = sd_i64(P, SD_ID);
   const int8_t *kind = sd_i8(P, SD_KINDF);
   for (size_t i = 0; i < P->n; i++) {

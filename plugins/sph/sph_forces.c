@@ -158,17 +158,17 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
         double D = 0, fx = 0, fy = 0, fz = 0;
         for (int k = 0; k < nr; k++)
           for (size_t cc = rf[k]; cc <= rl[k]; cc++) {
-            const size_t j0 = sd_grid_begin(g, cc);
-            const size_t nf = sd_grid_fluid_end(g, cc) - j0;
-            for (size_t jc = 0; jc < nf; jc += SD_NEAR_CHUNK) {
+            const size_t j0 = sd_grid_begin(g, cc),
+                         j1 = sd_grid_fluid_end(g, cc);
+            for (size_t jc = j0; jc < j1; jc += SD_NEAR_CHUNK) {
               int32_t off[SD_NEAR_CAP];
               double r2h[SD_NEAR_CAP];
               const int nh = sd_near_filter(
-                  x, y, z, xi, yi, zi, r2max, j0 + jc,
-                  (int)(nf - jc < SD_NEAR_CHUNK ? nf - jc : SD_NEAR_CHUNK), off,
+                  x, y, z, xi, yi, zi, r2max, jc,
+                  (int)(j1 - jc < SD_NEAR_CHUNK ? j1 - jc : SD_NEAR_CHUNK), off,
                   r2h);
               for (int u = 0; u < nh; u++) {
-                const size_t j = j0 + jc + (size_t)off[u];
+                const size_t j = jc + (size_t)off[u];
                 const double r2 = r2h[u];
                 const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
                 const double F =
