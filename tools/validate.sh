@@ -197,8 +197,12 @@ echo "== SPHERIC Test 2" >&2
   echo "(\`boundary.mdbc\` on the walls, 3 layers); the *DBC* rows are the same case with DBC walls"
   echo "of one layer, as a DualSPHysics user would set it up: \`--set 'pipeline.rates[1]=null'"
   echo "--set 'particles[0].layers=1' --set 'particles[1].layers=1'\`. The fluid box fills whole"
-  echo "multiples of dp: at dp = 0.04 m the column is 1.2 x 0.52 m instead of 1.228 x 0.55 m (7.6%"
-  echo "less water), at 0.02 m 1.22 x 0.54 m (2.5% less)."
+  echo "multiples of dp, so the 1.228 x 0.55 m column (x, z) is short of water:"
+  for dp in ${SPHERIC_DPS:-0.04 0.02}; do
+    awk -v dp="$dp" 'BEGIN{nx = int(1.228 / dp + 1e-9); nz = int(0.55 / dp + 1e-9)
+      printf "at dp = %s m it is %.4g x %.4g m (%.1f%% less water).\n", dp, nx * dp, nz * dp,
+        100 * (1 - nx * dp * nz * dp / (1.228 * 0.55))}'
+  done
   echo
   echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s | threads |"
   echo "|---|---|---|---|---|---|---|---|---|"
