@@ -322,6 +322,9 @@ static int cmd_run(const cli *c, sd_error *err) {
                "steps/s",
                res.status, res.steps, sim.t, res.wall_s,
                res.wall_s > 0 ? (double)sim.P.n * res.steps / res.wall_s : 0);
+    char tl[1024];
+    sd_summary_time_line(&sim, res.wall_s, tl, sizeof tl);
+    sd_log_detail("%s", tl);
   }
   char sp[1100];
   snprintf(sp, sizeof sp, "%s/summary.json", out);

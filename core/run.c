@@ -90,6 +90,14 @@ int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...) {
   return sd_error_set(&sim->err, code, "%s", msg);
 }
 
+double sd_sim_stage_wall(const sd_sim *sim) {
+  double w = 0;
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p]; k++)
+      w += sim->pipe[p][k].wall_s;
+  return w;
+}
+
 void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
   size_t a = 0, b = 0, c = 0;
   const int8_t *restrict kind = sd_i8(&sim->P, SD_KINDF);
@@ -104,7 +112,25 @@ void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]) {
   count[2] = c;
 }
 
+static double wall_now(void) {
+  struct timespec ts;
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+
+/* Every stage call goes through here: its wall time and count end up in
+ * summary.json, so a user sees where a run spends its time (two clock
+ * reads per call, next to calls that take micro- to milliseconds). */
+static int run_instance(sd_sim *sim, sd_instance *in) {
+  const double t0 = wall_now();
+  const int rc = in->stage->run(sim, in->priv);
+  in->wall_s += wall_now() - t0;
+  in->calls++;
+  return rc;
+}
+
 static int sort_now(sd_sim *sim) {
+  const double t0 = wall_now();
   sim->grid_fresh = 0;
   if (sim->radius > 0 &&
       sd_grid_build(&sim->grid, &sim->P, sim->radius, SD_GRID_REACH) != 0)
@@ -113,6 +139,7 @@ static int sort_now(sd_sim *sim) {
                        "(step %ld): cannot sort into cells",
                        sim->t, sim->step);
   sim->grid_fresh = 1;
+  sim->sort_wall_s += wall_now() - t0;
   return SD_OK;
 }
 
@@ -133,7 +160,7 @@ int sd_sim_eval_rates(sd_sim *sim) {
     return rc;
   for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
     sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
-    int rc = in->stage->run(sim, in->priv);
+    int rc = run_instance(sim, in);
     if (rc)
       return sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
   }
@@ -154,7 +181,7 @@ int sd_sim_run_outputs(sd_sim *sim, int force) {
     double tol = 1e-9 * in->every;
     if (!force && sim->t < next_output(in) - tol)
       continue;
-    int rc = in->stage->run(sim, in->priv);
+    int rc = run_instance(sim, in);
     if (rc)
       return sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
     in->next_k = (long)floor(sim->t / in->every + 1e-9) + 1;
@@ -273,12 +300,6 @@ static void keep_good(sd_sim *sim) {
 static volatile sig_atomic_t got_signal;
 static void on_signal(int s) { got_signal = s; }
 
-static double wall_now(void) {
-  struct timespec ts;
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
-}
-
 static void format_hms(double s, char *buf, size_t n) {
   if (!isfinite(s) || s < 0)
     s = 0;
@@ -389,7 +410,7 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
                     sim->dt, sim->dt_reason_used);
     for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
       sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
-      if ((rc = in->stage->run(sim, in->priv)))
+      if ((rc = run_instance(sim, in)))
         sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
     }
     if (rc == SD_OK && sim->step % sim->guard_check_every == 0)
@@ -420,7 +441,7 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
       sd_instance *in = &sim->pipe[SD_PHASE_OUTPUT][k];
       if (fabs(sim->t - (double)(in->next_k - 1) * in->every) >
           1e-9 * in->every) {
-        int r = in->stage->run(sim, in->priv);
+        int r = run_instance(sim, in);
         if (r)
           rc = sd_sim_fail(sim, r, "%s failed at t = %g s", in->label, sim->t);
       }

@@ -26,6 +26,8 @@ typedef struct sd_instance {
   double every;   /**< output phase: interval in sim time (s) */
   long next_k;    /**< output phase: next output is at next_k * every */
   int inited;
+  double wall_s; /**< wall time in run() during this run (s), summary.json */
+  long calls;    /**< run() calls during this run */
 } sd_instance;
 
 #define SD_MAX_PROBES 128
@@ -56,8 +58,9 @@ typedef struct sd_sim {
   /* State. */
   sd_particles P;
   sd_grid grid;
-  double radius;  /**< neighbour radius asked by stages (0: none) */
-  int grid_fresh; /**< 1 while no particle moved since the last sort */
+  double radius;      /**< neighbour radius asked by stages (0: none) */
+  int grid_fresh;     /**< 1 while no particle moved since the last sort */
+  double sort_wall_s; /**< wall time in the cell sort during this run (s) */
   sd_bodies bodies;
   size_t n_lost; /**< particles removed for leaving the domain */
 
@@ -135,6 +138,9 @@ int sd_sim_eval_rates(sd_sim *sim);
  *  that need neighbours outside the rates phase: filters, probes).  No-op
  *  when no stage asked for a radius. */
 int sd_sim_sort(sd_sim *sim);
+
+/** Wall time of all stage calls in this run (s). */
+double sd_sim_stage_wall(const sd_sim *sim);
 
 /** Number of particles of each kind (fluid, wall, body). */
 void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]);

@@ -18,6 +18,32 @@ static cJSON *vec(const double *v, int n) {
   return cJSON_CreateDoubleArray(v, n);
 }
 
+void sd_summary_time_line(const sd_sim *sim, double wall_s, char *buf,
+                          size_t n) {
+  enum { MAXI = 64 };
+  const sd_instance *in[MAXI];
+  int m = 0;
+  for (int p = 0; p < SD_NPHASES; p++)
+    for (int k = 0; k < sim->npipe[p] && m < MAXI; k++)
+      in[m++] = &sim->pipe[p][k];
+  for (int i = 1; i < m; i++) /* insertion sort, largest first */
+    for (int j = i; j > 0 && in[j]->wall_s > in[j - 1]->wall_s; j--) {
+      const sd_instance *t = in[j];
+      in[j] = in[j - 1];
+      in[j - 1] = t;
+    }
+  const double w = wall_s > 0 ? wall_s : 1;
+  size_t l = (size_t)snprintf(buf, n, "time by stage:");
+  for (int i = 0; i < m && l < n; i++)
+    if (in[i]->wall_s >= 0.005 * w)
+      l += (size_t)snprintf(buf + l, n - l, " %s %.1f%%,", in[i]->label,
+                            100 * in[i]->wall_s / w);
+  if (l < n)
+    snprintf(buf + l, n - l, " cell sort %.1f%%, other %.1f%%",
+             100 * sim->sort_wall_s / w,
+             100 * (wall_s - sim->sort_wall_s - sd_sim_stage_wall(sim)) / w);
+}
+
 int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
                      const sd_error *err, const char *path) {
   size_t counts[3];
@@ -58,8 +84,16 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
       cJSON_AddStringToObject(o, "phase", phase_key[p]);
       cJSON_AddStringToObject(o, "stage", in->label);
       cJSON_AddStringToObject(o, "description", in->stage->description);
+      cJSON_AddNumberToObject(o, "wall_s", in->wall_s);
+      cJSON_AddNumberToObject(o, "calls", (double)in->calls);
       cJSON_AddItemToArray(stages, o);
     }
+  /* What no stage accounts for: the cell sort on its own line, the rest
+   * (integrator updates, guard, checkpoints) as the remainder. */
+  cJSON_AddNumberToObject(s, "sort_wall_s", sim->sort_wall_s);
+  cJSON_AddNumberToObject(s, "other_wall_s",
+                          res->wall_s - sim->sort_wall_s -
+                              sd_sim_stage_wall(sim));
   cJSON_AddStringToObject(s, "integrator", sim->integrator->name);
   cJSON *bodies = cJSON_AddArrayToObject(s, "bodies");
   for (size_t i = 0; i < sim->bodies.n; i++) {

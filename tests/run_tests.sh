@@ -72,6 +72,14 @@ miss = [k for k in need if k not in s]
 assert not miss, f"missing keys {miss}"
 assert s["status"] == "done" and s["steps"] == 1000 and s["t_end"] == 1.0, s
 assert s["n_fluid"] == 1000 and s["n_boundary"] == 0 and s["n_bodies"] == 0, s
+# time by stage: symplectic evaluates the rates twice a step; 1 s of output
+# every 0.01 s is 101 probe rows (t = 0 included), every 0.1 s 11 snapshots;
+# no part counted twice: what is left of the wall time is not negative
+calls = {x["stage"]: x["calls"] for x in s["stages"]}
+assert calls == {"gravity": 2000, "probe.position@z_mean": 101, "probe.position@x_max": 101,
+                 "out.probes": 101, "out.hdf5": 11}, calls
+parts = [x["wall_s"] for x in s["stages"]] + [s["sort_wall_s"]]
+assert min(parts) >= 0 and s["other_wall_s"] >= 0, s
 PYEOF
 
 echo "== restart equivalence (neighbour interactions from the dlopen'd test plugin)"
