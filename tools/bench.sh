@@ -33,13 +33,13 @@ echo "dam break 3D (cases/bench_dambreak3d.json, dp = 0.02 m, to t = 0.5 s, 2 th
 for k in 1 2 3; do
   if [ -n "$basebin" ]; then
     $basebin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
-    sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/base_$k/summary.json >>"$tmp.base"
+    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/base_$k/summary.json >>"$tmp.base"
     echo "  base ($BASE) run $k: $(tail -n 1 "$tmp.base") s wall"
   fi
   cmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k"
   $cmd
   s=out/bench/dambreak3d_$k/summary.json
-  w=$(sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' $s)
+  w=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' $s)
   st=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' $s)
   ps=$(sed -n 's/.*"particle_steps_per_s":[[:space:]]*\([0-9.e+]*\).*/\1/p' $s)
   n=$(awk -F: '/"n_fluid"|"n_boundary"/{gsub(/[ ,]/,"",$2); s+=$2} END{print s}' $s)

@@ -53,7 +53,7 @@ front_rows() {
       echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/${case}_dp$lab") |"
     done
 }
-wall() { sed -n 's/.*"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
+wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
 
 if want fluid; then
 {
