@@ -316,7 +316,8 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
   q_to_mat(qc, Rc);
   const int8_t *kind = sd_i8(P, SD_KINDF);
   unsigned char *keep = sd_malloc(P->n ? P->n : 1);
-  size_t removed = 0;
+  size_t removed = 0, shell = 0;
+  double gap = 0;
   for (size_t k = 0; k < P->n; k++) {
     keep[k] = 1;
     if (kind[k] != SD_KIND_FLUID)
@@ -327,11 +328,23 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
     mat_tvec(Rc, d, ps);
     /* A particle exactly dp/2 outside stays (round-off must not decide:
      * one side of a symmetric scene would lose its row, the other not). */
-    if (dem_shape_depth(shape, ps) > -(0.5 - 1e-6) * sim->dp) {
+    const double depth = dem_shape_depth(shape, ps);
+    if (depth > -(0.5 - 1e-6) * sim->dp) {
       keep[k] = 0;
       removed++;
+    } else if (depth > -(1.5 - 1e-6) * sim->dp) {
+      gap -= depth; /* the first shell of fluid left outside */
+      shell++;
     }
   }
+  /* Where the body's faces are off the fluid's lattice the fluid starts up
+   * to 1.5 dp from them and closes the gap only in part: a box then floats
+   * high (docs/case-format.md, bodies). */
+  if (shell)
+    sd_log_detail("bodies[%zu]: the nearest fluid starts %.2f dp from its "
+                  "surface (mean of %zu particles; faces half-way between "
+                  "lattice planes give 0.50)",
+                  i, gap / (double)shell / sim->dp, shell);
   if (removed) {
     sd_particles_compact(P, keep);
     sd_log_detail("bodies[%zu]: %zu fluid particles inside it removed", i,
