@@ -38,13 +38,20 @@ def momentum(d):
     return err
 
 
-def draft(d, L, s, t0):
+def draft_track(d, L):
+    """Times of bodies.csv and the draft at each: the level probe minus the
+    bottom of the box (height L); with the body rows."""
     B = bodies(d)
     P = list(csv.DictReader(open(d + "/probes.csv")))
     tp = np.array([float(r["t"]) for r in P])
     lev = np.array([float(r["level"]) for r in P])
-    sel = B[:, 0] >= t0
-    zb = np.interp(B[sel, 0], tp, lev) - (B[sel, 3] - L / 2)
+    return B[:, 0], np.interp(B[:, 0], tp, lev) - (B[:, 3] - L / 2), B
+
+
+def draft(d, L, s, t0):
+    t, zb_all, B = draft_track(d, L)
+    sel = t >= t0
+    zb = zb_all[sel]
     d_mean = zb.mean()
     drift = np.sqrt(((B[sel, 1:3] - B[sel, 1:3][0]) ** 2).sum(axis=1)).max()
     c = np.clip(np.abs((B[sel, 4:8] * B[sel, 4:8][0]).sum(axis=1)), 0, 1)

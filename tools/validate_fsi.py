@@ -7,9 +7,9 @@ Markdown fragment docs/validation/fsi.md and plots in docs/img/.
 
 A run whose summary.json says done and is newer than its case file is
 reused (REUSE=1 in the environment); FSI_DPS, CANELAS_DPS, QIU_DPS choose
-the resolutions (defaults "0.04 0.025 0.02", "0.04", "0.0067 0.005"),
+the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
 FSI_DPS_OTHERS those of the floating box with DBC and the potential
-(default "0.04 0.025"), CANELAS_CASES the dam-break cases (default
+(default "0.03 0.02"), CANELAS_CASES the dam-break cases (default
 "canelas1 canelas3 canelas6").
 
 Three couplings: the cases' own (fsi.boundary_particles with mDBC body
@@ -29,7 +29,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 REUSE = os.environ.get("REUSE") == "1"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
-    ("FSI_DPS", "0.04 0.025 0.02"), ("FSI_DPS_OTHERS", "0.04 0.025"), ("CANELAS_DPS", "0.04"),
+    ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"), ("CANELAS_DPS", "0.04"),
     ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("QIU_DPS", "0.0067 0.005"))}
 # key: (label, --set list turning the case's coupling into this one)
 VARIANTS = {
@@ -69,43 +69,82 @@ w(", ".join("%s = `%s`" % kv for kv in SEL.items()) + ".")
 w()
 w("### Floating box (floating_box.json): draft against Archimedes")
 w()
-w("A 0.2 x 0.2 x 0.1 m box of relative density s = 0.5 released 0.02 m above its floating")
-w("position; draft = level probe (away from the box) minus the box's bottom, averaged over")
-w("t >= 1 s, and over the last 0.5 s (a box still settling). Exact: s L = 0.05 m. Targets:")
-w("within 2 %; drift < 1e-3 m, spin < 0.01 rad.")
+w("A 0.18 x 0.18 x 0.12 m box of relative density s = 0.5 released at rest at its floating")
+w("position (bottom 0.06 m below the still water's surface, on the fluid's lattice at every dp of")
+w("the table) in a 0.42 x 0.42 m tank of water 0.18 m deep; draft = level probe (in a corner, more")
+w("than 2h from walls and box for dp <= 0.02 m) minus the box's bottom, averaged over t >= 1 s and")
+w("over the last 0.5 s. Exact: s L = 0.06 m. Targets: within 2 %; drift < 1e-3 m, spin < 0.01 rad")
+w("over 5 s (runs at dp < 0.015 m stop at 2 s: the cost). The row \"dropped\" starts the box 0.02 m")
+w("above its floating position instead.")
 w()
 w("Stand-off: from the box's bottom face down to the top fluid layer under it, last snapshot, in dp")
 w("(a fluid that meets the face: 0.5).")
 w()
-w("| coupling | dp (m) | draft (m) | error | error, last 0.5 s | stand-off (dp) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
-w("|---|---|---|---|---|---|---|---|---|---|---|")
+w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | stand-off (dp) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 fsi_dps, other_dps = SEL["FSI_DPS"].split(), SEL["FSI_DPS_OTHERS"].split()
-for key, (label, sets) in VARIANTS.items():
-    for dp in (fsi_dps if key == "mdbc" else other_dps):
-        d = run("floating_box", "floating_%s_dp%s" % (key, dp), ["dp=%s" % dp] + sets)
-        st, wall, _ = status(d)
-        if st != "done":
-            w("| %s | %s | run %s | | | | | | | | |" % (label, dp, st))
-            continue
-        r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
-                                                "0.1", "0.5", "1.0"]))
-        good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
-        so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
-        w("| %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
-            label, dp, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so, r["heave_amp"],
-            r["drift"], r["spin"], wall,
-            "met" if good else "**NOT met**"))
+rows = [(key, dp, False) for key in VARIANTS for dp in (fsi_dps if key == "mdbc" else other_dps)]
+rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
+tracks = []  # (label, run dir): the draft against time, plotted below the table
+for key, dp, dropped in rows:
+    label, sets = VARIANTS[key]
+    short = float(dp) < 0.015
+    extra = (["time.end=2"] if short else []) + (["bodies[0].position=[0.21,0.21,0.20]"] if dropped else [])
+    d = run("floating_box", "floating_%s_dp%s%s" % (key, dp, "_dropped" if dropped else ""),
+            ["dp=%s" % dp] + extra + sets)
+    st, wall, _ = status(d)
+    if key == "mdbc" and st == "done":
+        tracks.append(("dp = %s m%s" % (dp, ", dropped" if dropped else ""), d))
+    start = "dropped" if dropped else "at rest"
+    t_end = 2 if short else 5
+    if st != "done":
+        w("| %s | %s | %s | %s | run %s | | | | | | | | |" % (label, dp, start, t_end, st))
+        continue
+    r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
+                                            "0.12", "0.5", "1.0"]))
+    good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
+    so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
+    w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
+        label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so,
+        r["heave_amp"], r["drift"], r["spin"], wall, "met" if good else "**NOT met**"))
 w()
-w("With DBC body particles the fluid stands about 1.5 dp below the bottom face (the table's")
-w("stand-off), so the box rides on a cushion and its draft is short by about that much. mDBC")
-w("(densities of the body particles extrapolated from the fluid at their ghost nodes) brings the")
-w("fluid to 0.66-0.74 dp of the face, 0.2 dp short of meeting it, and halves the error or better")
-w("at each resolution; what is left falls roughly as dp between 0.025 and 0.02 m, which would")
-w("put 2 % near dp = 0.005 m (L/20 for the box's height; not run: hours on 2 cores). With the")
-w("contact potential at its default K the fluid presses in past the surface spheres and the box")
-w("sinks too deep; at the coarser dp it gets behind them, where only inward-facing repulsion is")
-w("left, and the box sinks to the floor. The level probe itself is uncertain by about 0.1 dp")
-w("(the free surface of a particle fluid), 2-2.5 mm here, more than the 2 % target (1 mm).")
+if tracks:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    from fsi_check import draft_track
+    fig, ax = plt.subplots(figsize=(8, 3.6))
+    ax.axhspan(-2, 2, color="0.9", label="target +-2 %")
+    for label, d in tracks:
+        t, dr, _ = draft_track(d, 0.12)
+        ax.plot(t, 100 * (dr / 0.06 - 1), lw=1, label=label)
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("draft / (s L) - 1 (%)")
+    ax.set_title("floating box, fsi.boundary_particles + boundary.mdbc")
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=7, ncol=2)
+    fig.tight_layout()
+    fig.savefig(os.path.join(IMG, "floating_box_draft.png"), dpi=90)
+    plt.close(fig)
+    w("![floating box draft](img/floating_box_draft.png)")
+    w()
+w("Released at rest at its floating position, with its faces on the fluid's lattice, the box's")
+w("draft converges to Archimedes with mDBC body particles as dp falls (L/dp = 4, 6, 8, 12 down")
+w("the table) and is within the 2 % target from dp = 0.015 m. What is left at coarse dp is the")
+w("kernel's reach round the bottom edges: where the fluid wraps round a convex edge the pair")
+w("sums carry more than p A (a lattice sum with a hydrostatic pressure field, by hand: +9 %,")
+w("+2.7 %, +0.2 % at dp 0.04, 0.02, 0.01 for a 0.2 x 0.2 x 0.1 m box), so the box rides a little")
+w("high. Dropped 0.02 m, it settles where the box at rest does. The earlier version of this case")
+w("(a 0.2 x 0.2 x 0.1 m box dropped with its bottom off the lattice) read 9-36 % short: there")
+w("the fluid under the box started 1-1.3 dp from it and closed only to 0.7 dp, and with the")
+w("fluid that much further from the body's particles the pair sums carry less force for the")
+w("same pressure (hydrostatic pressures on that run's particles give 0.94 of rho g d A), so the")
+w("fluid under the box held an over-pressure and the box rode high (see docs/case-format.md,")
+w("bodies). DBC body particles, started the same way, keep the fluid near dp/2 here and come")
+w("within the target at dp = 0.02 m. With the contact potential at its default K the fluid")
+w("comes to about 0.2 dp of the bottom face (0.5 would meet it): the box displaces less than")
+w("its volume and sinks too deep; the potential's stand-off is set by K and the local")
+w("pressure, not by the geometry (NOTES.md 6a), and the default K is not tuned to a scene.")
 w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
