@@ -9,17 +9,21 @@ A run whose summary.json says done and is newer than its case file is
 reused (REUSE=1 in the environment); FSI_DPS, CANELAS_DPS, QIU_DPS choose
 the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
 FSI_DPS_OTHERS those of the floating box with DBC and the potential
-(default "0.03 0.02"), CANELAS_CASES the dam-break cases (default
+(default "0.03 0.02"), FRONT_DPS those of the 2D front study (default
+"0.04 0.02 0.01"), CANELAS_CASES the dam-break cases (default
 "canelas1 canelas3 canelas6").
 
 Three couplings: the cases' own (fsi.boundary_particles with mDBC body
 particles, boundary.mdbc at rates[1]), the same with DBC body particles
 (boundary.mdbc removed) and fsi.contact_potential (no body particles).
 """
+import csv
 import json
 import os
 import subprocess
 import sys
+
+import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment  # noqa: E402
@@ -30,7 +34,8 @@ REUSE = os.environ.get("REUSE") == "1"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"), ("CANELAS_DPS", "0.04"),
-    ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("QIU_DPS", "0.0067 0.005"))}
+    ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("QIU_DPS", "0.0067 0.005"),
+    ("FRONT_DPS", "0.04 0.02 0.01"))}
 # key: (label, --set list turning the case's coupling into this one)
 VARIANTS = {
     "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
@@ -183,11 +188,37 @@ for dp in SEL["CANELAS_DPS"].split():
                 marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
             w("| %s | %s | %s | %d | %s | %.0f | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg))
 w()
-w("canelas1: the digitised cube starts to move at t = 0.4-0.5 s, which needs a front faster than")
-w("Ritter's ideal 2 sqrt(gH) from the gate (see the closing notes of issue 5); every run's front")
-w("reaches the cube at about 0.9 s, so the RMS above is mostly that offset. mDBC gives the cube its")
-w("true size (DBC's cushion enlarges it by about one dp on every face), so it is pushed less and")
-w("the offset grows.")
+w("canelas1: the digitised cube starts to move at about t = 0.5 s, so the front has come 1.7 m")
+w("by then: about 3.4 m/s, 0.86 of Ritter's 2 sqrt(gH) = 3.96 m/s for H = 0.4 m. Every run's")
+w("front above reaches the cube at about 0.9 s, so the RMS is mostly that offset. mDBC gives the")
+w("cube its true size (DBC's cushion enlarges it by about one dp on every face), so it is pushed")
+w("less and the offset grows.")
+w()
+w("Why the front is late, measured on a 2D section of the tank without the cube")
+w("(canelas2d_front.json, the canelas cases' fluid settings): its speed, fitted over 0.4-1 s,")
+w("against the speed at which Ritter's depth profile h = (2 sqrt(gH) - x/t)^2 / (9 g) falls to")
+w("one dp, sqrt(gH) (2 - 3 sqrt(dp/H)): a particle front is no thinner than about a particle.")
+w()
+w("| dp (m) | front speed (m/s) | Ritter's, where h = dp (m/s) | front at the cube (x = 5.2 m) at t (s) | wall s |")
+w("|---|---|---|---|---|")
+for dp in SEL["FRONT_DPS"].split():
+    d = run("canelas2d_front", "canelas2d_front_dp%s" % dp, ["dp=%s" % dp])
+    st, wall, _ = status(d)
+    if st != "done":
+        w("| %s | run %s | | | |" % (dp, st))
+        continue
+    P = np.array([[float(r["t"]), float(r["front_x"])] for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+    fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
+    speed = np.polyfit(P[fit, 0], P[fit, 1], 1)[0]
+    hit = P[P[:, 1] >= 5.2, 0]
+    c = (9.81 * 0.4) ** 0.5
+    w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, c * (2 - 3 * (float(dp) / 0.4) ** 0.5),
+                                          "%.2f" % hit[0] if len(hit) else "> 1", wall))
+w()
+w("The front's speed follows that estimate, so it reaches the cube well after the experiment's")
+w("(about t = 0.5 s, above) at every dp of the table; the canelas1 target (RMS 0.05 m at")
+w("dp <= 0.02 m) needs a front on time, which this fluid and wall treatment does not give there.")
+w("(These runs shared the machine with a long one: their wall times are not figures of speed.)")
 w()
 for name in plots:
     w("![%s](img/%s.png)" % (name, name))
