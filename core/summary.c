@@ -18,6 +18,11 @@ static cJSON *vec(const double *v, int n) {
   return cJSON_CreateDoubleArray(v, n);
 }
 
+/* Wall time no stage and not the cell sort accounts for (s). */
+static double other_wall(const sd_sim *sim, double wall_s) {
+  return wall_s - sim->sort_wall_s - sd_sim_stage_wall(sim);
+}
+
 void sd_summary_time_line(const sd_sim *sim, double wall_s, char *buf,
                           size_t n) {
   enum { MAXI = 64 };
@@ -40,8 +45,7 @@ void sd_summary_time_line(const sd_sim *sim, double wall_s, char *buf,
                             100 * in[i]->wall_s / w);
   if (l < n)
     snprintf(buf + l, n - l, " cell sort %.1f%%, other %.1f%%",
-             100 * sim->sort_wall_s / w,
-             100 * (wall_s - sim->sort_wall_s - sd_sim_stage_wall(sim)) / w);
+             100 * sim->sort_wall_s / w, 100 * other_wall(sim, wall_s) / w);
 }
 
 int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
@@ -91,9 +95,7 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   /* What no stage accounts for: the cell sort on its own line, the rest
    * (integrator updates, guard, checkpoints) as the remainder. */
   cJSON_AddNumberToObject(s, "sort_wall_s", sim->sort_wall_s);
-  cJSON_AddNumberToObject(s, "other_wall_s",
-                          res->wall_s - sim->sort_wall_s -
-                              sd_sim_stage_wall(sim));
+  cJSON_AddNumberToObject(s, "other_wall_s", other_wall(sim, res->wall_s));
   cJSON_AddStringToObject(s, "integrator", sim->integrator->name);
   cJSON *bodies = cJSON_AddArrayToObject(s, "bodies");
   for (size_t i = 0; i < sim->bodies.n; i++) {

@@ -59,12 +59,18 @@ def run(case, name, sets):
     return out
 
 
-def status(d):
+def summary(d):
     try:
-        s = json.load(open(os.path.join(d, "summary.json")))
-        return s.get("status"), s.get("wall_s", 0), s.get("n_fluid", 0) + s.get("n_boundary", 0)
+        return json.load(open(os.path.join(d, "summary.json")))
     except (OSError, ValueError):
+        return {}
+
+
+def status(d):
+    s = summary(d)
+    if not s:
         return "missing", 0, 0
+    return s.get("status"), s.get("wall_s", 0), s.get("n_fluid", 0) + s.get("n_boundary", 0)
 
 
 w("## Coupling: floating and carried bodies (issue 5)")
@@ -88,6 +94,7 @@ w()
 w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | stand-off (dp) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 fsi_dps, other_dps = SEL["FSI_DPS"].split(), SEL["FSI_DPS_OTHERS"].split()
+BOX_L, BOX_S = 0.12, 0.5  # floating_box.json: the box's height, its relative density
 rows = [(key, dp, False) for key in VARIANTS for dp in (fsi_dps if key == "mdbc" else other_dps)]
 rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
 tracks = []  # (label, run dir): the draft against time, plotted below the table
@@ -101,12 +108,12 @@ for key, dp, dropped in rows:
     if key == "mdbc" and st == "done":
         tracks.append(("dp = %s m%s" % (dp, ", dropped" if dropped else ""), d))
     start = "dropped" if dropped else "at rest"
-    t_end = 2 if short else 5
     if st != "done":
-        w("| %s | %s | %s | %s | run %s | | | | | | | | |" % (label, dp, start, t_end, st))
+        w("| %s | %s | %s | | run %s | | | | | | | | |" % (label, dp, start, st))
         continue
+    t_end = "%g" % summary(d)["t_end"]
     r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
-                                            "0.12", "0.5", "1.0"]))
+                                            str(BOX_L), str(BOX_S), "1.0"]))
     good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
     so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
     w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
@@ -121,8 +128,8 @@ if tracks:
     fig, ax = plt.subplots(figsize=(8, 3.6))
     ax.axhspan(-2, 2, color="0.9", label="target +-2 %")
     for label, d in tracks:
-        t, dr, _ = draft_track(d, 0.12)
-        ax.plot(t, 100 * (dr / 0.06 - 1), lw=1, label=label)
+        t, dr, _ = draft_track(d, BOX_L)
+        ax.plot(t, 100 * (dr / (BOX_S * BOX_L) - 1), lw=1, label=label)
     ax.set_xlabel("t (s)")
     ax.set_ylabel("draft / (s L) - 1 (%)")
     ax.set_title("floating box, fsi.boundary_particles + boundary.mdbc")
