@@ -62,6 +62,9 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   bad |= sd_h5_attr_write_double(f, "step", (double)step);
   bad |= sd_h5_attr_write_double(f, "n", (double)P->n);
   bad |= sd_h5_attr_write_double(f, "n_lost", (double)sim->n_lost);
+  /* Not state: the cost so far, so a restarted run's summary gives the
+   * whole run's wall time (wall_s_total). */
+  bad |= sd_h5_attr_write_double(f, "wall_s", sd_sim_wall_total(sim));
   char *text = cJSON_PrintUnformatted(sim->case_json);
   bad |= sd_h5_write_string(f, "case", text);
   cJSON_free(text);
@@ -233,6 +236,10 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
     }
   if (gs >= 0)
     H5Gclose(gs);
+  /* Checkpoints from before wall_s was recorded: unknown (-1). */
+  double wall_before = -1;
+  if (sd_h5_attr_read_double(f, "wall_s", &wall_before))
+    wall_before = -1;
   H5Fclose(f);
   if (bad)
     return sd_error_set(err, SD_ERR_INPUT,
@@ -243,5 +250,6 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   sim->step = (long)step;
   sim->n_lost = (size_t)lost;
   sim->restarted = 1;
+  sim->wall_before = wall_before;
   return SD_OK;
 }

@@ -118,6 +118,12 @@ static double wall_now(void) {
   return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
 }
 
+double sd_sim_wall_total(const sd_sim *sim) {
+  if (sim->wall_before < 0)
+    return -1;
+  return sim->wall_before + wall_now() - sim->wall_start;
+}
+
 /* Every stage call goes through here: its wall time and count end up in
  * summary.json, so a user sees where a run spends its time (two clock
  * reads per call, next to calls that take micro- to milliseconds). */
@@ -338,6 +344,10 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
   res->status = "failed";
   res->dt_min_used = INFINITY;
   const double wall0 = wall_now(), t0 = sim->t;
+  sim->wall_start = wall0;
+  sim->t_start = t0;
+  if (!sim->restarted)
+    sim->wall_before = 0;
   double last_ckpt = wall0, last_progress = wall0;
   const int show = o->progress && isatty(2) && !sd_log_is_quiet();
   int shown = 0;
@@ -404,10 +414,13 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
       res->dt_max_used = sim->dt;
     sim->step++;
     res->steps++;
-    /* The log keeps the time step and what limited it (every 100 steps). */
+    /* The log keeps the time step, what limited it and the wall time so
+     * far, across restarts (every 100 steps): the cost of a stretch of a
+     * long run can be read off it, pauses and all. */
     if (sim->step % 100 == 1)
-      sd_log_detail("step %ld t = %.9g s dt = %.4g s (%s)", sim->step, sim->t,
-                    sim->dt, sim->dt_reason_used);
+      sd_log_detail("step %ld t = %.9g s dt = %.4g s (%s) wall %.1f s",
+                    sim->step, sim->t, sim->dt, sim->dt_reason_used,
+                    sd_sim_wall_total(sim));
     for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
       sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
       if ((rc = run_instance(sim, in)))

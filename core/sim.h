@@ -90,7 +90,11 @@ typedef struct sd_sim {
   long good_step;
 
   /* Run. */
-  int restarted; /**< 1 when continued from a checkpoint */
+  int restarted;      /**< 1 when continued from a checkpoint */
+  double t_start;     /**< simulated time this run started from (s) */
+  double wall_before; /**< wall time of the runs up to the checkpoint this
+                           one restarted from (s); -1: not recorded */
+  double wall_start;  /**< monotonic clock at this run's start (s) */
   char out_dir[1024];
   int threads;
   sd_error err;            /**< first failure of a stage during the run */
@@ -141,6 +145,9 @@ int sd_sim_sort(sd_sim *sim);
 
 /** Wall time of all stage calls in this run (s). */
 double sd_sim_stage_wall(const sd_sim *sim);
+/** Wall time from the run's first start to now, across restarts (s); -1
+ *  when a checkpoint on the way did not record it. */
+double sd_sim_wall_total(const sd_sim *sim);
 
 /** Number of particles of each kind (fluid, wall, body). */
 void sd_sim_count_kinds(const sd_sim *sim, size_t count[3]);

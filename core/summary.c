@@ -65,6 +65,13 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   cJSON_AddNumberToObject(s, "steps_this_run", (double)res->steps);
   cJSON_AddNumberToObject(s, "t_end", sim->t);
   cJSON_AddNumberToObject(s, "wall_s", res->wall_s);
+  /* A restarted run: this run's share above, the whole run's here (null
+   * when an older checkpoint on the way did not record it). */
+  cJSON_AddNumberToObject(s, "t_start", sim->t_start);
+  if (sim->wall_before >= 0)
+    cJSON_AddNumberToObject(s, "wall_s_total", sim->wall_before + res->wall_s);
+  else
+    cJSON_AddNullToObject(s, "wall_s_total");
   cJSON_AddNumberToObject(s, "threads", sim->threads);
   cJSON_AddNumberToObject(s, "n_fluid", (double)counts[0]);
   cJSON_AddNumberToObject(s, "n_boundary", (double)(counts[1] + counts[2]));

@@ -87,7 +87,17 @@ REP="tests/cases/repulsion.json"
 PSET="plugins=[\"$PLUGIN\"]"
 run "restart/reference run" "$SD" run "$REP" --set "$PSET" --out "$TMP/ref" --quiet
 run "restart/stop after 37 steps" "$SD" run "$REP" --set "$PSET" --out "$TMP/rs" --max-steps 37 --quiet
+cp "$TMP/rs/summary.json" "$TMP/rs_first.json" 2>/dev/null
 run "restart/continue" "$SD" run --restart "$TMP/rs/checkpoint.h5" --out "$TMP/rs" --quiet
+# The whole run's wall time adds the stopped part (recorded in the
+# checkpoint, taken just before its summary) to the continued part.
+run "restart/wall_s_total adds up" "$PY" - "$TMP/rs_first.json" "$TMP/rs/summary.json" <<'PYEOF'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+assert a["status"] == "stopped" and a["t_start"] == 0 and a["wall_s_total"] == a["wall_s"], a
+assert b["status"] == "done" and b["t_start"] > 0, b
+assert abs(b["wall_s_total"] - (a["wall_s"] + b["wall_s"])) <= 0.05 * b["wall_s_total"] + 0.01, (a, b)
+PYEOF
 run "restart/bitwise equal" "$PY" tests/compare_runs.py "$TMP/ref" "$TMP/rs"
 run "restart/1 vs 2 threads equal" sh -c "'$SD' run '$REP' --set '$PSET' --out '$TMP/t1' --threads 1 --quiet && '$PY' tests/compare_runs.py '$TMP/ref' '$TMP/t1'"
 
