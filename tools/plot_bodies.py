@@ -24,7 +24,11 @@ p.add_argument("--data")
 p.add_argument("--title", default="")
 a = p.parse_args()
 rows = list(csv.DictReader(open(os.path.join(a.run, "bodies.csv"))))
-names = {b["id"]: b["name"] for b in json.load(open(os.path.join(a.run, "summary.json")))["bodies"]}
+# Names from summary.json; a run still going (or killed) has none yet.
+try:
+    names = {b["id"]: b["name"] for b in json.load(open(os.path.join(a.run, "summary.json")))["bodies"]}
+except OSError:
+    names = {}
 series = {}
 for r in rows:
     series.setdefault(int(r["body"]), []).append((float(r["t"]), float(r["x"]) - a.x0, float(r["z"])))

@@ -11,7 +11,10 @@ the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
 FSI_DPS_OTHERS those of the floating box with DBC and the potential
 (default "0.03 0.02"), FRONT_DPS those of the 2D front study (default
 "0.04 0.02 0.01"), CANELAS_CASES the dam-break cases (default
-"canelas1 canelas3 canelas6").
+"canelas1 canelas3 canelas6"), CANELAS_LONG the long runs to 2.5 s as
+case:dp (default "canelas3:0.02 canelas6:0.02"; with REUSE=1 one that has
+a checkpoint is reported as it stands, not rerun: continue it with
+--restart).
 
 Three couplings: the cases' own (fsi.boundary_particles with mDBC body
 particles, boundary.mdbc at rates[1]), the same with DBC body particles
@@ -20,9 +23,11 @@ particles, boundary.mdbc at rates[1]), the same with DBC body particles
 import csv
 import json
 import os
+import shutil
 import subprocess
 import sys
 
+import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -34,7 +39,8 @@ REUSE = os.environ.get("REUSE") == "1"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"), ("CANELAS_DPS", "0.04"),
-    ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("QIU_DPS", "0.0067 0.005"),
+    ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("CANELAS_LONG", "canelas3:0.02 canelas6:0.02"),
+    ("QIU_DPS", "0.0067 0.005"),
     ("FRONT_DPS", "0.04 0.02 0.01"))}
 # key: (label, --set list turning the case's coupling into this one)
 VARIANTS = {
@@ -47,10 +53,11 @@ doc = Fragment()
 w = doc.w
 
 
-def run(case, name, sets):
+def run(case, name, sets, extra=()):
     out = os.path.join(OUT, name)
     summ = os.path.join(out, "summary.json")
-    cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), [])
+    cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), []) \
+        + list(extra)
     doc.command(cmd)
     if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
         if json.load(open(summ)).get("status") == "done":
@@ -194,6 +201,49 @@ for dp in SEL["CANELAS_DPS"].split():
                                                         d, "0.15", "0,0,0", "8,0.7,1"]))
                 marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
             w("| %s | %s | %s | %d | %s | %.0f | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg))
+w()
+w("### canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s")
+w()
+w("The cases as shipped (mDBC walls and body particles). Without instability: the run ends")
+w("done, every step having passed the guard (finite state, no fluid lost in bulk, no time-step")
+w("collapse); no tunnelling, by the margins (defined above). Each run's bodies.csv is in docs/runs/")
+w("and its plots below; its wall time on 2 threads is in docs/benchmarks.md. A run not yet at")
+w("its end (it takes hours) is shown as far as its last checkpoint.")
+w()
+w("| case | dp (m) | particles | status | t reached (s) | fluid lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
+w("|---|---|---|---|---|---|---|---|---|")
+os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
+for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
+    name = "%s_mdbc_dp%s" % (case, dp)
+    d = os.path.join(OUT, name)
+    ck = os.path.join(d, "checkpoint.h5")
+    if not (REUSE and os.path.exists(ck)):
+        d = run(case, name, ["dp=%s" % dp], ["--checkpoint-every", "600"])
+    else:
+        doc.command([SD, "run", "cases/%s.json" % case, "--out", d, "--quiet", "--set", "dp=%s" % dp,
+                     "--checkpoint-every", "600"])
+    s_ = summary(d)
+    st = s_.get("status", "running or killed")
+    if st == "done":
+        t_reach, n, lost, dtmin = s_["t_end"], s_["n_fluid"] + s_["n_boundary"], s_["n_lost"], "%.3g" % s_["dt_min"]
+    elif os.path.exists(ck):
+        with h5py.File(ck, "r") as f:
+            t_reach, n, lost, dtmin = float(f.attrs["t"]), int(f.attrs["n"]), int(f.attrs["n_lost"]), ""
+        st += " (checkpoint)"
+    else:
+        w("| %s | %s | | %s | | | | | |" % (case, dp, st))
+        continue
+    t = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "tunnel",
+                                            d, "0.15", "0,0,0", "8,0.7,1"]))
+    marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
+    csv_doc = os.path.join(os.path.dirname(IMG), "runs", "%s_bodies.csv" % name)
+    shutil.copyfile(os.path.join(d, "bodies.csv"), csv_doc)
+    subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, os.path.join(IMG, "%s.png" % name),
+                    "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
+                   stdout=subprocess.DEVNULL)
+    w("| %s | %s | %d | %s | %.3f | %d | %s | %s | [runs/%s](runs/%s) |" % (
+        case, dp, n, st, t_reach, lost, dtmin, marg, os.path.basename(csv_doc), os.path.basename(csv_doc)))
+    plots.append(name)
 w()
 w("canelas1: the digitised cube starts to move at about t = 0.5 s, so the front has come 1.7 m")
 w("by then: about 3.4 m/s, 0.86 of Ritter's 2 sqrt(gH) = 3.96 m/s for H = 0.4 m. Every run's")
