@@ -3,6 +3,7 @@
 # docs/benchmarks.md from them (never edit that file by hand).
 set -eu
 BUILD=${BUILD:-build}
+PY=${PY:-/usr/bin/python3}
 REPS=${REPS:-5}
 N=${N:-1000000}
 out=docs/benchmarks.md
@@ -100,5 +101,16 @@ rm -f "$tmp.db" "$tmp.base"
   else
     echo "Not measured (commit $BASE not available)."
   fi
+  echo
+  echo "## Long runs: canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s"
+  echo
+  echo "Not run by \`make bench\` (hours each): the runs \`make validate\` made (tools/validate_fsi.py,"
+  echo "CANELAS_LONG; command \`build/sphdem run cases/CASE.json --set dp=0.02 --checkpoint-every 600"
+  echo "--quiet --out out/validate/fsi/CASE_mdbc_dp0.02\`, continued with \`--restart\` where a"
+  echo "session ended), read back by tools/bench_long.py. Wall times include whatever else the shared"
+  echo "machine ran meanwhile; the median cost of 100 steps (from log.txt) times the steps is the"
+  echo "figure robust to that."
+  echo
+  $PY tools/bench_long.py out/validate/fsi/canelas3_mdbc_dp0.02 out/validate/fsi/canelas6_mdbc_dp0.02
 } >"$out"
 echo "wrote $out"

@@ -1,0 +1,70 @@
+#!/usr/bin/env python3
+"""Wall time of long runs (hours, with restarts), for docs/benchmarks.md:
+one Markdown table row per run folder given.
+
+  bench_long.py RUN_DIR...
+
+Whole run: summary.json's wall_s_total (across restarts).  Where an older
+checkpoint on the way did not record it, the run's own part scaled to all
+its steps (an estimate, and said so).  The log's step lines carry the wall
+time so far: the median cost of 100 steps times the steps is given too,
+being robust to pauses and to other jobs on a shared machine.
+"""
+import json
+import os
+import re
+import statistics
+import sys
+
+STEP = re.compile(r"^step (\d+) t = (\S+) s dt = \S+ s \([^)]*\)(?: wall (\S+) s)?$")
+
+
+def log_rate(d):
+    """Median wall seconds per step over the log's 100-step stretches
+    (None where the log has no wall times), and the last (step, t, wall)
+    it shows (wall -1 if not recorded; None: no step line)."""
+    pts = []
+    try:
+        for line in open(os.path.join(d, "log.txt")):
+            m = STEP.match(line.strip())
+            if m:
+                pts.append((int(m.group(1)), float(m.group(2)), float(m.group(3) or -1)))
+    except OSError:
+        return None, None
+    per = [(b[2] - a[2]) / (b[0] - a[0]) for a, b in zip(pts, pts[1:])
+           if b[0] > a[0] and b[2] > a[2] and a[2] >= 0]
+    return (statistics.median(per) if per else None), (pts[-1] if pts else None)
+
+
+def row(d):
+    try:
+        s = json.load(open(os.path.join(d, "summary.json")))
+    except (OSError, ValueError):
+        s = None
+    med, last = log_rate(d)
+    name = os.path.basename(d.rstrip("/"))
+    if s is None:
+        if last is None:
+            return "| %s | not run | | | | | | |" % name
+        return "| %s | running or killed at t = %.3f s | %d | | | %s | %s | |" % (
+            name, last[1], last[0], "%.0f so far" % last[2] if last[2] >= 0 else "not recorded",
+            "%.0f so far" % (med * last[0]) if med else "-")
+    n = s["n_fluid"] + s["n_boundary"]
+    steps = s["steps"]
+    if s.get("wall_s_total") is not None or s["steps_this_run"] == steps:
+        total, how = s.get("wall_s_total") or s["wall_s"], "measured"
+    else:
+        total = s["wall_s"] * steps / max(s["steps_this_run"], 1)
+        how = "estimate: the part from t = %.3f s (%.0f s, %d steps) at its rate" % (
+            s.get("t_start", float("nan")), s["wall_s"], s["steps_this_run"])
+    return "| %s | %s, t = %.3g s | %d | %d | %d | %.0f (%s) | %s | %.3g |" % (
+        name, s["status"], s["t_end"], steps, n, s["threads"], total, how,
+        "%.0f" % (med * steps) if med else "-", n * steps / total)
+
+
+if __name__ == "__main__":
+    print("| run | status | steps | particles | threads | wall, whole run (s) | median rate x steps (s) "
+          "| particle-steps/s |")
+    print("|---|---|---|---|---|---|---|---|")
+    for d in sys.argv[1:]:
+        print(row(d))
