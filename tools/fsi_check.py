@@ -60,33 +60,38 @@ def draft(d, L, s, t0):
     r = {"draft": d_mean, "draft_exact": s * L, "draft_err": d_mean / (s * L) - 1,
          "draft_last": float(zb[late].mean()), "draft_last_err": float(zb[late].mean() / (s * L) - 1),
          "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin,
-         "standoff_dp": standoff(d, B[-1], L)}
+         }
+    r["standoff_dp"], r["p_face"] = standoff(d, B[-1], L)
+    r["p_face_ratio"] = r["p_face"] / (9.81 * 1000 * s * L) if r["p_face"] is not None else None
     print(json.dumps(r))
 
 
 def standoff(d, last, L):
     """Distance from the box's bottom face down to the mean height of the
     top fluid layer beneath it (fluid under the box's surface spheres, more
-    than one dp in from their edge), in dp, in the last snapshot; dp/2 is a
-    fluid that meets the face.  None without snapshots."""
+    than one dp in from their edge), in dp, in the last snapshot (dp/2 is a
+    fluid that meets the face), and that layer's mean pressure carried up
+    to the face hydrostatically (Pa): what the fluid would put on the face
+    (rho0 = 1000, g = 9.81).  (None, None) without snapshots."""
     try:
         import h5py
         f = h5py.File(d + "/particles.h5", "r")
     except (ImportError, OSError):
-        return None
+        return None, None
     dp = json.load(open(d + "/summary.json"))["dp"]
     steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
     g = f[steps[-1]]
-    pos, kind = g["position"][:], g["kind"][:]
-    b, fl = g["bodies"]["position"][:], pos[kind == 0]  # the clump's surface spheres
+    pos, kind, p = g["position"][:], g["kind"][:], g["pressure"][:]
+    b, fl, pf = g["bodies"]["position"][:], pos[kind == 0], p[kind == 0]  # b: the clump's surface spheres
     lo, hi = b[:, :2].min(axis=0) + dp, b[:, :2].max(axis=0) - dp
     bottom = last[3] - L / 2
-    under = fl[(fl[:, 0] > lo[0]) & (fl[:, 0] < hi[0]) & (fl[:, 1] > lo[1]) & (fl[:, 1] < hi[1])
-               & (fl[:, 2] < bottom)]
+    sel = (fl[:, 0] > lo[0]) & (fl[:, 0] < hi[0]) & (fl[:, 1] > lo[1]) & (fl[:, 1] < hi[1]) & (fl[:, 2] < bottom)
+    under, pu = fl[sel], pf[sel]
     if len(under) == 0:
-        return None
-    top = under[under[:, 2] > under[:, 2].max() - dp / 2]
-    return float((bottom - top[:, 2].mean()) / dp)
+        return None, None
+    top = under[:, 2] > under[:, 2].max() - dp / 2
+    gap = bottom - under[top, 2].mean()
+    return float(gap / dp), float(pu[top].mean() - 1000 * 9.81 * gap)
 
 
 def tunnel(d, L, lo, hi):

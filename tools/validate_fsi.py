@@ -6,7 +6,8 @@ Markdown fragment docs/validation/fsi.md and plots in docs/img/.
   validate_fsi.py SPHDEM OUT_DIR DATA_DIR FRAGMENT IMG_DIR
 
 A run whose summary.json says done and is newer than its case file is
-reused (REUSE=1 in the environment); FSI_DPS, CANELAS_DPS, QIU_DPS choose
+reused (REUSE=1 in the environment; REUSE=only runs nothing and shows what
+is there); FSI_DPS, CANELAS_DPS, QIU_DPS choose
 the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
 FSI_DPS_OTHERS those of the floating box with DBC and the potential
 (default "0.03 0.02"), FRONT_DPS those of the 2D front study (default
@@ -35,7 +36,10 @@ from fragment import Fragment  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 HERE = os.path.dirname(os.path.abspath(__file__))
-REUSE = os.environ.get("REUSE") == "1"
+# REUSE=1: a run done and newer than its case is not run again; REUSE=only:
+# nothing is run, the page shows what is there (a run missing says so).
+REUSE = os.environ.get("REUSE") in ("1", "only")
+REUSE_ONLY = os.environ.get("REUSE") == "only"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"), ("CANELAS_DPS", "0.04"),
@@ -47,7 +51,12 @@ VARIANTS = {
     "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
     "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
     "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
+    # The paper's form, pair distances from the spheres' centres: the floating box at one dp.
+    "potential_centres": ("fsi.contact_potential, from the centres (paper)",
+                          ['pipeline.rates[4]={"stage":"fsi.contact_potential","from_surface":false}',
+                           "pipeline.rates[1]=null"]),
 }
+CANELAS_VARIANTS = ("mdbc", "dbc", "potential")
 os.makedirs(OUT, exist_ok=True)
 doc = Fragment()
 w = doc.w
@@ -62,6 +71,8 @@ def run(case, name, sets, extra=()):
     if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
         if json.load(open(summ)).get("status") == "done":
             return out
+    if REUSE_ONLY:
+        return out
     subprocess.run(cmd)
     return out
 
@@ -96,13 +107,17 @@ w("over 5 s (runs at dp < 0.015 m stop at 2 s: the cost). The row \"dropped\" st
 w("above its floating position instead.")
 w()
 w("Stand-off: from the box's bottom face down to the top fluid layer under it, last snapshot, in dp")
-w("(a fluid that meets the face: 0.5).")
+w("(a fluid that meets the face: 0.5). *p face / (Mg/A)*: that layer's mean pressure carried up to")
+w("the face hydrostatically, over the box's weight per bottom area: 1 when the fluid's pressure at")
+w("the face is what the coupling passes to the box; above 1 the pair forces pass the box less than")
+w("p A (it sinks deeper until they carry its weight), below 1 more.")
 w()
-w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | stand-off (dp) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
-w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | stand-off (dp) | p face / (Mg/A) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 fsi_dps, other_dps = SEL["FSI_DPS"].split(), SEL["FSI_DPS_OTHERS"].split()
 BOX_L, BOX_S = 0.12, 0.5  # floating_box.json: the box's height, its relative density
-rows = [(key, dp, False) for key in VARIANTS for dp in (fsi_dps if key == "mdbc" else other_dps)]
+rows = [(key, dp, False) for key in VARIANTS
+        for dp in (fsi_dps if key == "mdbc" else other_dps[-1:] if key == "potential_centres" else other_dps)]
 rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
 tracks = []  # (label, run dir): the draft against time, plotted below the table
 for key, dp, dropped in rows:
@@ -116,15 +131,16 @@ for key, dp, dropped in rows:
         tracks.append(("dp = %s m%s" % (dp, ", dropped" if dropped else ""), d))
     start = "dropped" if dropped else "at rest"
     if st != "done":
-        w("| %s | %s | %s | | run %s | | | | | | | | |" % (label, dp, start, st))
+        w("| %s | %s | %s | | run %s | | | | | | | | | |" % (label, dp, start, st))
         continue
     t_end = "%g" % summary(d)["t_end"]
     r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
                                             str(BOX_L), str(BOX_S), "1.0"]))
     good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
     so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
-    w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
-        label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so,
+    pr = "%.3f" % r["p_face_ratio"] if r["p_face_ratio"] is not None else "-"
+    w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
+        label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so, pr,
         r["heave_amp"], r["drift"], r["spin"], wall, "met" if good else "**NOT met**"))
 w()
 if tracks:
@@ -160,10 +176,21 @@ w("fluid that much further from the body's particles the pair sums carry less fo
 w("same pressure (hydrostatic pressures on that run's particles give 0.94 of rho g d A), so the")
 w("fluid under the box held an over-pressure and the box rode high (see docs/case-format.md,")
 w("bodies). DBC body particles, started the same way, keep the fluid near dp/2 here and come")
-w("within the target at dp = 0.02 m. With the contact potential at its default K the fluid")
-w("comes to about 0.2 dp of the bottom face (0.5 would meet it): the box displaces less than")
-w("its volume and sinks too deep; the potential's stand-off is set by K and the local")
-w("pressure, not by the geometry (NOTES.md 6a), and the default K is not tuned to a scene.")
+w("within the target at dp = 0.02 m.")
+w()
+w("The contact potential acts from the clump's surface spheres, whose centres lie a sphere")
+w("radius inside the faces (here r_s = 0.02 m: dp at dp = 0.02 m), not dp/2 as the fluid's")
+w("lattice would put them, while its default K is matched at a pair distance of dp. Measured from")
+w("the centres, as in the paper, the fluid has to come to about 0.2 dp of the face before the")
+w("potential holds it, the box displaces less than its volume and sinks far too deep (the row")
+w("*from the centres*). The stage now measures each pair")
+w("from the sphere's surface plus dp/2 (`from_surface`, default; a unit test checks that a")
+w("sphere of any radius then acts as one of the fluid's size at the same gap): the table's rows.")
+w("The box still sinks a little too deep, less at finer dp; the p face column says why: the")
+w("fluid under the box holds more pressure at the face than the potential passes on (the fluid")
+w("does not see the body in its own sums, so the layer next to it is not a continuum's), and")
+w("the potential's stand-off (about 0.85 dp here) is set by K and the local pressure, not by")
+w("the geometry (NOTES.md 6a).")
 w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
@@ -177,7 +204,8 @@ w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (
 w("|---|---|---|---|---|---|---|---|")
 for dp in SEL["CANELAS_DPS"].split():
     for case in SEL["CANELAS_CASES"].split():
-        for key, (stage, sets) in VARIANTS.items():
+        for key in CANELAS_VARIANTS:
+            stage, sets = VARIANTS[key]
             if case != "canelas1" and key != "mdbc":
                 continue
             name = "%s_%s_dp%s" % (case, key, dp)

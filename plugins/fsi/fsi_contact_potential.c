@@ -11,6 +11,15 @@
  * pressure pair force at the nominal spacing, K = 2 p_ref W0 (W0/W(dp))^(n-1)
  * with p_ref = 0.01 rho0 c0^2.
  *
+ * The solid particles are the clump's surface spheres, whose centres lie
+ * a sphere radius r_s inside the body's faces, not dp/2 as a particle of
+ * the fluid's lattice would: at the fluid's natural place, dp/2 outside
+ * a face, the pair is r_s + dp/2 apart instead of dp, where the default K
+ * is matched.  With "from_surface" (default) the kernel is evaluated at
+ * r - (r_s - dp/2), the distance the pair would have if the sphere were a
+ * particle of the fluid's size touching the same surface; 0 keeps the
+ * paper's centre-to-centre distance (the two agree when r_s = dp/2).
+ *
  * Only fluid particles in cells within 2h of a body's box are visited.
  * Each fluid particle's sum is its own (no atomics); its reaction on the
  * body is stored per particle and summed in store order afterwards, so
@@ -28,7 +37,7 @@
 #include "../../core/sim.h"
 
 typedef struct fsi_cp {
-  int kernel;
+  int kernel, from_surface;
   double K, n, cfl;
   sd_kernel k;
   double K_used, W0;
@@ -44,6 +53,8 @@ static const sd_option fsi_cp_options[] = {
     {"K", "stiffness of the potential (0: 2 p_ref W0 (W0/W(dp))^(n-1), p_ref = 0.01 rho0 c0^2)", "Pa/m^3",
       SD_OPT_DOUBLE, offsetof(fsi_cp, K), 0, 0, 1e30, 0, NULL, {0}},
     {"n", "exponent of the potential", "1", SD_OPT_DOUBLE, offsetof(fsi_cp, n), 4, 1, 16, 0, NULL, {0}},
+    {"from_surface", "pair distance from the sphere's surface plus dp/2 (false: from its centre, as in the paper)", "",
+      SD_OPT_BOOL, offsetof(fsi_cp, from_surface), 1, 0, 1, 0, NULL, {0}},
     {"cfl", "time-step factor on sqrt(h / max |a|) of the potential's accelerations", "1", SD_OPT_DOUBLE,
       offsetof(fsi_cp, cfl), 0.2, 1e-3, 1, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
@@ -70,7 +81,7 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
   sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const sd_bodies *B = &sim->bodies;
-  const double sup = c->k.support, sup2 = sup * sup, K = c->K_used;
+  const double sup = c->k.support, K = c->K_used;
   const double iW0 = 1.0 / c->W0, nm1 = c->n - 1;
   const double *x[3];
   double *a[3];
@@ -87,12 +98,16 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
     const size_t np = body->npts;
     if (!np)
       continue;
+    /* Shift of the pair distance (see the top of the file), and the reach
+     * of the body's spheres: the support plus the shift. */
+    const double shift = c->from_surface ? body->pt_radius - 0.5 * sim->dp : 0;
+    const double reach = sup + (shift > 0 ? shift : 0), reach2 = reach * reach;
     double lo[3] = {INFINITY, INFINITY, INFINITY},
            hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t k = 0; k < np; k++)
       for (int d = 0; d < 3; d++) {
-        lo[d] = fmin(lo[d], pw[3 * k + d] - sup);
-        hi[d] = fmax(hi[d], pw[3 * k + d] + sup);
+        lo[d] = fmin(lo[d], pw[3 * k + d] - reach);
+        hi[d] = fmax(hi[d], pw[3 * k + d] + reach);
       }
     /* Fluid particles in the cells that overlap the box. */
     const size_t c0 = sd_grid_cell_of_point(g, lo),
@@ -119,7 +134,7 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
         }
     /* The body's spheres binned in cells of the support over its box. */
     sd_bins bins;
-    sd_bins_build(&bins, pw, np, lo, hi, sup);
+    sd_bins_build(&bins, pw, np, lo, hi, reach);
     const double Vj = body->pt_volume;
     const double *X = body->x;
 #pragma omp parallel for schedule(dynamic, 64) reduction(max : amax2)
@@ -143,12 +158,17 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
               const double dx[3] = {xi[0] - xj[0], xi[1] - xj[1],
                                     xi[2] - xj[2]};
               const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-              if (r2 >= sup2 || r2 == 0)
+              if (r2 >= reach2 || r2 == 0)
                 continue;
-              const double r = sqrt(r2);
-              const double W = sd_kernel_w(&c->k, r), F = sd_kernel_f(&c->k, r);
-              /* -K Vi Vj (W/W0)^(n-1) grad_i W / W0, grad_i W = F dx */
-              const double s0 = -K * Vi * Vj * pow(W * iW0, nm1) * iW0 * F;
+              const double r = sqrt(r2), re = r - shift;
+              if (re <= 0 || re >= sup)
+                continue;
+              const double W = sd_kernel_w(&c->k, re),
+                           F = sd_kernel_f(&c->k, re);
+              /* -K Vi Vj (W/W0)^(n-1) grad_i W / W0 at the distance re along
+               * dx: grad_i W = F re dx / r */
+              const double s0 =
+                  -K * Vi * Vj * pow(W * iW0, nm1) * iW0 * F * (re / r);
               const double fij[3] = {s0 * dx[0], s0 * dx[1], s0 * dx[2]};
               const double rj[3] = {xj[0] - X[0], xj[1] - X[1], xj[2] - X[2]};
               for (int d = 0; d < 3; d++) {
