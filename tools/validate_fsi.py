@@ -318,17 +318,27 @@ w("|---|---|---|---|---|---|")
 qiu_dps = SEL["QIU_DPS"].split()
 if not qiu_dps:
     w("| qiu_sinking, qiu_floating | | | not run (QIU_DPS empty) | | |")
-for case, data in (("qiu_sinking", "sinking_cube_z.csv"), ("qiu_floating", "floating_block_z.csv")):
-    for dp in qiu_dps:
-        for key in ("mdbc", "dbc"):
-            label, sets = VARIANTS[key]
-            d = run(case, "%s_%s_dp%s" % (case, key, dp), ["dp=%s" % dp] + sets)
-            st, wall, _ = status(d)
-            rms = ""
-            if st in ("done", "interrupted"):
-                rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
-                                               os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
-            w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
+# (case, coupling, dp, start): DBC body particles at the first dp only (they float the sinking
+# cube); the floating block also started one dp above the floor, a layer of water under it.
+QIU_BLOCK_Z = 0.012  # qiu_floating.json: the block's centre resting on the floor
+qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating") for dp in qiu_dps
+            for key in ("mdbc", "dbc") if key == "mdbc" or dp == qiu_dps[0]]
+if qiu_dps:
+    qiu_rows.append(("qiu_floating", "mdbc", qiu_dps[0], "lifted"))
+for case, key, dp, start in qiu_rows:
+    data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
+    label, sets = VARIANTS[key]
+    if start == "lifted":
+        label += ", one dp of water under the block"
+        sets = sets + ["bodies[0].position=[0.075,0.07,%.6g]" % (QIU_BLOCK_Z + float(dp))]
+    d = run(case, "%s_%s_dp%s%s" % (case, key, dp, "_lifted" if start == "lifted" else ""),
+            ["dp=%s" % dp] + sets)
+    st, wall, _ = status(d)
+    rms = ""
+    if st in ("done", "interrupted"):
+        rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                                       os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
+    w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
 w()
 w("The sinking cube (3 body particles a side at dp = 0.0067 m) floated with DBC: the cushion of")
 w("about h around it trebles its apparent volume. With mDBC it sinks, with an RMS error of about")
