@@ -263,20 +263,30 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
   }
   if (out) {
     unsigned char *keep = sd_malloc(P->n);
+    size_t first = P->n; /* the first one removed, in store order: named */
     for (size_t i = 0; i < P->n; i++) {
       int inside = 1;
       for (int d = 0; d < 3; d++)
         inside &=
             x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
       keep[i] = inside || kind[i] != SD_KIND_FLUID;
+      if (!keep[i] && first == P->n)
+        first = i;
     }
+    /* Where the fluid goes out says why (a splash over a wall, a leak
+     * through one): kept for the warning before the particle is gone. */
+    const long long id1 = (long long)sd_i64(P, SD_ID)[first];
+    const double x1[3] = {x[0][first], x[1][first], x[2][first]},
+                 v1[3] = {v[0][first], v[1][first], v[2][first]};
     sd_particles_compact(P, keep);
     free(keep);
     sim->grid_fresh = 0;
     sim->n_lost += out;
     sd_warning("t = %.6g s: %zu fluid particle(s) left the domain and were "
-               "removed (%zu in all)",
-               sim->t, out, sim->n_lost);
+               "removed (%zu in all); the first, id %lld, at x = (%g, %g, %g) "
+               "with v = (%g, %g, %g)",
+               sim->t, out, sim->n_lost, id1, x1[0], x1[1], x1[2], v1[0], v1[1],
+               v1[2]);
     if ((double)sim->n_lost > sim->guard_max_lost * (double)n_fluid0)
       return sd_sim_fail(
           sim, SD_ERR_UNPHYSICAL,

@@ -150,6 +150,18 @@ PYEOF
 "$SD" run cases/ballistic.json --set 'domain.max=[2,1,10]' --out "$TMP/lost" --quiet >"$TMP/lost.log" 2>&1
 rc=$?
 [ $rc -eq 3 ] && grep -q "have left the domain" "$TMP/lost.log" && ok "guard/particles lost in bulk" || ko "guard/particles lost in bulk" "exit $rc: $(cat "$TMP/lost.log")"
+# Each removal names where the first particle went out: outside the domain.
+run "guard/removal names a particle outside the domain" "$PY" - "$TMP/lost.log" <<'PYEOF'
+import re, sys
+lines = [l for l in open(sys.argv[1]) if "were removed" in l]
+assert lines, "no removal warning"
+for l in lines:
+    m = re.search(r"the first, id (\d+), at x = \(([^)]*)\) with v = \(([^)]*)\)", l)
+    assert m, l
+    x = [float(v) for v in m.group(2).split(",")]
+    lo, hi = (-1, -1, -10), (2, 1, 10)  # ballistic.json's domain, max as set above
+    assert any(x[d] < lo[d] or x[d] > hi[d] for d in range(3)), l
+PYEOF
 
 
 echo "== the fluid: a coarse tank at rest and a coarse dam break"
