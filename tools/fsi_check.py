@@ -111,6 +111,25 @@ def tunnel(d, L, lo, hi):
     return wall, pair
 
 
+def outside(d, lo, hi):
+    """Fluid particles outside the tank's inner box [lo, hi] in the last
+    snapshot (through a wall: a leak), and that snapshot's time; (None,
+    None) without snapshots.  2D runs (y = 0) are checked in x and z."""
+    try:
+        import h5py
+        f = h5py.File(d + "/particles.h5", "r")
+    except (ImportError, OSError):
+        return None, None
+    steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
+    g = f[steps[-1]]
+    x = g["position"][:][g["kind"][:] == 0]
+    axes = [d_ for d_ in range(3) if hi[d_] > lo[d_]]
+    out = np.zeros(len(x), bool)
+    for a in axes:
+        out |= (x[:, a] < lo[a] - 1e-9) | (x[:, a] > hi[a] + 1e-9)
+    return int(out.sum()), float(g.attrs["time"])
+
+
 if __name__ == "__main__":
     if sys.argv[1] == "momentum":
         sys.exit(int(momentum(sys.argv[2]) > float(sys.argv[3])))
@@ -120,5 +139,10 @@ if __name__ == "__main__":
         hi = np.array([float(x) for x in sys.argv[5].split(",")])
         wall, pair = tunnel(sys.argv[2], L, lo, hi)
         print(json.dumps({"wall_margin": wall, "pair_margin": pair if np.isfinite(pair) else None}))
+    if sys.argv[1] == "outside":
+        lo = np.array([float(x) for x in sys.argv[3].split(",")])
+        hi = np.array([float(x) for x in sys.argv[4].split(",")])
+        n, t = outside(sys.argv[2], lo, hi)
+        print(json.dumps({"outside": n, "t": t}))
     if sys.argv[1] == "draft":
         draft(sys.argv[2], *[float(x) for x in sys.argv[3:6]])

@@ -56,6 +56,8 @@ front_rows() {
       echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/${case}_dp$lab") |"
     done
 }
+# fluid particles outside the tank [0, MAX] in a run's last snapshot
+outside() { $PY tools/fsi_check.py outside "$1" 0,0,0 "$2" | sed 's/.*"outside": \([0-9a-z]*\).*/\1/'; }
 wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
 
 if want fluid; then
@@ -207,8 +209,10 @@ echo "== SPHERIC Test 2" >&2
         100 * (1 - nx * dp * nz * dp / (1.228 * 0.55))}'
   done
   echo
-  echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | wall s | threads |"
-  echo "|---|---|---|---|---|---|---|---|---|"
+  echo "*Through the walls*: fluid particles outside the tank at the end (a leak)."
+  echo
+  echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | through the walls | wall s | threads |"
+  echo "|---|---|---|---|---|---|---|---|---|---|"
 } >>"$doc"
 args=""
 for dp in ${SPHERIC_DPS:-0.04 0.02}; do
@@ -224,7 +228,7 @@ $PY tools/compare_spheric2.py $DATA/spheric-test2 docs/img/spheric2.png $args |
   while read -r line; do
     lab=$(printf '%s' "$line" | sed 's/.*"run": "\([A-Za-z]*\)_dp\([0-9.]*\)".*/\1 | \2/')
     d=$(printf '%s' "$line" | sed 's/.*"out": "\([^"]*\)".*/\1/')
-    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(wall "$d") | $(sed -n 's/.*"threads":[[:space:]]*\([0-9]*\).*/\1/p' "$d/summary.json") |" >>"$doc"
+    echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(outside "$d" 3.22,1,1) | $(wall "$d") | $(sed -n 's/.*"threads":[[:space:]]*\([0-9]*\).*/\1/p' "$d/summary.json") |" >>"$doc"
   done
 printf '\n![SPHERIC Test 2](img/spheric2.png)\n' >>"$doc"
 echo "wrote $doc" >&2

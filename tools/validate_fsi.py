@@ -84,6 +84,15 @@ def summary(d):
         return {}
 
 
+def leaks(d):
+    """'outside / lost' for a Canelas run: fluid outside the tank in its last
+    snapshot, and the fluid the domain removed."""
+    o = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "outside",
+                                            d, "0,0,0", "8,0.7,1"]))
+    lost = summary(d).get("n_lost")
+    return "%s / %s" % ("-" if o["outside"] is None else o["outside"], "-" if lost is None else lost)
+
+
 def status(d):
     s = summary(d)
     if not s:
@@ -201,8 +210,11 @@ w("one went into the other, whatever the rotation; the margins below are the wor
 w("(negative: a few mm of contact overlap or edge-on contact are allowed, not more).")
 w()
 plots = []
-w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) |")
-w("|---|---|---|---|---|---|---|---|")
+w("Leaks: fluid particles outside the tank at the end (through a wall; the domain removes those")
+w("that go further, counted as lost).")
+w()
+w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) | fluid outside the tank / lost |")
+w("|---|---|---|---|---|---|---|---|---|")
 for dp in SEL["CANELAS_DPS"].split():
     for case in SEL["CANELAS_CASES"].split():
         for key in CANELAS_VARIANTS:
@@ -229,17 +241,18 @@ for dp in SEL["CANELAS_DPS"].split():
                 t = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "tunnel",
                                                         d, "0.15", "0,0,0", "8,0.7,1"]))
                 marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
-            w("| %s | %s | %s | %d | %s | %.0f | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg))
+            w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg,
+                                                                leaks(d)))
 w()
 w("### canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s")
 w()
-w("The cases as shipped (mDBC walls and body particles). Without instability: the run ends")
-w("done, every step having passed the guard (finite state, no fluid lost in bulk, no time-step")
-w("collapse); no tunnelling, by the margins (defined above). Each run's bodies.csv is in docs/runs/")
+w("The cases as shipped (DBC walls of two layers, mDBC body particles). Without instability: the")
+w("run ends done, every step having passed the guard (finite state, no fluid lost in bulk, no")
+w("time-step collapse), no fluid through the walls, no tunnelling by the margins (defined above). Each run's bodies.csv is in docs/runs/")
 w("and its plots below; its wall time on 2 threads is in docs/benchmarks.md. A run not yet at")
 w("its end (it takes hours) is shown as far as its last checkpoint.")
 w()
-w("| case | dp (m) | particles | status | t reached (s) | fluid lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
+w("| case | dp (m) | particles | status | t reached (s) | fluid outside the tank / lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
 w("|---|---|---|---|---|---|---|---|---|")
 os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
 for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
@@ -270,8 +283,11 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, os.path.join(IMG, "%s.png" % name),
                     "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
                    stdout=subprocess.DEVNULL)
-    w("| %s | %s | %d | %s | %.3f | %d | %s | %s | [runs/%s](runs/%s) |" % (
-        case, dp, n, st, t_reach, lost, dtmin, marg, os.path.basename(csv_doc), os.path.basename(csv_doc)))
+    o = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "outside",
+                                            d, "0,0,0", "8,0.7,1"]))
+    w("| %s | %s | %d | %s | %.3f | %s / %d | %s | %s | [runs/%s](runs/%s) |" % (
+        case, dp, n, st, t_reach, "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]),
+        lost, dtmin, marg, os.path.basename(csv_doc), os.path.basename(csv_doc)))
     plots.append(name)
 w()
 w("canelas1: the digitised cube starts to move at about t = 0.5 s, so the front has come 1.7 m")
