@@ -14,6 +14,7 @@
 """
 import csv
 import json
+import os
 import sys
 
 import numpy as np
@@ -112,8 +113,9 @@ def tunnel(d, L, lo, hi):
 
 
 def outside(d, lo, hi):
-    """Fluid particles outside the tank's inner box [lo, hi] in the last
-    snapshot (through a wall: a leak), and that snapshot's time; (None,
+    """Fluid particles past the first layer of a tank's wall particles
+    (more than dp/2 outside its inner box [lo, hi]: into or through the
+    wall, a leak) in the last snapshot, and that snapshot's time; (None,
     None) without snapshots.  2D runs (y = 0) are checked in x and z."""
     try:
         import h5py
@@ -123,10 +125,11 @@ def outside(d, lo, hi):
     steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
     g = f[steps[-1]]
     x = g["position"][:][g["kind"][:] == 0]
+    m = json.load(open(d + "/summary.json"))["dp"] / 2 if os.path.exists(d + "/summary.json") else 0
     axes = [d_ for d_ in range(3) if hi[d_] > lo[d_]]
     out = np.zeros(len(x), bool)
     for a in axes:
-        out |= (x[:, a] < lo[a] - 1e-9) | (x[:, a] > hi[a] + 1e-9)
+        out |= (x[:, a] < lo[a] - m) | (x[:, a] > hi[a] + m)
     return int(out.sum()), float(g.attrs["time"])
 
 

@@ -56,7 +56,7 @@ front_rows() {
       echo "| $lab | $(pct "$(val "$line" rms_rel)")% | $(wall "$OUT/${case}_dp$lab") |"
     done
 }
-# fluid particles outside the tank [0, MAX] in a run's last snapshot
+# fluid particles past the first wall layer of the tank [0, MAX], last snapshot
 outside() { $PY tools/fsi_check.py outside "$1" 0,0,0 "$2" | sed 's/.*"outside": \([0-9a-z]*\).*/\1/'; }
 wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
 
@@ -209,7 +209,8 @@ echo "== SPHERIC Test 2" >&2
         100 * (1 - nx * dp * nz * dp / (1.228 * 0.55))}'
   done
   echo
-  echo "*Through the walls*: fluid particles outside the tank at the end (a leak)."
+  echo "*Through the walls*: fluid particles past the first layer of the tank's wall particles at the"
+  echo "end (a leak)."
   echo
   echo "| walls | dp (m) | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | through the walls | wall s | threads |"
   echo "|---|---|---|---|---|---|---|---|---|---|"

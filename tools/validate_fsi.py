@@ -85,7 +85,7 @@ def summary(d):
 
 
 def leaks(d):
-    """'outside / lost' for a Canelas run: fluid outside the tank in its last
+    """'in walls / lost' for a Canelas run: fluid past the first wall layer in its last
     snapshot, and the fluid the domain removed."""
     o = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "outside",
                                             d, "0,0,0", "8,0.7,1"]))
@@ -197,7 +197,7 @@ w("from the sphere's surface plus dp/2 (`from_surface`, default; a unit test che
 w("sphere of any radius then acts as one of the fluid's size at the same gap): the table's rows.")
 w("The box still sinks a little too deep, less at finer dp. No fluid gets into it; what the")
 w("p face column shows is that the fluid under it holds more pressure at the face than the")
-w("box's weight per area (about 1 with the boundary particles): the fluid, which does not see")
+w("box's weight per area (0.9-1 with the boundary particles): the fluid, which does not see")
 w("the body in its own sums, is over-pressured there against the far field's level, and")
 w("stands further off (the potential's stand-off is set by K and the local pressure, not by")
 w("the geometry: NOTES.md 6a).")
@@ -210,10 +210,10 @@ w("one went into the other, whatever the rotation; the margins below are the wor
 w("(negative: a few mm of contact overlap or edge-on contact are allowed, not more).")
 w()
 plots = []
-w("Leaks: fluid particles outside the tank at the end (through a wall; the domain removes those")
-w("that go further, counted as lost).")
+w("Leaks: fluid particles past the first layer of wall particles at the end (into or through a")
+w("wall; the domain removes those that go further, counted as lost).")
 w()
-w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) | fluid outside the tank / lost |")
+w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) | fluid in or through the walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|")
 for dp in SEL["CANELAS_DPS"].split():
     for case in SEL["CANELAS_CASES"].split():
@@ -252,7 +252,7 @@ w("time-step collapse), no fluid through the walls, no tunnelling by the margins
 w("and its plots below; its wall time on 2 threads is in docs/benchmarks.md. A run not yet at")
 w("its end (it takes hours) is shown as far as its last checkpoint.")
 w()
-w("| case | dp (m) | particles | status | t reached (s) | fluid outside the tank / lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
+w("| case | dp (m) | particles | status | t reached (s) | fluid in or through the walls / lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
 w("|---|---|---|---|---|---|---|---|---|")
 os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
 for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
@@ -265,7 +265,7 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
         doc.command([SD, "run", "cases/%s.json" % case, "--out", d, "--quiet", "--set", "dp=%s" % dp,
                      "--checkpoint-every", "600"])
     s_ = summary(d)
-    st = s_.get("status", "running or killed")
+    st = s_.get("status", "running or killed" if os.path.exists(os.path.join(d, "log.txt")) else "not run")
     if st == "done":
         t_reach, n, lost, dtmin = s_["t_end"], s_["n_fluid"] + s_["n_boundary"], s_["n_lost"], "%.3g" % s_["dt_min"]
     elif os.path.exists(ck):
