@@ -426,11 +426,15 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
     res->steps++;
     /* The log keeps the time step, what limited it and the wall time so
      * far, across restarts (every 100 steps): the cost of a stretch of a
-     * long run can be read off it, pauses and all. */
-    if (sim->step % 100 == 1)
-      sd_log_detail("step %ld t = %.9g s dt = %.4g s (%s) wall %.1f s",
+     * long run can be read off it, pauses and all.  After a checkpoint
+     * that did not record it, the wall time is this run's ("wall+"). */
+    if (sim->step % 100 == 1) {
+      const double wt = sd_sim_wall_total(sim);
+      sd_log_detail("step %ld t = %.9g s dt = %.4g s (%s) wall%s %.1f s",
                     sim->step, sim->t, sim->dt, sim->dt_reason_used,
-                    sd_sim_wall_total(sim));
+                    wt >= 0 ? "" : "+",
+                    wt >= 0 ? wt : wall_now() - sim->wall_start);
+    }
     for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
       sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
       if ((rc = run_instance(sim, in)))

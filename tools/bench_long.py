@@ -16,7 +16,9 @@ import re
 import statistics
 import sys
 
-STEP = re.compile(r"^step (\d+) t = (\S+) s dt = \S+ s \([^)]*\)(?: wall (\S+) s)?$")
+# "wall" is the time since the run's first start; "wall+" (after a checkpoint
+# that did not record it) since this part's start: usable for rates only.
+STEP = re.compile(r"^step (\d+) t = (\S+) s dt = \S+ s \([^)]*\)(?: wall(\+?) (\S+) s)?$")
 
 
 def log_rate(d):
@@ -28,12 +30,15 @@ def log_rate(d):
         for line in open(os.path.join(d, "log.txt")):
             m = STEP.match(line.strip())
             if m:
-                pts.append((int(m.group(1)), float(m.group(2)), float(m.group(3) or -1)))
+                pts.append((int(m.group(1)), float(m.group(2)), float(m.group(4) or -1), m.group(3) == "+"))
     except OSError:
         return None, None
+    # Consecutive lines of one part only (a restart resets "wall+").
     per = [(b[2] - a[2]) / (b[0] - a[0]) for a, b in zip(pts, pts[1:])
-           if b[0] > a[0] and b[2] > a[2] and a[2] >= 0]
-    return (statistics.median(per) if per else None), (pts[-1] if pts else None)
+           if b[0] > a[0] and b[2] > a[2] and a[2] >= 0 and a[3] == b[3]]
+    if pts and pts[-1][3]:  # the whole run's wall time is not known
+        pts[-1] = (pts[-1][0], pts[-1][1], -1, True)
+    return (statistics.median(per) if per else None), (pts[-1][:3] if pts else None)
 
 
 def row(d):
@@ -55,8 +60,8 @@ def row(d):
         total, how = s.get("wall_s_total") or s["wall_s"], "measured"
     else:
         total = s["wall_s"] * steps / max(s["steps_this_run"], 1)
-        how = "estimate: the part from t = %.3f s (%.0f s, %d steps) at its rate" % (
-            s.get("t_start", float("nan")), s["wall_s"], s["steps_this_run"])
+        start = "t = %.3f s" % s["t_start"] if "t_start" in s else "its restart"
+        how = "estimate: the part from %s (%.0f s, %d steps) at its rate" % (start, s["wall_s"], s["steps_this_run"])
     return "| %s | %s, t = %.3g s | %d | %d | %d | %.0f (%s) | %s | %.3g |" % (
         name, s["status"], s["t_end"], steps, n, s["threads"], total, how,
         "%.0f" % (med * steps) if med else "-", n * steps / total)
