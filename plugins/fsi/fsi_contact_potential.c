@@ -17,10 +17,11 @@
  * a face, the pair is r_s + dp/2 apart instead of dp, where the default K
  * is matched.  With "from_surface" (default) the kernel is evaluated at
  * r - (r_s - dp/2), the distance the pair would have if the sphere were a
- * particle of the fluid's size touching the same surface; 0 keeps the
+ * particle of the fluid's size touching the same surface; false keeps the
  * paper's centre-to-centre distance (the two agree when r_s = dp/2).
  *
- * Only fluid particles in cells within 2h of a body's box are visited.
+ * Only fluid particles in cells within that reach (2h plus the shift) of a
+ * body's box are visited.
  * Each fluid particle's sum is its own (no atomics); its reaction on the
  * body is stored per particle and summed in store order afterwards, so
  * the result does not depend on the thread count.  The fluid does not see
