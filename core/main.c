@@ -322,9 +322,9 @@ static int cmd_run(const cli *c, sd_error *err) {
                "steps/s",
                res.status, res.steps, sim.t, res.wall_s,
                res.wall_s > 0 ? (double)sim.P.n * res.steps / res.wall_s : 0);
-    if (sim.restarted && sim.wall_before >= 0)
+    if (sim.restarted && res.wall_s_total >= 0)
       sd_message("whole run from t = 0: %ld steps, %.2f s wall across restarts",
-                 sim.step, sim.wall_before + res.wall_s);
+                 sim.step, res.wall_s_total);
     char tl[1024];
     sd_summary_time_line(&sim, res.wall_s, tl, sizeof tl);
     sd_log_detail("%s", tl);

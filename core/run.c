@@ -461,6 +461,8 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
   if (shown)
     fputc('\n', stderr);
   res->wall_s = wall_now() - wall0;
+  res->wall_s_total =
+      sim->wall_before >= 0 ? sim->wall_before + res->wall_s : -1;
   if (rc == SD_OK && strcmp(res->status, "stopped") != 0) {
     res->status = "done";
     /* The last state is always written, even off the output schedule. */

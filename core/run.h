@@ -16,10 +16,12 @@ typedef struct sd_run_opts {
 
 /** Outcome of a run, for summary.json. */
 typedef struct sd_run_result {
-  const char *status; /**< "done", "interrupted", "stopped", "unphysical",
-                           "failed" */
-  double wall_s;
-  long steps; /**< steps taken by this invocation */
+  const char *status;  /**< "done", "interrupted", "stopped", "unphysical",
+                            "failed" */
+  double wall_s;       /**< this invocation's wall time (s) */
+  double wall_s_total; /**< from the first start, across restarts (s); -1
+                            after a checkpoint that did not record it */
+  long steps;          /**< steps taken by this invocation */
   double dt_min_used, dt_max_used;
 } sd_run_result;
 

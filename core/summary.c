@@ -68,8 +68,8 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   /* A restarted run: this run's share above, the whole run's here (null
    * when an older checkpoint on the way did not record it). */
   cJSON_AddNumberToObject(s, "t_start", sim->t_start);
-  if (sim->wall_before >= 0)
-    cJSON_AddNumberToObject(s, "wall_s_total", sim->wall_before + res->wall_s);
+  if (res->wall_s_total >= 0)
+    cJSON_AddNumberToObject(s, "wall_s_total", res->wall_s_total);
   else
     cJSON_AddNullToObject(s, "wall_s_total");
   cJSON_AddNumberToObject(s, "threads", sim->threads);
