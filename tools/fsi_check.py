@@ -67,6 +67,20 @@ def draft(d, L, s, t0):
     print(json.dumps(r))
 
 
+def last_snapshot(d):
+    """The last snapshot group of a run's particles.h5, and the run's dp
+    (None when summary.json is not there yet); (None, None) without
+    snapshots."""
+    try:
+        import h5py
+        f = h5py.File(d + "/particles.h5", "r")
+    except (ImportError, OSError):
+        return None, None
+    steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
+    dp = json.load(open(d + "/summary.json"))["dp"] if os.path.exists(d + "/summary.json") else None
+    return f[steps[-1]], dp
+
+
 def standoff(d, last, L):
     """Distance from the box's bottom face down to the mean height of the
     top fluid layer beneath it (fluid under the box's surface spheres, more
@@ -74,14 +88,9 @@ def standoff(d, last, L):
     fluid that meets the face), and that layer's mean pressure carried up
     to the face hydrostatically (Pa): what the fluid would put on the face
     (rho0 = 1000, g = 9.81).  (None, None) without snapshots."""
-    try:
-        import h5py
-        f = h5py.File(d + "/particles.h5", "r")
-    except (ImportError, OSError):
+    g, dp = last_snapshot(d)
+    if g is None:
         return None, None
-    dp = json.load(open(d + "/summary.json"))["dp"]
-    steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
-    g = f[steps[-1]]
     pos, kind, p = g["position"][:], g["kind"][:], g["pressure"][:]
     b, fl, pf = g["bodies"]["position"][:], pos[kind == 0], p[kind == 0]  # b: the clump's surface spheres
     lo, hi = b[:, :2].min(axis=0) + dp, b[:, :2].max(axis=0) - dp
@@ -117,15 +126,11 @@ def outside(d, lo, hi):
     (more than dp/2 outside its inner box [lo, hi]: into or through the
     wall, a leak) in the last snapshot, and that snapshot's time; (None,
     None) without snapshots.  2D runs (y = 0) are checked in x and z."""
-    try:
-        import h5py
-        f = h5py.File(d + "/particles.h5", "r")
-    except (ImportError, OSError):
+    g, dp = last_snapshot(d)
+    if g is None:
         return None, None
-    steps = sorted((k for k in f if k.startswith("step_")), key=lambda k: int(k.split("_")[1]))
-    g = f[steps[-1]]
     x = g["position"][:][g["kind"][:] == 0]
-    m = json.load(open(d + "/summary.json"))["dp"] / 2 if os.path.exists(d + "/summary.json") else 0
+    m = dp / 2 if dp is not None else 0
     axes = [d_ for d_ in range(3) if hi[d_] > lo[d_]]
     out = np.zeros(len(x), bool)
     for a in axes:

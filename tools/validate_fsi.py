@@ -62,7 +62,9 @@ doc = Fragment()
 w = doc.w
 
 
-def run(case, name, sets, extra=()):
+def run(case, name, sets, extra=(), partial_ok=False):
+    """Run a case into OUT/name (unless REUSE keeps what is there); with
+    partial_ok, REUSE also keeps a run that has a checkpoint, as it stands."""
     out = os.path.join(OUT, name)
     summ = os.path.join(out, "summary.json")
     cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), []) \
@@ -71,7 +73,7 @@ def run(case, name, sets, extra=()):
     if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
         if json.load(open(summ)).get("status") == "done":
             return out
-    if REUSE_ONLY:
+    if REUSE_ONLY or (REUSE and partial_ok and os.path.exists(os.path.join(out, "checkpoint.h5"))):
         return out
     subprocess.run(cmd)
     return out
@@ -84,13 +86,26 @@ def summary(d):
         return {}
 
 
-def leaks(d):
-    """'in walls / lost' for a Canelas run: fluid past the first wall layer in its last
-    snapshot, and the fluid the domain removed."""
-    o = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "outside",
-                                            d, "0,0,0", "8,0.7,1"]))
-    lost = summary(d).get("n_lost")
-    return "%s / %s" % ("-" if o["outside"] is None else o["outside"], "-" if lost is None else lost)
+CANELAS_TANK = ("0,0,0", "8,0.7,1")  # the Canelas tank's inner box (fsi_check.py's lo, hi)
+
+
+def fsi_check(*args):
+    return json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py")] + list(args)))
+
+
+def in_walls(d, lost, with_t=False):
+    """'in walls / lost' for a Canelas run: fluid past the first wall layer in
+    its last snapshot (and that snapshot's time), and the fluid the domain
+    removed."""
+    o = fsi_check("outside", d, *CANELAS_TANK)
+    n = "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]) if with_t else o["outside"]
+    return "%s / %s" % (n, "-" if lost is None else lost)
+
+
+def margins(d):
+    """'wall / pair' tunnelling margins of a Canelas run's cubes (m)."""
+    t = fsi_check("tunnel", d, "0.15", *CANELAS_TANK)
+    return "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
 
 
 def status(d):
@@ -143,8 +158,7 @@ for key, dp, dropped in rows:
         w("| %s | %s | %s | | run %s | | | | | | | | | |" % (label, dp, start, st))
         continue
     t_end = "%g" % summary(d)["t_end"]
-    r = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "draft", d,
-                                            str(BOX_L), str(BOX_S), "1.0"]))
+    r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
     good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
     so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
     pr = "%.3f" % r["p_face_ratio"] if r["p_face_ratio"] is not None else "-"
@@ -238,11 +252,9 @@ for dp in SEL["CANELAS_DPS"].split():
                                   if case == "canelas1" else []), stdout=subprocess.DEVNULL)
             marg = ""
             if st in ("done", "interrupted"):
-                t = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "tunnel",
-                                                        d, "0.15", "0,0,0", "8,0.7,1"]))
-                marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
+                marg = margins(d)
             w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg,
-                                                                leaks(d)))
+                                                                in_walls(d, summary(d).get("n_lost"))))
 w()
 w("### canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s")
 w()
@@ -257,13 +269,8 @@ w("|---|---|---|---|---|---|---|---|---|")
 os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
 for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     name = "%s_mdbc_dp%s" % (case, dp)
-    d = os.path.join(OUT, name)
+    d = run(case, name, ["dp=%s" % dp], ["--checkpoint-every", "600"], partial_ok=True)
     ck = os.path.join(d, "checkpoint.h5")
-    if not (REUSE and os.path.exists(ck)):
-        d = run(case, name, ["dp=%s" % dp], ["--checkpoint-every", "600"])
-    else:
-        doc.command([SD, "run", "cases/%s.json" % case, "--out", d, "--quiet", "--set", "dp=%s" % dp,
-                     "--checkpoint-every", "600"])
     s_ = summary(d)
     st = s_.get("status", "running or killed" if os.path.exists(os.path.join(d, "log.txt")) else "not run")
     if st == "done":
@@ -275,19 +282,14 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     else:
         w("| %s | %s | | %s | | | | | |" % (case, dp, st))
         continue
-    t = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "tunnel",
-                                            d, "0.15", "0,0,0", "8,0.7,1"]))
-    marg = "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
     csv_doc = os.path.join(os.path.dirname(IMG), "runs", "%s_bodies.csv" % name)
     shutil.copyfile(os.path.join(d, "bodies.csv"), csv_doc)
     subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, os.path.join(IMG, "%s.png" % name),
                     "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
                    stdout=subprocess.DEVNULL)
-    o = json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py"), "outside",
-                                            d, "0,0,0", "8,0.7,1"]))
-    w("| %s | %s | %d | %s | %.3f | %s / %d | %s | %s | [runs/%s](runs/%s) |" % (
-        case, dp, n, st, t_reach, "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]),
-        lost, dtmin, marg, os.path.basename(csv_doc), os.path.basename(csv_doc)))
+    w("| %s | %s | %d | %s | %.3f | %s | %s | %s | [runs/%s](runs/%s) |" % (
+        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True), dtmin, margins(d),
+        os.path.basename(csv_doc), os.path.basename(csv_doc)))
     plots.append(name)
 w()
 w("canelas1: the digitised cube starts to move at about t = 0.5 s, so the front has come 1.7 m")
