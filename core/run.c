@@ -229,6 +229,15 @@ double sd_sim_choose_dt(sd_sim *sim) {
 
 /* ---- Guard: non-finite values and particles leaving the domain ---- */
 
+/* Whether particle i lies in the domain box (bounds included). */
+static inline int in_domain(const sd_sim *sim, const double *const x[3],
+                            size_t i) {
+  int inside = 1;
+  for (int d = 0; d < 3; d++)
+    inside &= x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
+  return inside;
+}
+
 static int guard_check(sd_sim *sim, size_t n_fluid0) {
   sd_particles *P = &sim->P;
   const int8_t *kind = sd_i8(P, SD_KINDF);
@@ -242,14 +251,11 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
 #pragma omp parallel for reduction(min : bad_i) reduction(+ : out)
   for (size_t i = 0; i < P->n; i++) {
     int finite = isfinite(rho[i]);
-    int inside = 1;
-    for (int d = 0; d < 3; d++) {
+    for (int d = 0; d < 3; d++)
       finite &= isfinite(x[d][i]) && isfinite(v[d][i]);
-      inside &= x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
-    }
     if (!finite && i < bad_i)
       bad_i = i;
-    out += finite && !inside && kind[i] == SD_KIND_FLUID;
+    out += finite && kind[i] == SD_KIND_FLUID && !in_domain(sim, x, i);
   }
   if (bad_i != (size_t)-1) {
     size_t i = bad_i;
@@ -265,11 +271,7 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
     unsigned char *keep = sd_malloc(P->n);
     size_t first = P->n; /* the first one removed, in store order: named */
     for (size_t i = 0; i < P->n; i++) {
-      int inside = 1;
-      for (int d = 0; d < 3; d++)
-        inside &=
-            x[d][i] >= sim->domain_min[d] && x[d][i] <= sim->domain_max[d];
-      keep[i] = inside || kind[i] != SD_KIND_FLUID;
+      keep[i] = kind[i] != SD_KIND_FLUID || in_domain(sim, x, i);
       if (!keep[i] && first == P->n)
         first = i;
     }

@@ -2,31 +2,71 @@
 """RMS of body 0's centre track against a digitised experiment, over the
 data's time span (points outside the run's span are left out and said so).
 
-  compare_track.py RUN_DIR DATA.csv AXIS [SHIFT]
+  compare_track.py RUN_DIR DATA.csv AXIS [SHIFT] [--lag D]
 
 AXIS x or z; the data's columns are t_s and x_m or z_m; SHIFT is
 subtracted from the simulated coordinate (the Canelas data measure x from
 the gate at x = 3.5 m).  Prints the RMS in metres.
-"""
-import csv
-import math
-import sys
 
-run, data, axis = sys.argv[1], sys.argv[2], sys.argv[3]
-shift = float(sys.argv[4]) if len(sys.argv) > 4 else 0.0
-rows = [r for r in csv.DictReader(open(run + "/bodies.csv")) if r["body"] == "0"]
+--lag D: also the lag, the time by which the run is late in first moving
+the body D metres from where it started (the first point at or past it,
+in the run and in the data), and the RMS with the run moved earlier by that
+lag: how far the track is off once it is set going, apart from when.  A
+diagnostic beside the plain RMS, which is the figure a target is checked
+on.  Prints the three tab-separated, "-" for the last two when the run or
+the data never moves the body D.
+"""
+import argparse
+import math
+
+import csv
+
+ap = argparse.ArgumentParser()
+ap.add_argument("run")
+ap.add_argument("data")
+ap.add_argument("axis")
+ap.add_argument("shift", nargs="?", type=float, default=0.0)
+ap.add_argument("--lag", type=float, default=None)
+a = ap.parse_args()
+rows = [r for r in csv.DictReader(open(a.run + "/bodies.csv")) if r["body"] == "0"]
 t = [float(r["t"]) for r in rows]
-x = [float(r[axis]) - shift for r in rows]
-d = [(float(r["t_s"]), float(r[axis + "_m"])) for r in csv.DictReader(open(data))]
-err = []
-for td, xd in d:
-    if td < t[0] or td > t[-1]:
-        continue
-    k = min(max(i for i in range(len(t)) if t[i] <= td), len(t) - 2)
-    f = (td - t[k]) / (t[k + 1] - t[k])
-    err.append(x[k] + f * (x[k + 1] - x[k]) - xd)
-if not err:
+x = [float(r[a.axis]) - a.shift for r in rows]
+d = [(float(r["t_s"]), float(r[a.axis + "_m"])) for r in csv.DictReader(open(a.data))]
+
+
+def rms(lag):
+    """RMS over the data points inside the run's span, the run's times
+    moved earlier by lag; the number of points used."""
+    err = []
+    for td, xd in d:
+        ts = td + lag
+        if ts < t[0] or ts > t[-1]:
+            continue
+        k = min(max(i for i in range(len(t)) if t[i] <= ts), len(t) - 2)
+        f = (ts - t[k]) / (t[k + 1] - t[k])
+        err.append(x[k] + f * (x[k + 1] - x[k]) - xd)
+    return (math.sqrt(sum(e * e for e in err) / len(err)) if err else None), len(err)
+
+
+def first_moved(ts, xs, dist):
+    """The first time the track is dist or more from its start; None if never."""
+    return next((tk for tk, xk in zip(ts, xs) if abs(xk - xs[0]) >= dist), None)
+
+
+r0, n0 = rms(0.0)
+if r0 is None:
     print("no overlap")
-    sys.exit(0)
-note = "" if len(err) == len(d) else " (over %d of %d points)" % (len(err), len(d))
-print("%.4f%s" % (math.sqrt(sum(e * e for e in err) / len(err)), note))
+    raise SystemExit(0)
+note = "" if n0 == len(d) else " (over %d of %d points)" % (n0, len(d))
+if a.lag is None:
+    print("%.4f%s" % (r0, note))
+    raise SystemExit(0)
+t_run = first_moved(t, x, a.lag)
+t_data = first_moved([p[0] for p in d], [p[1] for p in d], a.lag)
+if t_run is None or t_data is None:
+    print("%.4f%s\t-\t-" % (r0, note))
+    raise SystemExit(0)
+lag = t_run - t_data
+r1, n1 = rms(lag)
+note1 = "" if n1 == len(d) else " (over %d of %d points)" % (n1, len(d))
+print("%.4f%s\t%.2f\t%.4f%s" % (r0, note, lag, r1, note1))

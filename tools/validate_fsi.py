@@ -86,6 +86,7 @@ def summary(d):
         return {}
 
 
+CANELAS_LAG_D = 0.2  # m the cube has moved when the lag is read (past the data's slow creep)
 CANELAS_TANK = ("0,0,0", "8,0.7,1")  # the Canelas tank's inner box (fsi_check.py's lo, hi)
 
 
@@ -227,8 +228,12 @@ plots = []
 w("Leaks: fluid particles past the first layer of wall particles at the end (into or through a")
 w("wall; the domain removes those that go further, counted as lost).")
 w()
-w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | wall / pair margin (m) | fluid in or through the walls / lost |")
-w("|---|---|---|---|---|---|---|---|---|")
+w("*Lag*: how late the run first moves the cube %g m, against the data; *RMS, lag removed*: the" % CANELAS_LAG_D)
+w("RMS with the run's times moved earlier by that lag (a diagnostic: how far the track is off once")
+w("the flow has set the cube going; the target is on the plain RMS).")
+w()
+w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | wall / pair margin (m) | fluid in or through the walls / lost |")
+w("|---|---|---|---|---|---|---|---|---|---|---|")
 for dp in SEL["CANELAS_DPS"].split():
     for case in SEL["CANELAS_CASES"].split():
         for key in CANELAS_VARIANTS:
@@ -238,11 +243,12 @@ for dp in SEL["CANELAS_DPS"].split():
             name = "%s_%s_dp%s" % (case, key, dp)
             d = run(case, name, ["dp=%s" % dp] + sets)
             st, wall, n = status(d)
-            rms = ""
+            rms = lag = rms_lag = ""
             if st == "done" and case == "canelas1":
-                rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
-                                               os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), "x",
-                                               "3.5"]).decode().strip()
+                rms, lag, rms_lag = subprocess.check_output(
+                    [sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                     os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), "x", "3.5",
+                     "--lag", str(CANELAS_LAG_D)]).decode().strip().split("\t")
             if st in ("done", "interrupted"):
                 png = os.path.join(IMG, "%s.png" % name)
                 plots.append(name)
@@ -253,8 +259,8 @@ for dp in SEL["CANELAS_DPS"].split():
             marg = ""
             if st in ("done", "interrupted"):
                 marg = margins(d)
-            w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s |" % (case, stage, dp, n, st, wall, rms, marg,
-                                                                in_walls(d, summary(d).get("n_lost"))))
+            w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s | %s | %s |" % (
+                case, stage, dp, n, st, wall, rms, lag, rms_lag, marg, in_walls(d, summary(d).get("n_lost"))))
 w()
 w("### canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s")
 w()
@@ -294,9 +300,13 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
 w()
 w("canelas1: the digitised cube starts to move at about t = 0.5 s, so the front has come 1.7 m")
 w("by then: about 3.4 m/s, 0.86 of Ritter's 2 sqrt(gH) = 3.96 m/s for H = 0.4 m. Every run's")
-w("front above reaches the cube at about 0.9 s, so the RMS is mostly that offset. mDBC gives the")
+w("front above reaches the cube about 0.4 s later (the lag column; the data's cube creeps from")
+w("0.4 s, the runs' starts at once). With the lag removed the RMS falls by about half: the rest is")
+w("a cube carried more slowly than in the experiment, by the same slow, thin front. mDBC gives the")
 w("cube its true size (DBC's cushion enlarges it by about one dp on every face), so it is pushed")
-w("less and the offset grows.")
+w("less and both errors grow. The paper's own simulation (1.2 million particles, h = 0.021 m;")
+w("shared/seed/README.md) has its flow reach the cubes of its three-cube case, 1.7 m from the")
+w("gate like this one, at t = 0.98 s: as late as these runs.")
 w()
 w("Why the front is late, measured on a 2D section of the tank without the cube")
 w("(canelas2d_front.json, the canelas cases' fluid settings): its speed, fitted over 0.4-1 s,")
