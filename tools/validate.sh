@@ -5,7 +5,9 @@
 # REUSE=1 keeps runs newer than their case file whose summary.json says done,
 # or interrupted (a long run stopped with SIGINT: compared over its span).
 # It is for iterating on the comparison tools; a release runs without it.
-# REUSE=only (the fsi section) runs nothing and shows what is there.
+# REUSE=only (the fsi section) runs nothing and shows what is there; with
+# REUSE=1 the fsi section's long runs (CANELAS_LONG) go on from their
+# checkpoints.
 # Takes hours on 2 cores: the wall times of every run are on the pages
 # (SPHERIC Test 2 at dp = 0.02 m and each canelas run at 0.02 m to 2.5 s
 # take one to two hours each).

@@ -14,8 +14,8 @@ FSI_DPS_OTHERS those of the floating box with DBC and the potential
 "0.04 0.02 0.01"), CANELAS_CASES the dam-break cases (default
 "canelas1 canelas3 canelas6"), CANELAS_LONG the long runs to 2.5 s as
 case:dp (default "canelas3:0.02 canelas6:0.02"; with REUSE=1 one that has
-a checkpoint is reported as it stands, not rerun: continue it with
---restart).
+a checkpoint and is not done goes on from it, so that a run of hours can
+be spread over several calls; with REUSE=only it is shown as it stands).
 
 Three couplings: the cases' own (fsi.boundary_particles with mDBC body
 particles, boundary.mdbc at rates[1]), the same with DBC body particles
@@ -64,17 +64,23 @@ w = doc.w
 
 def run(case, name, sets, extra=(), partial_ok=False):
     """Run a case into OUT/name (unless REUSE keeps what is there); with
-    partial_ok, REUSE also keeps a run that has a checkpoint, as it stands."""
+    partial_ok, REUSE goes on from the checkpoint of a run not yet done (a
+    run of hours spread over several calls), and REUSE=only shows it as it
+    stands."""
     out = os.path.join(OUT, name)
     summ = os.path.join(out, "summary.json")
+    ck = os.path.join(out, "checkpoint.h5")
     cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), []) \
         + list(extra)
     doc.command(cmd)
     if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
         if json.load(open(summ)).get("status") == "done":
             return out
-    if REUSE_ONLY or (REUSE and partial_ok and os.path.exists(os.path.join(out, "checkpoint.h5"))):
+    if REUSE_ONLY:
         return out
+    if REUSE and partial_ok and os.path.exists(ck):
+        cmd = [SD, "run", "--restart", ck, "--out", out, "--quiet"] + list(extra)
+        doc.command(cmd)
     subprocess.run(cmd)
     return out
 
