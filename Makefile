@@ -107,8 +107,11 @@ docs: $(BUILD)/sphdem
 format:
 	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tools/bench/*.c
 
+# clang-tidy (checks in .clang-tidy) with the flags clang knows: no gcc-only
+# warnings, no -march.
+TIDY_FLAGS = $(filter-out -Werror -Wno-format-truncation -march=native $(OPT),$(CFLAGS))
 tidy:
-	clang-tidy core/*.c plugins/*/*.c -- $(CFLAGS) -I$(BUILD)
+	clang-tidy -quiet core/*.c plugins/*/*.c -- $(TIDY_FLAGS) -I$(BUILD)
 
 clean:
 	rm -rf build build-san

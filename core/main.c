@@ -64,6 +64,9 @@ static int parse_cli(int argc, char **argv, cli *c, sd_error *err) {
     const char *val = i + 1 < argc ? argv[i + 1] : NULL;
     double v = 0;
     int rc;
+    /* argv[0..argc-1] are never NULL (C11 5.1.2.2.1), as the analyser
+     * cannot know once it has supposed argv[i + 1] was. */
+    // NOLINTNEXTLINE(clang-analyzer-core.NonNullParamChecker)
     if (!strcmp(a, "--out") && val) {
       c->out = val;
       i++;
@@ -201,6 +204,8 @@ static int load(const cli *c, sd_sim *sim, sd_error *err) {
   cJSON *json = NULL;
   int rc;
   const char *path = c->case_path;
+  /* Zeroed first: the caller frees sim whatever this returns. */
+  memset(sim, 0, sizeof *sim);
   if (path)
     rc = sd_case_read(path, &json, err);
   else if (c->restart) {
@@ -212,7 +217,6 @@ static int load(const cli *c, sd_sim *sim, sd_error *err) {
     rc = sd_case_set(json, c->sets[k], err);
   if (rc) {
     cJSON_Delete(json);
-    memset(sim, 0, sizeof *sim);
     return rc;
   }
   return sd_sim_setup(sim, json, path, err);
@@ -268,7 +272,7 @@ static int cmd_run(const cli *c, sd_error *err) {
     sd_sim_free(&sim);
     return rc;
   }
-  const char *base = c->case_path ? c->case_path : c->restart;
+  const char *base = sim.case_path; /* the case file, or the checkpoint */
   char out[1024];
   if (c->out) {
     snprintf(out, sizeof out, "%s", c->out);
@@ -345,6 +349,7 @@ int main(int argc, char **argv) {
   int rc = parse_cli(argc, argv, &c, &err);
   if (rc == SD_OK) {
     sd_log_set_quiet(c.quiet);
+    // NOLINTNEXTLINE(clang-analyzer-core.NonNullParamChecker): argv[1]
     if (!strcmp(c.cmd, "run"))
       rc = cmd_run(&c, &err);
     else if (!strcmp(c.cmd, "check"))

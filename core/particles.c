@@ -67,7 +67,7 @@ int sd_particles_add_field(sd_particles *p, const char *name, sd_dtype type,
   f = p->nfields++;
   sd_field *fd = &p->field[f];
   memset(fd, 0, sizeof *fd);
-  strcpy(fd->name, name);
+  memcpy(fd->name, name, strlen(name) + 1); /* length checked above */
   fd->type = type;
   fd->ncomp = ncomp;
   fd->flags = flags;

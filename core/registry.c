@@ -2,6 +2,7 @@
 #include "stage.h"
 
 #include <dlfcn.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -22,8 +23,7 @@ int sd_plugin_load(const char *file, const char *json_path, sd_error *err) {
    * case means. */
   char buf[4096];
   if (!strchr(file, '/') && strlen(file) + 3 < sizeof buf) {
-    strcpy(buf, "./");
-    strcat(buf, file);
+    snprintf(buf, sizeof buf, "./%s", file);
     file = buf;
   }
   void *h = dlopen(file, RTLD_NOW | RTLD_LOCAL);

@@ -48,6 +48,11 @@ err=$("$SD" run cases/ballistic.json --set 'time.end' 2>&1); rc=$?
 [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "expected KEY=VALUE" && ok "bad/--set without =" || ko "bad/--set without =" "$rc $err"
 err=$("$SD" run cases/ballistic.json --threads zero 2>&1); rc=$?
 [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF -- "--threads zero" && ok "bad/--threads zero" || ko "bad/--threads zero" "$rc $err"
+for cmd in run check; do
+  err=$("$SD" $cmd --out "$TMP/nocase" 2>&1); rc=$?
+  [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "$cmd: no case file given" && ok "bad/$cmd without a case" ||
+    ko "bad/$cmd without a case" "$rc $err"
+done
 err=$("$SD" run --restart "$TMP/none.h5" --out "$TMP/none" 2>&1); rc=$?
 [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "no such file" && ok "bad/--restart missing" || ko "bad/--restart missing" "$rc $err"
 

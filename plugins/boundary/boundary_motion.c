@@ -105,7 +105,7 @@ static void place(const boundary_motion *m, sd_sim *sim) {
 static int boundary_motion_init(sd_sim *sim, void *priv, sd_error *err) {
   boundary_motion *m = priv;
   int k = 0;
-  while (k < sim->ngeom && strcmp(sim->geom[k].name, m->target))
+  while (k < sim->ngeom && strcmp(sim->geom[k].name, m->target) != 0)
     k++;
   if (k == sim->ngeom || sim->geom[k].type == SD_GEOM_FLUID_BOX)
     return sd_error_set(err, SD_ERR_INPUT,

@@ -16,11 +16,12 @@ typedef struct out_probes {
 
 static int out_probes_init(sd_sim *sim, void *priv, sd_error *err) {
   out_probes *o = priv;
+  /* "t" and ",name" per probe: names are below 64 characters */
   char header[SD_MAX_PROBES * 66 + 2] = "t";
-  for (int k = 0; k < sim->nprobes; k++) {
-    strcat(header, ",");
-    strcat(header, sim->probe_name[k]);
-  }
+  size_t len = 1;
+  for (int k = 0; k < sim->nprobes; k++)
+    len += (size_t)snprintf(header + len, sizeof header - len, ",%s",
+                            sim->probe_name[k]);
   return sd_csv_stage_open(sim, "probes.csv", header, &o->f, err);
 }
 

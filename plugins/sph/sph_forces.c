@@ -194,7 +194,8 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
         ax[i] += fx;
         ay[i] += fy;
         az[i] += fz;
-        if (xs > 0)
+        if (xsx) /* xsx, xsy, xsz: one field's three components */
+          // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
           xsx[i] = xsy[i] = xsz[i] = 0;
         continue;
       }
@@ -264,7 +265,7 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
       const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
       amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
       vmax2 = v2 > vmax2 ? v2 : vmax2;
-      if (xs > 0) {
+      if (xsx) {
         xsx[i] = xs * sx;
         xsy[i] = xs * sy;
         xsz[i] = xs * sz;
