@@ -335,9 +335,16 @@ for dp in SEL["FRONT_DPS"].split():
     w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, c * (2 - 3 * (float(dp) / 0.4) ** 0.5),
                                           "%.2f" % hit[0] if len(hit) else "> 1", wall))
 w()
+U_EXP = 1.7 / 0.5  # m/s: the experiment's front, from the cube's first motion (above)
+c = (9.81 * 0.4) ** 0.5
+dp_exp = 0.4 * ((2 - U_EXP / c) / 3) ** 2
 w("The front's speed follows that estimate, so it reaches the cube well after the experiment's")
 w("(about t = 0.5 s, above) at every dp of the table; the canelas1 target (RMS 0.05 m at")
 w("dp <= 0.02 m) needs a front on time, which this fluid and wall treatment does not give there.")
+w("By the same estimate a front of the experiment's %.1f m/s needs dp = %.4f m (H/dp = %.0f):" % (
+    U_EXP, dp_exp, 0.4 / dp_exp))
+w("a spacing %.1f times finer than 0.02 m, some %.0f times the particles in 3D." % (
+    0.02 / dp_exp, (0.02 / dp_exp) ** 3))
 w("(These runs shared the machine with a long one: their wall times are not figures of speed.)")
 w()
 for name in plots:
