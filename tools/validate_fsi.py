@@ -321,19 +321,26 @@ w("one dp, sqrt(gH) (2 - 3 sqrt(dp/H)): a particle front is no thinner than abou
 w()
 w("| dp (m) | front speed (m/s) | Ritter's, where h = dp (m/s) | front at the cube (x = 5.2 m) at t (s) | wall s |")
 w("|---|---|---|---|---|")
+
+
+def front(d):
+    """The 2D front run's speed fitted over 0.4-1 s (m/s) and the time it
+    reaches the cube's face, x = 5.2 m ("> 1" if it does not)."""
+    P = np.array([[float(r["t"]), float(r["front_x"])] for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+    fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
+    hit = P[P[:, 1] >= 5.2, 0]
+    return np.polyfit(P[fit, 0], P[fit, 1], 1)[0], "%.2f" % hit[0] if len(hit) else "> 1"
+
+
 for dp in SEL["FRONT_DPS"].split():
     d = run("canelas2d_front", "canelas2d_front_dp%s" % dp, ["dp=%s" % dp])
     st, wall, _ = status(d)
     if st != "done":
         w("| %s | run %s | | | |" % (dp, st))
         continue
-    P = np.array([[float(r["t"]), float(r["front_x"])] for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
-    fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
-    speed = np.polyfit(P[fit, 0], P[fit, 1], 1)[0]
-    hit = P[P[:, 1] >= 5.2, 0]
+    speed, hit = front(d)
     c = (9.81 * 0.4) ** 0.5
-    w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, c * (2 - 3 * (float(dp) / 0.4) ** 0.5),
-                                          "%.2f" % hit[0] if len(hit) else "> 1", wall))
+    w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, c * (2 - 3 * (float(dp) / 0.4) ** 0.5), hit, wall))
 w()
 U_EXP = 1.7 / 0.5  # m/s: the experiment's front, from the cube's first motion (above)
 c = (9.81 * 0.4) ** 0.5
@@ -345,7 +352,57 @@ w("By the same estimate a front of the experiment's %.1f m/s needs dp = %.4f m (
     U_EXP, dp_exp, 0.4 / dp_exp))
 w("a spacing %.1f times finer than 0.02 m, some %.0f times the particles in 3D." % (
     0.02 / dp_exp, (0.02 / dp_exp) ** 3))
-w("(These runs shared the machine with a long one: their wall times are not figures of speed.)")
+w()
+w("### Integrator: Verlet against symplectic")
+w()
+w("The canelas cases use Verlet with a corrective step every 40 (one force evaluation a step)")
+w("rather than the symplectic scheme (two), at the same CFL time step. The same runs with the")
+w("symplectic integrator (`--set 'integrator={\"type\":\"symplectic\"}'`), and the floating")
+w("box (symplectic as shipped) with Verlet: *difference* is Verlet's figure minus symplectic's,")
+w("or for canelas3 the largest distance between the two runs' cube centres over the run.")
+w()
+w("| case | dp (m) | figure | symplectic | Verlet | difference | steps (sympl. / Verlet) | wall s (sympl. / Verlet) |")
+w("|---|---|---|---|---|---|---|---|")
+SYMPL = ['integrator={"type":"symplectic"}']
+VERLET = ['integrator={"type":"verlet","corrective_every":40}']
+
+
+def pair(case, name_s, name_v, sets, sets_s, sets_v):
+    """The two runs (symplectic, Verlet) of one comparison row, or None
+    where either did not end done; with their steps and wall times."""
+    ds = run(case, name_s, sets + sets_s)
+    dv = run(case, name_v, sets + sets_v)
+    (st_s, w_s, _), (st_v, w_v, _) = status(ds), status(dv)
+    if st_s != "done" or st_v != "done":
+        return None
+    return ds, dv, "%d / %d" % (summary(ds)["steps"], summary(dv)["steps"]), "%.0f / %.0f" % (w_s, w_v)
+
+
+for dp in SEL["FRONT_DPS"].split():
+    r = pair("canelas2d_front", "canelas2d_front_symplectic_dp%s" % dp, "canelas2d_front_dp%s" % dp,
+             ["dp=%s" % dp], SYMPL, [])
+    if r:
+        (vs, hs), (vv, hv) = front(r[0]), front(r[1])
+        w("| canelas2d_front | %s | front speed (m/s), at the cube (s) | %.3f, %s | %.3f, %s | %+.3f | %s | %s |" % (
+            dp, vs, hs, vv, hv, vv - vs, r[2], r[3]))
+r = pair("floating_box", "floating_mdbc_dp0.03", "floating_mdbc_verlet_dp0.03", ["dp=0.03"], [], VERLET)
+if r:
+    es, ev = (fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")["draft_last_err"] for d in r[:2])
+    w("| floating_box (mDBC) | 0.03 | draft error, last 0.5 s | %+.4f%% | %+.4f%% | %+.4f%% | %s | %s |" % (
+        100 * es, 100 * ev, 100 * (ev - es), r[2], r[3]))
+r = pair("canelas3", "canelas3_mdbc_symplectic_dp0.04", "canelas3_mdbc_dp0.04", ["dp=0.04"], SYMPL, [])
+if r:
+    def centres(d):
+        rows = list(csv.DictReader(open(os.path.join(d, "bodies.csv"))))
+        return {(r_["t"], r_["body"]): np.array([float(r_[k]) for k in "xyz"]) for r_ in rows}
+    cs, cv = centres(r[0]), centres(r[1])
+    gaps = [np.linalg.norm(cs[k] - cv[k]) for k in cs if k in cv]
+    w("| canelas3 | 0.04 | cube centres apart, largest (m) | | | %s | %s | %s |" % (
+        "%.4f" % max(gaps) if gaps else "no common output times", r[2], r[3]))
+w()
+w("Verlet makes one force evaluation a step where the symplectic scheme makes two; the")
+w("difference column is what that costs in the answer. (Some of these runs shared the machine")
+w("with a long one: read the wall times within a row, as a rough ratio.)")
 w()
 for name in plots:
     w("![%s](img/%s.png)" % (name, name))
