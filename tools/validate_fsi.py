@@ -24,6 +24,7 @@ particles, boundary.mdbc at rates[1]), the same with DBC body particles
 import csv
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -57,6 +58,7 @@ VARIANTS = {
                            "pipeline.rates[1]=null"]),
 }
 CANELAS_VARIANTS = ("mdbc", "dbc", "potential")
+VERLET_SET = ['integrator={"type":"verlet","corrective_every":40}']  # the canelas cases' integrator
 os.makedirs(OUT, exist_ok=True)
 doc = Fragment()
 w = doc.w
@@ -223,6 +225,29 @@ w("the body in its own sums, is over-pressured there against the far field's lev
 w("stands further off (the potential's stand-off is set by K and the local pressure, not by")
 w("the geometry: NOTES.md 6a).")
 w()
+w("How much the draft owes to the potential's stiffness: the same box at dp = 0.03 m with K a")
+w("multiple of the stage's default K0 (Verlet integrator: it gives the symplectic draft to")
+w("1e-5, below). Archimedes does not fix the draft here: K does, through the stand-off and the")
+w("over-pressure it leaves under the box.")
+w()
+w("| K / K0 | K (Pa/m^3) | draft error, last 0.5 s | stand-off (dp) | p face / (Mg/A) |")
+w("|---|---|---|---|---|")
+K_FACTORS = (0.25, 1, 4)
+d0 = run("floating_box", "floating_potential_verlet_dp0.03", ["dp=0.03"] + VERLET_SET + VARIANTS["potential"][1])
+m = re.search(r"fsi\.contact_potential: K = (\S+) Pa/m\^3", open(os.path.join(d0, "log.txt")).read()) \
+    if status(d0)[0] == "done" else None
+for f in K_FACTORS if m else ():
+    K = float(m.group(1)) * f
+    d = d0 if f == 1 else run("floating_box", "floating_potential_verlet_K%g_dp0.03" % f, ["dp=0.03"] + VERLET_SET + [
+        'pipeline.rates[4]={"stage":"fsi.contact_potential","K":%.6g}' % K, "pipeline.rates[1]=null"])
+    if status(d)[0] != "done":
+        w("| %g | %.6g | run %s | | |" % (f, K, status(d)[0]))
+        continue
+    r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
+    w("| %g | %.6g | %+.1f%% | %.2f | %.3f |" % (f, K, 100 * r["draft_last_err"], r["standoff_dp"], r["p_face_ratio"]))
+if not m:
+    w("| | | run %s | | |" % status(d0)[0])
+w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
 w()
@@ -364,7 +389,6 @@ w()
 w("| case | dp (m) | figure | symplectic | Verlet | difference | steps (sympl. / Verlet) | wall s (sympl. / Verlet) |")
 w("|---|---|---|---|---|---|---|---|")
 SYMPL = ['integrator={"type":"symplectic"}']
-VERLET = ['integrator={"type":"verlet","corrective_every":40}']
 
 
 def pair(case, name_s, name_v, sets, sets_s, sets_v):
@@ -385,7 +409,7 @@ for dp in SEL["FRONT_DPS"].split():
         (vs, hs), (vv, hv) = front(r[0]), front(r[1])
         w("| canelas2d_front | %s | front speed (m/s), at the cube (s) | %.3f, %s | %.3f, %s | %+.3f | %s | %s |" % (
             dp, vs, hs, vv, hv, vv - vs, r[2], r[3]))
-r = pair("floating_box", "floating_mdbc_dp0.03", "floating_mdbc_verlet_dp0.03", ["dp=0.03"], [], VERLET)
+r = pair("floating_box", "floating_mdbc_dp0.03", "floating_mdbc_verlet_dp0.03", ["dp=0.03"], [], VERLET_SET)
 if r:
     es, ev = (fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")["draft_last_err"] for d in r[:2])
     w("| floating_box (mDBC) | 0.03 | draft error, last 0.5 s | %+.4f%% | %+.4f%% | %+.4f%% | %s | %s |" % (
