@@ -26,12 +26,17 @@ typedef struct sd_body {
   double w[3];            /**< angular velocity, world (rad/s) */
   /* Fluid load, summed by coupling stages in the rates phase (the core
    * zeroes it before each force evaluation); the DEM holds it fixed over
-   * its sub-steps.  Not state: recomputed at every evaluation. */
+   * its sub-steps.  Not state: recomputed at every evaluation (Verlet
+   * then replaces it by the load j_fluid/dt it hands the DEM, below). */
   double f_fluid[3]; /**< force (N) */
   double t_fluid[3]; /**< torque about the centre of mass (N m) */
-  size_t pt0, npts;  /**< its surface points in sd_bodies */
-  double pt_radius;  /**< their radius (m) */
-  double pt_volume;  /**< volume each stands for (lattice cell, m^3) */
+  /* The fluid's impulse on the body over the last step (N s, N m s), kept
+   * by an integrator whose fluid update spans two steps (Verlet) to hand
+   * the body the impulse that update gave the fluid: state, checkpointed. */
+  double j_fluid[3], jt_fluid[3];
+  size_t pt0, npts; /**< its surface points in sd_bodies */
+  double pt_radius; /**< their radius (m) */
+  double pt_volume; /**< volume each stands for (lattice cell, m^3) */
 } sd_body;
 
 /**

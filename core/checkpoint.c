@@ -9,8 +9,11 @@
 
 #include "h5util.h"
 
-/* Numbers stored per body, in this order (names are stored apart). */
-#define BODY_NUMS 24
+/* Numbers stored per body, in this order (names are stored apart); the
+ * last six (the Verlet impulse) came later: checkpoints without them
+ * (BODY_NUMS_OLD) load with zeros there. */
+#define BODY_NUMS 30
+#define BODY_NUMS_OLD 24
 static void body_pack(const sd_body *b, double *o) {
   int k = 0;
   o[k++] = b->mass;
@@ -28,8 +31,12 @@ static void body_pack(const sd_body *b, double *o) {
     o[k++] = b->v[d];
   for (int d = 0; d < 3; d++)
     o[k++] = b->w[d];
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->j_fluid[d];
+  for (int d = 0; d < 3; d++)
+    o[k++] = b->jt_fluid[d];
 }
-static void body_unpack(sd_body *b, const double *o) {
+static void body_unpack(sd_body *b, const double *o, int nums) {
   int k = 0;
   b->mass = o[k++];
   b->volume = o[k++];
@@ -46,6 +53,10 @@ static void body_unpack(sd_body *b, const double *o) {
     b->v[d] = o[k++];
   for (int d = 0; d < 3; d++)
     b->w[d] = o[k++];
+  for (int d = 0; d < 3; d++)
+    b->j_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
+  for (int d = 0; d < 3; d++)
+    b->jt_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
 }
 
 int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
@@ -208,13 +219,17 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   if (g >= 0)
     H5Gclose(g);
   long nb = sd_h5_size(f, "bodies");
-  if (!bad && nb >= 0 && (size_t)nb == sim->bodies.n * BODY_NUMS && nb > 0) {
+  const size_t nbody = sim->bodies.n;
+  const int nums = nb >= 0 && (size_t)nb == nbody * BODY_NUMS_OLD
+                       ? BODY_NUMS_OLD
+                       : BODY_NUMS;
+  if (!bad && nb > 0 && (size_t)nb == nbody * (size_t)nums) {
     double *buf = sd_malloc((size_t)nb * sizeof *buf);
     bad |= sd_h5_read(f, "bodies", SD_F64, buf, (size_t)nb) != nb;
-    for (size_t i = 0; !bad && i < sim->bodies.n; i++)
-      body_unpack(&sim->bodies.b[i], buf + i * BODY_NUMS);
+    for (size_t i = 0; !bad && i < nbody; i++)
+      body_unpack(&sim->bodies.b[i], buf + i * (size_t)nums, nums);
     free(buf);
-  } else if (nb != (long)(sim->bodies.n * BODY_NUMS)) {
+  } else if (nb != (long)(nbody * BODY_NUMS)) {
     bad = 1;
   }
   hid_t gs = -1;

@@ -294,6 +294,9 @@ echo "== coupling: fluid and bodies"
 # Newton's third law pair by pair: with the symplectic integrator the
 # fluid's and the body's momentum change by the same midpoint force, so
 # the total is conserved to round-off (measured 1.5e-15 and 7e-16 of M V0).
+# Verlet hands the body the impulse its two-step fluid update implies
+# (verlet.c): round-off too (1.9e-15, 7e-16; 1.4e-2 when the body took
+# dt F while the fluid took 2 dt F less the last step's).
 FM=tests/cases/fsi_momentum.json
 run "fsi/momentum: boundary particles run" "$SD" run $FM --out "$TMP/fmb" --quiet
 run "fsi/momentum: boundary particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmb" 1e-12
@@ -308,6 +311,17 @@ run "fsi/restart: stop at step 60" "$SD" run $FM --out "$TMP/fmr" --quiet --max-
 run "fsi/restart: continue" "$SD" run --restart "$TMP/fmr/checkpoint.h5" --out "$TMP/fmr" --quiet
 run "fsi/restart: bodies.csv equal" cmp "$TMP/fmr/bodies.csv" "$TMP/fmb/bodies.csv"
 run "fsi/restart: probes.csv equal" cmp "$TMP/fmr/probes.csv" "$TMP/fmb/probes.csv"
+FV='integrator={"type":"verlet","corrective_every":40}'
+run "fsi/momentum: Verlet, boundary particles run" "$SD" run $FM --out "$TMP/fvb" --quiet --set "$FV"
+run "fsi/momentum: Verlet, boundary particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fvb" 1e-12
+run "fsi/momentum: Verlet, contact potential run" "$SD" run $FM --out "$TMP/fvc" --quiet --set "$FV" \
+  --set 'pipeline.rates[2]=fsi.contact_potential'
+run "fsi/momentum: Verlet, contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fvc" 1e-12
+# The impulse is state: a restart between corrective steps (step 61; a corrective step every 40)
+# must carry it, or the chains part.
+run "fsi/restart Verlet: stop at step 61" "$SD" run $FM --out "$TMP/fvr" --quiet --set "$FV" --max-steps 61
+run "fsi/restart Verlet: continue" "$SD" run --restart "$TMP/fvr/checkpoint.h5" --out "$TMP/fvr" --quiet
+run "fsi/restart Verlet: bodies.csv equal" cmp "$TMP/fvr/bodies.csv" "$TMP/fvb/bodies.csv"
 
 echo
 echo "$pass passed, $failn failed"

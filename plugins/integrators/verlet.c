@@ -9,6 +9,13 @@
  *   v^{n+1}   = v^n + dt a^n,         rho^{n+1} = rho^n + dt D^n
  * which re-couples the odd and even leapfrog chains.  Walls keep their
  * place; their density follows the same updates, kept >= rho0 (DBC).
+ *
+ * Bodies: the fluid's momentum changes by -(2 dt F^n - J^{n-1}) over a
+ * normal step (F the fluid's load on a body, J the last step's impulse),
+ * not by -dt F^n, so the body, which the DEM moves one-sidedly under a
+ * load held over the step, is handed J^n = 2 dt F^n - J^{n-1} (dt F^n on a
+ * corrective step) as the load J^n/dt: the momentum of fluid plus bodies
+ * is then conserved pair by pair, as with the symplectic scheme.
  */
 #include <math.h>
 #include <stddef.h>
@@ -77,6 +84,19 @@ static int verlet_step(sd_sim *sim, void *priv) {
     const double r = corrective ? rn + dt * D[i] : rm1[i] + 2.0 * dt * D[i];
     rho[i] = sd_dbc_density(kind[i], r, rho_ref);
     rm1[i] = rn;
+  }
+  for (size_t k = 0; k < sim->bodies.n; k++) {
+    sd_body *b = &sim->bodies.b[k];
+    for (int d = 0; d < 3; d++) {
+      const double J = corrective ? dt * b->f_fluid[d]
+                                  : 2.0 * dt * b->f_fluid[d] - b->j_fluid[d];
+      const double Jt = corrective ? dt * b->t_fluid[d]
+                                   : 2.0 * dt * b->t_fluid[d] - b->jt_fluid[d];
+      b->j_fluid[d] = J;
+      b->jt_fluid[d] = Jt;
+      b->f_fluid[d] = J / dt;
+      b->t_fluid[d] = Jt / dt;
+    }
   }
   return SD_OK;
 }
