@@ -61,8 +61,15 @@ front_rows() {
 # fluid particles past the first wall layer of the tank [0, MAX], last snapshot
 outside() { $PY tools/fsi_check.py outside "$1" 0,0,0 "$2" | sed 's/.*"outside": \([0-9a-z]*\).*/\1/'; }
 wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
+# target WHAT GOAL FIGURE STATUS: one acceptance target of the fluid section
+# (the other sections write theirs through tools/fragment.py), for the table
+# at the top of docs/validation.md.
+target() { printf '%s\t%s\t%s\t%s\n' "$1" "$2" "$3" "$4" >>docs/validation/fluid.targets.tsv; }
+# yes when awk's condition holds
+holds() { awk "BEGIN{exit !($1)}"; }
 
 if want fluid; then
+: >docs/validation/fluid.targets.tsv
 {
   echo "## Fluid (issue 3)"
   echo
@@ -119,6 +126,8 @@ for spec in "hydrostatic 0.02" "hydrostatic2d 0.01"; do
   se=$(val "$r" surface_err) es=$(val "$r" escaped) ke=$(val "$r" ke_ratio)
   ok=$(awk "BEGIN{print ($le < 0.02 && $se < 1 && $es == 0 && $ke < 1e-4) ? \"yes\" : \"NO\"}")
   echo "| $1 | $2 | $(pct "$le")% | $(pct "$de")% | $(pct "$re")% | $(fmt "$se") | $es | $(fmt "$ke") | $(wall "$dir") | $ok |" >>"$doc"
+  target "Water at rest, $1, dp $2 m, t = 2 s" "p within 2 %, surface within dp, none through a wall, KE < 1e-4 g H" \
+    "p $(pct "$le") %, surface $(fmt "$se") dp, $es through, KE $(fmt "$ke") g H" "$([ "$ok" = yes ] && echo met || echo NOT met)"
 done
 printf '\n![hydrostatic 3D](img/hydrostatic.png) ![hydrostatic 2D](img/hydrostatic2d.png)\n' >>"$doc"
 
@@ -138,8 +147,13 @@ for dp in 0.04 0.02 0.01; do
   dir=$(run dambreak2d_koshizuka $dp)
   args="$args dp$dp=$dir"
 done
-front_rows $DATA/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 docs/img/koshizuka.png \
-  dambreak2d_koshizuka $args >>"$doc"
+rows=$(front_rows $DATA/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 docs/img/koshizuka.png \
+  dambreak2d_koshizuka $args)
+printf '%s\n' "$rows" >>"$doc"
+k02=$(printf '%s\n' "$rows" | sed -n 's/^| 0.02 | \([0-9.]*\)% .*/\1/p')
+target "Koshizuka & Oka front, RMS relative error" "<= 5 % at dp = 0.02 m; three resolutions" \
+  "$(printf '%s\n' "$rows" | awk -F'|' '{gsub(/ /, ""); printf "%sdp %s: %s", (NR > 1 ? "; " : ""), $2, $3}')" \
+  "$([ -n "$k02" ] && { holds "$k02 <= 5" && echo met || echo NOT met; } || echo not run)"
 printf '\n![Koshizuka front](img/koshizuka.png)\n' >>"$doc"
 # The same runs (a column H = 2a, a = 1 m) in Martin & Moyce's units Z = x/a,
 # T = t sqrt(2g/a): the two experiments on this geometry can be compared.
@@ -232,6 +246,18 @@ $PY tools/compare_spheric2.py $DATA/spheric-test2 docs/img/spheric2.png $args |
     lab=$(printf '%s' "$line" | sed 's/.*"run": "\([A-Za-z]*\)_dp\([0-9.]*\)".*/\1 | \2/')
     d=$(printf '%s' "$line" | sed 's/.*"out": "\([^"]*\)".*/\1/')
     echo "| $lab | $(fmt "$(val "$line" t_end)") | $(fmt "$(val "$line" H2_rms_m)") | $(fmt "$(val "$line" H4_rms_m)") | $(fmt "$(val "$line" P1_peak_dt)") | $(fmt "$(val "$line" P1_peak_Pa)/1000") / $(fmt "$(val "$line" P1_peak_Pa_exp)/1000") | $(outside "$d" 3.22,1,1) | $(wall "$d") | $(sed -n 's/.*"threads":[[:space:]]*\([0-9]*\).*/\1/p' "$d/summary.json") |" >>"$doc"
+    # The targets, on the case as shipped (mDBC walls) at dp <= 0.02 m.
+    h2=$(val "$line" H2_rms_m) h4=$(val "$line" H4_rms_m) pt=$(val "$line" P1_peak_dt)
+    pv=$(val "$line" P1_peak_Pa) pe=$(val "$line" P1_peak_Pa_exp) dpv=${lab##* }
+    case "$lab" in
+    mDBC*) if holds "$dpv <= 0.02"; then
+      target "SPHERIC Test 2, H2 and H4 RMS, dp $dpv m" "<= 0.02 m each" "H2 $(fmt "$h2") m, H4 $(fmt "$h4") m" \
+        "$(holds "$h2 <= 0.02 && $h4 <= 0.02" && echo met || echo NOT met)"
+      target "SPHERIC Test 2, first P1 peak, dp $dpv m" "within 0.02 s and 25 % of the experiment's" \
+        "$(fmt "$pt") s off, $(fmt "$pv/1000") kPa against $(fmt "$pe/1000")" \
+        "$(holds "($pt)^2 <= 0.02^2 && ($pv / $pe - 1)^2 <= 0.25^2" && echo met || echo NOT met)"
+    fi ;;
+    esac
   done
 printf '\n![SPHERIC Test 2](img/spheric2.png)\n' >>"$doc"
 echo "wrote $doc" >&2
@@ -251,6 +277,20 @@ fi
   echo
   echo "Put together by \`make validate\` from the fragments in docs/validation/ (each regenerated"
   echo "by its section: \`SECTIONS=dem make validate\` reruns only the DEM part). Do not edit by hand."
+  echo
+  echo "## Targets at a glance"
+  echo
+  echo "Every acceptance target the sections below check, with the figure obtained (details, plots"
+  echo "and commands in the sections)."
+  echo
+  echo "| section | what | target | figure | status |"
+  echo "|---|---|---|---|---|"
+  for f in fluid dem fsi; do
+    [ -f "docs/validation/$f.targets.tsv" ] || continue
+    case $f in fluid) sec="fluid (issue 3)" ;; dem) sec="DEM (issue 4)" ;; *) sec="coupling (issue 5)" ;; esac
+    awk -F'\t' -v s="$sec" '{st = ($4 == "met" || $4 == "stated") ? $4 : "**" $4 "**"
+      printf "| %s | %s | %s | %s | %s |\n", s, $1, $2, $3, st}' "docs/validation/$f.targets.tsv"
+  done
   for f in fluid dem fsi; do
     [ -f "docs/validation/$f.md" ] && { echo; cat "docs/validation/$f.md"; }
   done

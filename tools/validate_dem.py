@@ -37,7 +37,19 @@ def rel(a, b):
     return "%+.2f%%" % (100 * (a / b - 1))
 
 
+# Acceptance targets, one per section: group() opens one, each ok() in it
+# counts a check; written as the fragment's targets at the end.
+GROUPS = []  # [what, target, checks met, checks]
+
+
+def group(what, goal):
+    GROUPS.append([what, goal, 0, 0])
+
+
 def ok(cond):
+    if GROUPS:
+        GROUPS[-1][2] += bool(cond)
+        GROUPS[-1][3] += 1
     return "met" if cond else "**NOT met**"
 
 
@@ -53,6 +65,7 @@ w("`sphdem run` on the cases in `cases/dem/`; the commands are listed at the end
 w()
 
 # ---- Chung & Ooi T1, T2 ----
+group("Chung & Ooi T1, T2 (Hertz impacts)", "overlap, force, contact time within 1 %")
 w("### Chung & Ooi (2011) tests 1 and 2: normal impact against Hertz")
 w()
 w("Target: max overlap, max force and contact time within 1 % of the Hertz values")
@@ -82,6 +95,7 @@ w()
 # ---- T3 ----
 r = json.loads(subprocess.check_output([sys.executable, "tools/dem_sweep.py", "t3", SD, OUT]))
 doc.command([sys.executable, "tools/dem_sweep.py", "t3", SD, OUT])
+group("Chung & Ooi T3 (restitution)", "e out within 1 % of e in")
 w("### Test 3: restitution in, restitution out")
 w()
 w("Al oxide and cast iron spheres (R = 2.5 mm) on a rigid plane, e in {0.2, 0.45, 0.6, 0.85} at")
@@ -102,6 +116,7 @@ png = os.path.join(IMG, "dem_chung_ooi_t4.png")
 r = json.loads(subprocess.check_output([sys.executable, "tools/dem_sweep.py", "t4", SD, OUT,
                                         os.path.join(DATA, "chung-ooi-2011"), "--png", png]))
 doc.command([sys.executable, "tools/dem_sweep.py", "t4", SD, OUT, DATA + "/chung-ooi-2011", "--png", png])
+group("Chung & Ooi T4 (oblique impact)", "RMS rebound angle <= 2 deg, tangential restitution <= 0.03")
 w("### Test 4: oblique impact (Al oxide, mu = 0.092, 3.9 m/s, 5-85 deg)")
 w()
 w("Rebound angle of the contact point and tangential restitution of the centre against the")
@@ -137,6 +152,7 @@ w("clump then only carries the contacts).")
 w()
 
 # ---- rest ----
+group("Bodies at rest, 10 s", "drift < 1e-4 m, turn < 0.01 rad, energy not rising")
 w("### Bodies at rest for 10 s (the paper's materials)")
 w()
 w("Targets: drift < 1e-4 m, rotation < 0.01 rad, no growth of energy (kinetic + gravitational")
@@ -154,6 +170,7 @@ for case in ("cube_rest", "stack3_rest"):
 w()
 
 # ---- hard cases ----
+group("Hard cases (energy, friction)", "energy never rises; slide within 2 %")
 w("### Hard cases: energy never rises; friction opposes slip; clump roughness")
 w()
 w("The energy probe counts kinetic, gravitational and contact elastic energy: without fluid it")
@@ -197,6 +214,7 @@ w("change with the sub-step.")
 w()
 
 # ---- incline ----
+group("Incline", "static below the friction angle; acceleration within 2 % above")
 w("### Incline (gravity tilted by theta; mu = 0.45)")
 w()
 w("A cube is static for tan(theta) < mu (tan 24 deg = 0.445, tan 20 deg = 0.364) and slides with")
@@ -227,6 +245,7 @@ w()
 # ---- momentum ----
 d, _ = run("tests/cases/dem_two_cubes.json", "two_bodies")
 ep, el = dc.momentum_err(d)
+group("Two bodies colliding", "momentum and angular momentum to 1e-10")
 w("### Two bodies thrown at each other (no walls, no gravity)")
 w()
 w("A spinning box and a spinning cylinder collide off-centre (different materials). Target: total")
@@ -254,6 +273,8 @@ if shutil.which("pvpython") and os.path.exists(xc):
 else:
     w("ParaView check not run (no pvpython).")
 w()
+for what, goal, n_met, n in GROUPS:
+    doc.target(what, goal, "%d of %d checks met" % (n_met, n), "met" if n_met == n else "NOT met")
 text = doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
 sys.exit(1 if "NOT met" in text else 0)

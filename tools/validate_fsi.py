@@ -153,6 +153,7 @@ rows = [(key, dp, False) for key in VARIANTS
         for dp in (fsi_dps if key == "mdbc" else other_dps[-1:] if key == "potential_centres" else other_dps)]
 rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
 tracks = []  # (label, run dir): the draft against time, plotted below the table
+box_figs = {}  # coupling -> ["dp: error (met?)", ...] and whether any run at rest met all
 for key, dp, dropped in rows:
     label, sets = VARIANTS[key]
     short = float(dp) < 0.015
@@ -174,7 +175,16 @@ for key, dp, dropped in rows:
     w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
         label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so, pr,
         r["heave_amp"], r["drift"], r["spin"], wall, "met" if good else "**NOT met**"))
+    if key in ("mdbc", "dbc", "potential") and not dropped:
+        figs, met = box_figs.setdefault(key, ([], [False]))
+        figs.append("dp %s: %+.1f%%" % (dp, 100 * r["draft_last_err"]))
+        met[0] |= good
 w()
+for key in ("mdbc", "dbc", "potential"):
+    figs, met = box_figs.get(key, ([], [False]))
+    doc.target("Floating box draft, %s" % VARIANTS[key][0],
+               "within 2 % of Archimedes, drift < 1e-3 m, spin < 0.01 rad", "; ".join(figs) or "-",
+               ("met" if met[0] else "NOT met") if figs else "not run")
 if tracks:
     import matplotlib
     matplotlib.use("Agg")
@@ -265,6 +275,7 @@ w("the flow has set the cube going; the target is on the plain RMS).")
 w()
 w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | wall / pair margin (m) | fluid in or through the walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|")
+canelas1_rms = {}  # coupling -> [(dp, RMS)]
 for dp in SEL["CANELAS_DPS"].split():
     for case in SEL["CANELAS_CASES"].split():
         for key in CANELAS_VARIANTS:
@@ -292,10 +303,20 @@ for dp in SEL["CANELAS_DPS"].split():
                 marg = margins(d)
             w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s | %s | %s |" % (
                 case, stage, dp, n, st, wall, rms, lag, rms_lag, marg, in_walls(d, summary(d).get("n_lost"))))
+            if case == "canelas1" and rms:
+                canelas1_rms.setdefault(key, []).append((float(dp), float(rms.split()[0])))
+for key in CANELAS_VARIANTS:
+    got = sorted(canelas1_rms.get(key, []), reverse=True)
+    fine = [r for dp, r in got if dp <= 0.02 + 1e-12]
+    doc.target("canelas1 cube x(t), %s" % VARIANTS[key][0],
+               "RMS <= 0.05 m at dp <= 0.02 m; convergence at three resolutions",
+               "; ".join("dp %g: %.3f m" % x for x in got) or "-",
+               ("met" if min(fine) <= 0.05 and len(got) >= 3 else "NOT met") if fine
+               else "not run at dp <= 0.02 m")
 w()
 w("### canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s")
 w()
-w("The cases as shipped (DBC walls of two layers, mDBC body particles). Without instability: the")
+w("The cases as shipped (DBC walls of two layers, mDBC body particles, Verlet). Without instability: the")
 w("run ends done, every step having passed the guard (finite state, no fluid lost in bulk, no")
 w("time-step collapse), no fluid through the walls, no tunnelling by the margins (defined above). Each run's bodies.csv is in docs/runs/")
 w("and its plots below; its wall time on 2 threads is in docs/benchmarks.md. A run not yet at")
@@ -318,7 +339,12 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
         st += " (checkpoint)"
     else:
         w("| %s | %s | | %s | | | | | |" % (case, dp, st))
+        doc.target("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time",
+                   "-", st)
         continue
+    doc.target("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time",
+               "%s, t = %.3f s" % (st, t_reach),
+               "met" if st == "done" and t_reach >= 2.5 - 1e-9 else "not yet (%s)" % st)
     csv_doc = os.path.join(os.path.dirname(IMG), "runs", "%s_bodies.csv" % name)
     shutil.copyfile(os.path.join(d, "bodies.csv"), csv_doc)
     subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, os.path.join(IMG, "%s.png" % name),
@@ -448,6 +474,7 @@ qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating")
             for key in ("mdbc", "dbc") if key == "mdbc" or dp == qiu_dps[0]]
 if qiu_dps:
     qiu_rows.append(("qiu_floating", "mdbc", qiu_dps[0], "lifted"))
+qiu_figs = {}  # case -> [(dp, "RMS..." or None)] of the mDBC runs from the floor
 for case, key, dp, start in qiu_rows:
     data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
     label, sets = VARIANTS[key]
@@ -462,7 +489,20 @@ for case, key, dp, start in qiu_rows:
         rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
                                        os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
     w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
+    if key == "mdbc" and start == "floor":
+        qiu_figs.setdefault(case, []).append((dp, rms.split()[0] if rms else None))
 w()
+for case, goal in (("qiu_sinking", "RMS <= 3 mm (mDBC body particles), at two resolutions"),
+                   ("qiu_floating", "RMS stated at two resolutions (no bound)")):
+    figs = qiu_figs.get(case, [])
+    done = [float(r) for _, r in figs if r not in (None, "no")]
+    fig = "; ".join("dp %s: %s" % (dp, "%.1f mm" % (1e3 * float(r)) if r not in (None, "no") else "no run")
+                    for dp, r in figs) or "-"
+    if case == "qiu_sinking":
+        stat = ("met" if min(done) <= 0.003 else "NOT met") if done else "not run"
+    else:
+        stat = "stated" if len(done) >= 2 else "not run"
+    doc.target("Qiu et al. 2017, %s, z(t)" % case.split("_")[1], goal, fig, stat)
 w("The sinking cube (3 body particles a side at dp = 0.0067 m, 4 at 0.005) floated with DBC: the")
 w("cushion of about h around it trebles its apparent volume. With mDBC it sinks, ahead of the")
 w("experiment (RMS in the table). The floating block starts resting flat on the floor and never")
