@@ -90,13 +90,13 @@ rm -f "$tmp.db" "$tmp.base"
   echo
   echo "| wall (s) | steps | particles | particle-steps/s | command |"
   echo "|---|---|---|---|---|"
-  echo "| $1 | $2 | $3 | $4 | \`$dbcmd\` |"
+  echo "| $(printf '%.1f' "$1") | $2 | $3 | $(printf '%.3g' "$4") | \`$dbcmd\` |"
   echo
   echo "## A case without bodies costs what it did before the bodies"
   echo
   if [ -n "$base_med" ]; then
     echo "The same runs, alternated with the core at commit $BASE (before DEM and coupling): median"
-    echo "$base_med s there against $1 s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost;"
+    echo "$(printf '%.1f' "$base_med") s there against $(printf '%.1f' "$1") s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost;"
     echo "below 1 where the fluid's pair loop has been made faster since that commit)."
   else
     echo "Not measured (commit $BASE not available)."
