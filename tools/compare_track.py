@@ -17,9 +17,8 @@ on.  Prints the three tab-separated, "-" for the last two when the run or
 the data never moves the body D.
 """
 import argparse
-import math
-
 import csv
+import math
 
 ap = argparse.ArgumentParser()
 ap.add_argument("run")
@@ -53,11 +52,16 @@ def first_moved(ts, xs, dist):
     return next((tk for tk, xk in zip(ts, xs) if abs(xk - xs[0]) >= dist), None)
 
 
+def span(n):
+    """What the RMS is over, when not every data point."""
+    return "" if n == len(d) else " (over %d of %d points)" % (n, len(d))
+
+
 r0, n0 = rms(0.0)
 if r0 is None:
     print("no overlap")
     raise SystemExit(0)
-note = "" if n0 == len(d) else " (over %d of %d points)" % (n0, len(d))
+note = span(n0)
 if a.lag is None:
     print("%.4f%s" % (r0, note))
     raise SystemExit(0)
@@ -68,5 +72,4 @@ if t_run is None or t_data is None:
     raise SystemExit(0)
 lag = t_run - t_data
 r1, n1 = rms(lag)
-note1 = "" if n1 == len(d) else " (over %d of %d points)" % (n1, len(d))
-print("%.4f%s\t%.2f\t%.4f%s" % (r0, note, lag, r1, note1))
+print("%.4f%s\t%.2f\t%.4f%s" % (r0, note, lag, r1, span(n1)))

@@ -244,19 +244,21 @@ w("| K / K0 | K (Pa/m^3) | draft error, last 0.5 s | stand-off (dp) | p face / (
 w("|---|---|---|---|---|")
 K_FACTORS = (0.25, 1, 4)
 d0 = run("floating_box", "floating_potential_verlet_dp0.03", ["dp=0.03"] + VERLET_SET + VARIANTS["potential"][1])
+st0 = status(d0)[0]
 m = re.search(r"fsi\.contact_potential: K = (\S+) Pa/m\^3", open(os.path.join(d0, "log.txt")).read()) \
-    if status(d0)[0] == "done" else None
+    if st0 == "done" else None
 for f in K_FACTORS if m else ():
     K = float(m.group(1)) * f
     d = d0 if f == 1 else run("floating_box", "floating_potential_verlet_K%g_dp0.03" % f, ["dp=0.03"] + VERLET_SET + [
         'pipeline.rates[4]={"stage":"fsi.contact_potential","K":%.6g}' % K, "pipeline.rates[1]=null"])
-    if status(d)[0] != "done":
-        w("| %g | %.6g | run %s | | |" % (f, K, status(d)[0]))
+    st = status(d)[0]
+    if st != "done":
+        w("| %g | %.6g | run %s | | |" % (f, K, st))
         continue
     r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
     w("| %g | %.6g | %+.1f%% | %.2f | %.3f |" % (f, K, 100 * r["draft_last_err"], r["standoff_dp"], r["p_face_ratio"]))
 if not m:
-    w("| | | run %s | | |" % status(d0)[0])
+    w("| | | run %s | | |" % st0)
 w()
 
 w("### Dam break with cubes (Canelas et al. 2016 tank)")
@@ -331,6 +333,7 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     ck = os.path.join(d, "checkpoint.h5")
     s_ = summary(d)
     st = s_.get("status", "running or killed" if os.path.exists(os.path.join(d, "log.txt")) else "not run")
+    what = ("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time")
     if st == "done":
         t_reach, n, lost, dtmin = s_["t_end"], s_["n_fluid"] + s_["n_boundary"], s_["n_lost"], "%.3g" % s_["dt_min"]
     elif os.path.exists(ck):
@@ -338,12 +341,10 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
             t_reach, n, lost, dtmin = float(f.attrs["t"]), int(f.attrs["n"]), int(f.attrs["n_lost"]), ""
         st += " (checkpoint)"
     else:
+        doc.target(*what, "-", st)
         w("| %s | %s | | %s | | | | | |" % (case, dp, st))
-        doc.target("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time",
-                   "-", st)
         continue
-    doc.target("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time",
-               "%s, t = %.3f s" % (st, t_reach),
+    doc.target(*what, "%s, t = %.3f s" % (st, t_reach),
                "met" if st == "done" and t_reach >= 2.5 - 1e-9 else "not yet (%s)" % st)
     csv_doc = os.path.join(os.path.dirname(IMG), "runs", "%s_bodies.csv" % name)
     shutil.copyfile(os.path.join(d, "bodies.csv"), csv_doc)
@@ -373,6 +374,8 @@ w()
 w("| dp (m) | front speed (m/s) | Ritter's, where h = dp (m/s) | front at the cube (x = 5.2 m) at t (s) | wall s |")
 w("|---|---|---|---|---|")
 
+C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
+
 
 def front(d):
     """The 2D front run's speed fitted over 0.4-1 s (m/s) and the time it
@@ -390,12 +393,10 @@ for dp in SEL["FRONT_DPS"].split():
         w("| %s | run %s | | | |" % (dp, st))
         continue
     speed, hit = front(d)
-    c = (9.81 * 0.4) ** 0.5
-    w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, c * (2 - 3 * (float(dp) / 0.4) ** 0.5), hit, wall))
+    w("| %s | %.2f | %.2f | %s | %.0f |" % (dp, speed, C_DAM * (2 - 3 * (float(dp) / 0.4) ** 0.5), hit, wall))
 w()
 U_EXP = 1.7 / 0.5  # m/s: the experiment's front, from the cube's first motion (above)
-c = (9.81 * 0.4) ** 0.5
-dp_exp = 0.4 * ((2 - U_EXP / c) / 3) ** 2
+dp_exp = 0.4 * ((2 - U_EXP / C_DAM) / 3) ** 2
 w("The front's speed follows that estimate, so it reaches the cube well after the experiment's")
 w("(about t = 0.5 s, above) at every dp of the table; the canelas1 target (RMS 0.05 m at")
 w("dp <= 0.02 m) needs a front on time, which this fluid and wall treatment does not give there.")
@@ -474,7 +475,7 @@ qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating")
             for key in ("mdbc", "dbc") if key == "mdbc" or dp == qiu_dps[0]]
 if qiu_dps:
     qiu_rows.append(("qiu_floating", "mdbc", qiu_dps[0], "lifted"))
-qiu_figs = {}  # case -> [(dp, "RMS..." or None)] of the mDBC runs from the floor
+qiu_figs = {}  # case -> [(dp, RMS in m or None)] of the mDBC runs from the floor
 for case, key, dp, start in qiu_rows:
     data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
     label, sets = VARIANTS[key]
@@ -490,14 +491,13 @@ for case, key, dp, start in qiu_rows:
                                        os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
     w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
     if key == "mdbc" and start == "floor":
-        qiu_figs.setdefault(case, []).append((dp, rms.split()[0] if rms else None))
+        qiu_figs.setdefault(case, []).append((dp, float(rms.split()[0]) if rms and rms != "no overlap" else None))
 w()
 for case, goal in (("qiu_sinking", "RMS <= 3 mm (mDBC body particles), at two resolutions"),
                    ("qiu_floating", "RMS stated at two resolutions (no bound)")):
     figs = qiu_figs.get(case, [])
-    done = [float(r) for _, r in figs if r not in (None, "no")]
-    fig = "; ".join("dp %s: %s" % (dp, "%.1f mm" % (1e3 * float(r)) if r not in (None, "no") else "no run")
-                    for dp, r in figs) or "-"
+    done = [r for _, r in figs if r is not None]
+    fig = "; ".join("dp %s: %s" % (dp, "no run" if r is None else "%.1f mm" % (1e3 * r)) for dp, r in figs) or "-"
     if case == "qiu_sinking":
         stat = ("met" if min(done) <= 0.003 else "NOT met") if done else "not run"
     else:

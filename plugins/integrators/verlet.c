@@ -48,6 +48,15 @@ static int verlet_init(sd_sim *sim, void *priv, sd_error *err) {
   return SD_OK;
 }
 
+/* A body's load F (force or torque) becomes J/dt, J = 2 dt F - J_prev
+ * (dt F on a corrective step): the impulse the fluid's update took. */
+static void hand_impulse(double F[3], double J[3], double dt, int corrective) {
+  for (int d = 0; d < 3; d++) {
+    J[d] = corrective ? dt * F[d] : 2.0 * dt * F[d] - J[d];
+    F[d] = J[d] / dt;
+  }
+}
+
 static int verlet_step(sd_sim *sim, void *priv) {
   const verlet *s = priv;
   int rc = sd_sim_eval_rates(sim);
@@ -87,16 +96,8 @@ static int verlet_step(sd_sim *sim, void *priv) {
   }
   for (size_t k = 0; k < sim->bodies.n; k++) {
     sd_body *b = &sim->bodies.b[k];
-    for (int d = 0; d < 3; d++) {
-      const double J = corrective ? dt * b->f_fluid[d]
-                                  : 2.0 * dt * b->f_fluid[d] - b->j_fluid[d];
-      const double Jt = corrective ? dt * b->t_fluid[d]
-                                   : 2.0 * dt * b->t_fluid[d] - b->jt_fluid[d];
-      b->j_fluid[d] = J;
-      b->jt_fluid[d] = Jt;
-      b->f_fluid[d] = J / dt;
-      b->t_fluid[d] = Jt / dt;
-    }
+    hand_impulse(b->f_fluid, b->j_fluid, dt, corrective);
+    hand_impulse(b->t_fluid, b->jt_fluid, dt, corrective);
   }
   return SD_OK;
 }
