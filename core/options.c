@@ -273,6 +273,17 @@ static void format_range(const sd_option *o, char *buf, size_t n) {
     buf[0] = '\0';
 }
 
+/* A markdown table cell: '|' (choice lists, |g|) would end the cell. */
+static void md_cell(const char *s) {
+  fputs(" ", stdout);
+  for (; *s; s++) {
+    if (*s == '|')
+      putchar('\\');
+    putchar(*s);
+  }
+  fputs(" |", stdout);
+}
+
 void sd_options_print(const sd_option *opts, int markdown, const char *indent) {
   char def[128], range[160];
   if (markdown && opts && opts[0].key) {
@@ -283,10 +294,14 @@ void sd_options_print(const sd_option *opts, int markdown, const char *indent) {
     const sd_option *o = &opts[k];
     format_default(o, def, sizeof def);
     format_range(o, range, sizeof range);
-    if (markdown)
-      printf("| `%s` | %s | %s | %s | %s | %s |\n", o->key, type_name(o),
-             *o->units ? o->units : "-", def, *range ? range : "-", o->help);
-    else
+    if (markdown) {
+      printf("| `%s` | %s | %s |", o->key, type_name(o),
+             *o->units ? o->units : "-");
+      md_cell(def);
+      md_cell(*range ? range : "-");
+      md_cell(o->help);
+      putchar('\n');
+    } else
       printf("%s%-18s %-8s %-8s default %-14s %s%s%s\n", indent, o->key,
              type_name(o), *o->units ? o->units : "-", def, o->help,
              *range ? "  range " : "", range);
