@@ -61,6 +61,8 @@ def draft(d, L, s, t0):
     r = {"draft": d_mean, "draft_exact": s * L, "draft_err": d_mean / (s * L) - 1,
          "draft_last": float(zb[late].mean()), "draft_last_err": float(zb[late].mean() / (s * L) - 1),
          "heave_amp": float(zb.max() - zb.min()) / 2, "drift": drift, "spin": spin,
+         # Still sinking or rising? The trend of the draft error over t >= t0 (per second).
+         "draft_trend": float(np.polyfit(t[sel], zb / (s * L) - 1, 1)[0]) if sel.sum() > 2 else None,
          }
     r["standoff_dp"], r["p_face"] = standoff(d, B[-1], L)
     r["p_face_ratio"] = r["p_face"] / (9.81 * 1000 * s * L) if r["p_face"] is not None else None

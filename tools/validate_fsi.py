@@ -9,8 +9,9 @@ A run whose summary.json says done and is newer than its case file is
 reused (REUSE=1 in the environment; REUSE=only runs nothing and shows what
 is there); FSI_DPS, CANELAS_DPS, QIU_DPS choose
 the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
-FSI_DPS_OTHERS those of the floating box with DBC and the potential
-(default "0.03 0.02"), FRONT_DPS those of the 2D front study (default
+FSI_DPS_OTHERS those of the floating box with DBC (default "0.03 0.02"),
+FSI_DPS_POTENTIAL those with the potential (default "0.03 0.02 0.015
+0.01"), FRONT_DPS those of the 2D front study (default
 "0.04 0.02 0.01"), CANELAS_CASES the dam-break cases (default
 "canelas1 canelas3 canelas6"), CANELAS_LONG the long runs to 2.5 s as
 case:dp (default "canelas3:0.02 canelas6:0.02"; with REUSE=1 one that has
@@ -43,7 +44,8 @@ REUSE = os.environ.get("REUSE") in ("1", "only")
 REUSE_ONLY = os.environ.get("REUSE") == "only"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
-    ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"), ("CANELAS_DPS", "0.04"),
+    ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"),
+    ("FSI_DPS_POTENTIAL", "0.03 0.02 0.015 0.01"), ("CANELAS_DPS", "0.04"),
     ("CANELAS_CASES", "canelas1 canelas3 canelas6"), ("CANELAS_LONG", "canelas3:0.02 canelas6:0.02"),
     ("QIU_DPS", "0.0067 0.005"),
     ("FRONT_DPS", "0.04 0.02 0.01"))}
@@ -135,8 +137,11 @@ w("A 0.18 x 0.18 x 0.12 m box of relative density s = 0.5 released at rest at it
 w("position (bottom 0.06 m below the still water's surface, on the fluid's lattice at every dp of")
 w("the table) in a 0.42 x 0.42 m tank of water 0.18 m deep; draft = level probe (in a corner, more")
 w("than 2h from the wall particles and the box for dp <= 0.02 m) minus the box's bottom, averaged over t >= 1 s and")
-w("over the last 0.5 s. Exact: s L = 0.06 m. Targets: within 2 %; drift < 1e-3 m, spin < 0.01 rad")
-w("over 5 s (runs at dp < 0.015 m stop at 2 s: the cost). The row \"dropped\" starts the box 0.02 m")
+w("over the last 0.5 s. Exact: s L = 0.06 m. Targets: within 2 % over the last 0.5 s, after settling;")
+w("drift < 1e-3 m, spin < 0.01 rad over 5 s (runs at dp < 0.015 m stop at 2 s: the cost). *Trend*:")
+w("the slope of a straight line fitted to the draft error over t >= 1 s; settled means it would")
+w("carry the draft less than the 2 % band over the test's 5 s (|trend| <= 0.4 % per s), so that a")
+w("box still sinking through the band is not counted. The row \"dropped\" starts the box 0.02 m")
 w("above its floating position instead.")
 w()
 w("Stand-off: from the box's bottom face down to the top fluid layer under it, last snapshot, in dp")
@@ -145,15 +150,17 @@ w("the face hydrostatically, over the box's weight per bottom area: 1 when the f
 w("the face is what the coupling passes to the box; above 1 the pair forces pass the box less than")
 w("p A (it sinks deeper until they carry its weight), below 1 more.")
 w()
-w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | stand-off (dp) | p face / (Mg/A) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
-w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+w("| coupling | dp (m) | start | t end (s) | draft (m) | error | error, last 0.5 s | trend per s | stand-off (dp) | p face / (Mg/A) | heave amplitude (m) | drift (m) | spin (rad) | wall s | targets |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|")
 fsi_dps, other_dps = SEL["FSI_DPS"].split(), SEL["FSI_DPS_OTHERS"].split()
+box_dps = {"mdbc": fsi_dps, "dbc": other_dps, "potential": SEL["FSI_DPS_POTENTIAL"].split(),
+           "potential_centres": other_dps[-1:]}
 BOX_L, BOX_S = 0.12, 0.5  # floating_box.json: the box's height, its relative density
-rows = [(key, dp, False) for key in VARIANTS
-        for dp in (fsi_dps if key == "mdbc" else other_dps[-1:] if key == "potential_centres" else other_dps)]
+rows = [(key, dp, False) for key in VARIANTS for dp in box_dps[key]]
 rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
 tracks = []  # (label, run dir): the draft against time, plotted below the table
 box_figs = {}  # coupling -> ["dp: error (met?)", ...] and whether any run at rest met all
+trends = {}  # coupling -> [(dp, trend %/s, error over the last 0.5 s %)] of the runs at rest
 for key, dp, dropped in rows:
     label, sets = VARIANTS[key]
     short = float(dp) < 0.015
@@ -165,16 +172,22 @@ for key, dp, dropped in rows:
         tracks.append(("dp = %s m%s" % (dp, ", dropped" if dropped else ""), d))
     start = "dropped" if dropped else "at rest"
     if st != "done":
-        w("| %s | %s | %s | | run %s | | | | | | | | | |" % (label, dp, start, st))
+        w("| %s | %s | %s | | run %s | | | | | | | | | | |" % (label, dp, start, st))
         continue
     t_end = "%g" % summary(d)["t_end"]
     r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
-    good = abs(r["draft_last_err"]) <= 0.02 and r["drift"] < 1e-3 and r["spin"] < 0.01  # after settling
+    # After settling: within the band at the end, and not still moving out of it (a trend that
+    # would carry the draft across the 2 % band within the test's 5 s is not an equilibrium).
+    settled = r["draft_trend"] is not None and abs(r["draft_trend"]) * 5.0 <= 0.02
+    good = abs(r["draft_last_err"]) <= 0.02 and settled and r["drift"] < 1e-3 and r["spin"] < 0.01
     so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
     pr = "%.3f" % r["p_face_ratio"] if r["p_face_ratio"] is not None else "-"
-    w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
-        label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"], so, pr,
+    w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %+.2f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
+        label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"],
+        100 * r["draft_trend"], so, pr,
         r["heave_amp"], r["drift"], r["spin"], wall, "met" if good else "**NOT met**"))
+    if not dropped:
+        trends.setdefault(key, []).append((float(dp), 100 * r["draft_trend"], 100 * r["draft_last_err"]))
     if key in ("mdbc", "dbc", "potential") and not dropped:
         figs, met = box_figs.setdefault(key, ([], [False]))
         figs.append("dp %s: %+.1f%%" % (dp, 100 * r["draft_last_err"]))
@@ -234,6 +247,20 @@ w("box's weight per area (0.9-1 with the boundary particles): the fluid, which d
 w("the body in its own sums, is over-pressured there against the far field's level, and")
 w("stands further off (the potential's stand-off is set by K and the local pressure, not by")
 w("the geometry: NOTES.md 6a).")
+pot, bp = trends.get("potential", []), trends.get("mdbc", []) + trends.get("dbc", [])
+if pot and bp and all(abs(x[1]) * 5 > 2 for x in pot):  # none settled (the targets' rule above)
+    fin = min(pot)
+    lo_t, hi_t = min(x[1] for x in pot), max(x[1] for x in pot)
+    w("And it does not settle: its draft %s at %.1f-%.1f %% per s over t >= 1 s at every dp," % (
+        "deepens" if lo_t > 0 else "moves", lo_t, hi_t))
+    w("where the boundary particles' stays within %.2f %% per s (the *trend* column). The run at" % (
+        max(abs(x[1]) for x in bp)))
+    if abs(fin[2]) <= 2:
+        w("dp = %g m ends %+.1f %% from Archimedes, inside the band, but still sinking at %.1f %% per s," % (
+            fin[0], fin[2], fin[1]))
+        w("so the table does not count it as met.")
+    else:
+        w("dp = %g m, the finest, ends %+.1f %% from Archimedes." % (fin[0], fin[2]))
 w()
 w("How much the draft owes to the potential's stiffness: the same box at dp = 0.03 m with K a")
 w("multiple of the stage's default K0 (Verlet integrator: it gives the symplectic draft to")
