@@ -119,6 +119,16 @@ def margins(d):
     return "%.4f / %s" % (t["wall_margin"], "%.4f" % t["pair_margin"] if t["pair_margin"] is not None else "-")
 
 
+def travel(d):
+    """Each body's x displacement from its start to the last row of bodies.csv
+    (m), in body order, as 'a, b, c'."""
+    first, last = {}, {}
+    for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))):
+        first.setdefault(r["body"], float(r["x"]))
+        last[r["body"]] = float(r["x"])
+    return ", ".join("%.2f" % (last[b] - first[b]) for b in sorted(first, key=int))
+
+
 def status(d):
     s = summary(d)
     if not s:
@@ -351,8 +361,8 @@ w("time-step collapse), no fluid through the walls, no tunnelling by the margins
 w("and its plots below; its wall time on 2 threads is in docs/benchmarks.md. A run not yet at")
 w("its end (it takes hours) is shown as far as its last checkpoint.")
 w()
-w("| case | dp (m) | particles | status | t reached (s) | fluid in or through the walls / lost | smallest dt (s) | wall / pair margin (m) | bodies.csv |")
-w("|---|---|---|---|---|---|---|---|---|")
+w("| case | dp (m) | particles | status | t reached (s) | fluid in or through the walls / lost | smallest dt (s) | wall / pair margin (m) | travel in x by then, cube by cube (m) | bodies.csv |")
+w("|---|---|---|---|---|---|---|---|---|---|")
 os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
 for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     name = "%s_mdbc_dp%s" % (case, dp)
@@ -369,7 +379,7 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
         st += " (checkpoint)"
     else:
         doc.target(*what, "-", st)
-        w("| %s | %s | | %s | | | | | |" % (case, dp, st))
+        w("| %s | %s | | %s | | | | | | |" % (case, dp, st))
         continue
     doc.target(*what, "%s, t = %.3f s" % (st, t_reach),
                "met" if st == "done" and t_reach >= 2.5 - 1e-9 else "not yet (%s)" % st)
@@ -378,8 +388,8 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     subprocess.run([sys.executable, os.path.join(HERE, "plot_bodies.py"), d, os.path.join(IMG, "%s.png" % name),
                     "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
                    stdout=subprocess.DEVNULL)
-    w("| %s | %s | %d | %s | %.3f | %s | %s | %s | [runs/%s](runs/%s) |" % (
-        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True), dtmin, margins(d),
+    w("| %s | %s | %d | %s | %.3f | %s | %s | %s | %s | [runs/%s](runs/%s) |" % (
+        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True), dtmin, margins(d), travel(d),
         os.path.basename(csv_doc), os.path.basename(csv_doc)))
     plots.append(name)
 w()
