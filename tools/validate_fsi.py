@@ -16,7 +16,9 @@ FSI_DPS_POTENTIAL those with the potential (default "0.03 0.02 0.015
 "canelas1 canelas3 canelas6"), CANELAS_LONG the long runs to 2.5 s as
 case:dp (default "canelas3:0.02 canelas6:0.02"; with REUSE=1 one that has
 a checkpoint and is not done goes on from it, so that a run of hours can
-be spread over several calls; with REUSE=only it is shown as it stands).
+be spread over several calls; with REUSE=only it is shown as it stands;
+the CANELAS_DPS runs at dp <= 0.02 m are checkpointed and go on the same
+way).
 
 Three couplings: the cases' own (fsi.boundary_particles with mDBC body
 particles, boundary.mdbc at rates[1]), the same with DBC body particles
@@ -322,7 +324,11 @@ for dp in SEL["CANELAS_DPS"].split():
             if case != "canelas1" and key != "mdbc":
                 continue
             name = "%s_%s_dp%s" % (case, key, dp)
-            d = run(case, name, ["dp=%s" % dp] + sets)
+            # From dp = 0.02 m a run takes over an hour: checkpointed, and with REUSE=1 it goes
+            # on from its checkpoint, as the long runs below do.
+            long_run = float(dp) <= 0.02
+            d = run(case, name, ["dp=%s" % dp] + sets, ["--checkpoint-every", "600"] if long_run else [],
+                    partial_ok=long_run)
             st, wall, n = status(d)
             rms = lag = rms_lag = ""
             if st == "done" and case == "canelas1":
