@@ -168,11 +168,12 @@ fsi_dps, other_dps = SEL["FSI_DPS"].split(), SEL["FSI_DPS_OTHERS"].split()
 box_dps = {"mdbc": fsi_dps, "dbc": other_dps, "potential": SEL["FSI_DPS_POTENTIAL"].split(),
            "potential_centres": other_dps[-1:]}
 BOX_L, BOX_S = 0.12, 0.5  # floating_box.json: the box's height, its relative density
+BOX_BAND, BOX_TEST_S = 0.02, 5.0  # the target: draft within 2 % of s L, over a test of 5 s
 rows = [(key, dp, False) for key in VARIANTS for dp in box_dps[key]]
 rows.insert(len(fsi_dps), ("mdbc", "0.02", True))
 tracks = []  # (label, run dir): the draft against time, plotted below the table
 box_figs = {}  # coupling -> ["dp: error (met?)", ...] and whether any run at rest met all
-trends = {}  # coupling -> [(dp, trend %/s, error over the last 0.5 s %)] of the runs at rest
+trends = {}  # coupling -> [(dp, trend %/s, error over the last 0.5 s %, settled)] of the runs at rest
 for key, dp, dropped in rows:
     label, sets = VARIANTS[key]
     short = float(dp) < 0.015
@@ -190,8 +191,8 @@ for key, dp, dropped in rows:
     r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
     # After settling: within the band at the end, and not still moving out of it (a trend that
     # would carry the draft across the 2 % band within the test's 5 s is not an equilibrium).
-    settled = r["draft_trend"] is not None and abs(r["draft_trend"]) * 5.0 <= 0.02
-    good = abs(r["draft_last_err"]) <= 0.02 and settled and r["drift"] < 1e-3 and r["spin"] < 0.01
+    settled = r["draft_trend"] is not None and abs(r["draft_trend"]) * BOX_TEST_S <= BOX_BAND
+    good = abs(r["draft_last_err"]) <= BOX_BAND and settled and r["drift"] < 1e-3 and r["spin"] < 0.01
     so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
     pr = "%.3f" % r["p_face_ratio"] if r["p_face_ratio"] is not None else "-"
     w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %+.2f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
@@ -199,7 +200,7 @@ for key, dp, dropped in rows:
         100 * r["draft_trend"], so, pr,
         r["heave_amp"], r["drift"], r["spin"], wall, "met" if good else "**NOT met**"))
     if not dropped:
-        trends.setdefault(key, []).append((float(dp), 100 * r["draft_trend"], 100 * r["draft_last_err"]))
+        trends.setdefault(key, []).append((float(dp), 100 * r["draft_trend"], 100 * r["draft_last_err"], settled))
     if key in ("mdbc", "dbc", "potential") and not dropped:
         figs, met = box_figs.setdefault(key, ([], [False]))
         figs.append("dp %s: %+.1f%%" % (dp, 100 * r["draft_last_err"]))
@@ -260,14 +261,14 @@ w("the body in its own sums, is over-pressured there against the far field's lev
 w("stands further off (the potential's stand-off is set by K and the local pressure, not by")
 w("the geometry: NOTES.md 6a).")
 pot, bp = trends.get("potential", []), trends.get("mdbc", []) + trends.get("dbc", [])
-if pot and bp and all(abs(x[1]) * 5 > 2 for x in pot):  # none settled (the targets' rule above)
-    fin = min(pot)
+if pot and bp and not any(x[3] for x in pot):  # none settled (the targets' rule above)
+    fin = min(pot)  # the finest dp
     lo_t, hi_t = min(x[1] for x in pot), max(x[1] for x in pot)
     w("And it does not settle: its draft %s at %.1f-%.1f %% per s over t >= 1 s at every dp," % (
         "deepens" if lo_t > 0 else "moves", lo_t, hi_t))
     w("where the boundary particles' stays within %.2f %% per s (the *trend* column). The run at" % (
         max(abs(x[1]) for x in bp)))
-    if abs(fin[2]) <= 2:
+    if abs(fin[2]) <= 100 * BOX_BAND:
         w("dp = %g m ends %+.1f %% from Archimedes, inside the band, but still sinking at %.1f %% per s," % (
             fin[0], fin[2], fin[1]))
         w("so the table does not count it as met.")
