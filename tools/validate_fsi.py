@@ -25,7 +25,6 @@ particles, boundary.mdbc at rates[1]), the same with DBC body particles
 (boundary.mdbc removed) and fsi.contact_potential (no body particles).
 """
 import csv
-import json
 import math
 import os
 import re
@@ -33,18 +32,15 @@ import shutil
 import subprocess
 import sys
 
-import h5py
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fragment import Fragment  # noqa: E402
+from fragment import Fragment, label_axes  # noqa: E402
+from runs import CANELAS_TANK, Runs, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, \
+    summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 HERE = os.path.dirname(os.path.abspath(__file__))
-# REUSE=1: a run done and newer than its case is not run again; REUSE=only:
-# nothing is run, the page shows what is there (a run missing says so).
-REUSE = os.environ.get("REUSE") in ("1", "only")
-REUSE_ONLY = os.environ.get("REUSE") == "only"
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"),
@@ -64,59 +60,13 @@ VARIANTS = {
 }
 CANELAS_VARIANTS = ("mdbc", "dbc", "potential")
 VERLET_SET = ['integrator={"type":"verlet","corrective_every":40}']  # the canelas cases' integrator
-os.makedirs(OUT, exist_ok=True)
 doc = Fragment()
 w = doc.w
-
-
-def run(case, name, sets, extra=(), partial_ok=False):
-    """Run a case into OUT/name (unless REUSE keeps what is there); with
-    partial_ok, REUSE goes on from the checkpoint of a run not yet done (a
-    run of hours spread over several calls), and REUSE=only shows it as it
-    stands."""
-    out = os.path.join(OUT, name)
-    summ = os.path.join(out, "summary.json")
-    ck = os.path.join(out, "checkpoint.h5")
-    cmd = [SD, "run", "cases/%s.json" % case, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), []) \
-        + list(extra)
-    doc.command(cmd)
-    if REUSE and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
-        if json.load(open(summ)).get("status") == "done":
-            return out
-    if REUSE_ONLY:
-        return out
-    if REUSE and partial_ok and os.path.exists(ck):
-        cmd = [SD, "run", "--restart", ck, "--out", out, "--quiet"] + list(extra)
-        doc.command(cmd)
-    subprocess.run(cmd)
-    return out
-
-
-def summary(d):
-    try:
-        return json.load(open(os.path.join(d, "summary.json")))
-    except (OSError, ValueError):
-        return {}
+run = Runs(SD, OUT, doc).run  # REUSE in the environment: see tools/runs.py
 
 
 CANELAS_RMS_TARGET = 0.05  # m, the issue's bound on the canelas1 cube's x(t) RMS
 CANELAS_LAG_D = 0.2  # m the cube has moved when the lag is read (past the data's slow creep)
-CANELAS_TANK = ("0,0,0", "8,0.7,1")  # the Canelas tank's inner box (fsi_check.py's lo, hi)
-
-
-def fsi_check(*args):
-    return json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py")] + list(args)))
-
-
-def in_walls(d, lost, with_t=False):
-    """'in walls / lost' for a Canelas run: fluid past the first wall layer in
-    its last snapshot (and that snapshot's time), and the fluid the domain
-    removed."""
-    o = fsi_check("outside", d, *CANELAS_TANK)
-    n = "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]) if with_t else o["outside"]
-    return "%s / %s" % (n, "-" if lost is None else lost)
-
-
 def margins(d):
     """'wall / pair' tunnelling margins of a Canelas run's cubes (m)."""
     t = fsi_check("tunnel", d, "0.15", *CANELAS_TANK)
@@ -131,24 +81,6 @@ def travel(d):
         first.setdefault(r["body"], float(r["x"]))
         last[r["body"]] = float(r["x"])
     return ", ".join("%.2f" % (last[b] - first[b]) for b in sorted(first, key=int))
-
-
-def checkpoint_state(d):
-    """t, particle count and particles lost of the run's checkpoint, or None."""
-    ck = os.path.join(d, "checkpoint.h5")
-    if not os.path.exists(ck):
-        return None
-    with h5py.File(ck, "r") as f:
-        return float(f.attrs["t"]), int(f.attrs["n"]), int(f.attrs["n_lost"])
-
-
-def status(d):
-    s = summary(d)
-    if not s:
-        return "missing", 0, 0
-    # a run continued from checkpoints: its whole wall time, not the last call's
-    return (s.get("status"), s.get("wall_s_total", s.get("wall_s", 0)),
-            s.get("n_fluid", 0) + s.get("n_boundary", 0))
 
 
 w("## Coupling: floating and carried bodies (issue 5)")
@@ -247,16 +179,8 @@ def draft_plot(tracks, title, png):
     for label, d in tracks:
         t, dr, _ = draft_track(d, BOX_L)
         ax.plot(t, 100 * (dr / (BOX_S * BOX_L) - 1), lw=1, label=label)
-    ax.set_xlabel("t (s)")
-    ax.set_ylabel("draft / (s L) - 1 (%)")
-    ax.set_title(title)
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2)
-    fig.tight_layout()
-    fig.savefig(os.path.join(IMG, png), dpi=90)
-    plt.close(fig)
-    w("![%s](img/%s)" % (title, png))
-    w()
+    label_axes(ax, "t (s)", "draft / (s L) - 1 (%)", title, 7, ncol=2)
+    doc.figure(fig, IMG, png, title)
 
 
 if tracks:
@@ -417,15 +341,6 @@ w("| case | coupling | dp (m) | particles | status | wall s | x(t) RMS vs data (
 w("|---|---|---|---|---|---|---|---|---|---|---|")
 
 
-def canelas1_track(d):
-    """compare_track.py on a canelas1 run: RMS of x(t) against the data, the lag
-    and the RMS with the lag removed (strings as the tool prints them)."""
-    return subprocess.check_output(
-        [sys.executable, os.path.join(HERE, "compare_track.py"), d,
-         os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), "x", "3.5",
-         "--lag", str(CANELAS_LAG_D)]).decode().strip().split("\t")
-
-
 canelas1_rms = {}  # coupling -> [(dp, RMS, fluid particles)]
 canelas1_open = {}  # coupling -> (dp, t of its checkpoint): a run at dp <= 0.02 m not finished
 for dp in SEL["CANELAS_DPS"].split():
@@ -443,7 +358,7 @@ for dp in SEL["CANELAS_DPS"].split():
             st, wall, n = status(d)
             rms = lag = rms_lag = ""
             if st == "done" and case == "canelas1":
-                rms, lag, rms_lag = canelas1_track(d)
+                rms, lag, rms_lag = track(d, DATA, CANELAS_LAG_D)
             if st in ("done", "interrupted"):
                 png = os.path.join(IMG, "%s.png" % name)
                 plots.append(name)
@@ -500,7 +415,7 @@ for kind, name in (("Fourtakas, delta 0.1 (the case's)", "canelas1_potential_dp0
     d = os.path.join(OUT, name) if kind != "none" else run(
         "canelas1", name, ["dp=0.03", "pipeline.rates[3].diffusion=none"] + VARIANTS["potential"][1])
     st, wall, _ = status(d)
-    w("| %s | %s | %s | %.0f |" % (kind, st, " | ".join(canelas1_track(d)) if st == "done" else " |  | ", wall))
+    w("| %s | %s | %s | %.0f |" % (kind, st, " | ".join(track(d, DATA, CANELAS_LAG_D)) if st == "done" else " |  | ", wall))
 for key in CANELAS_VARIANTS:
     got = sorted(((dp, r) for dp, r, _ in canelas1_rms.get(key, [])), reverse=True)
     fine = [r for dp, r in got if dp <= 0.02 + 1e-12]
@@ -566,19 +481,7 @@ w("one dp, sqrt(gH) (2 - 3 sqrt(dp/H)): a particle front is no thinner than abou
 w()
 w("| dp (m) | front speed (m/s) | Ritter's, where h = dp (m/s) | front at the cube (x = 5.2 m) at t (s) | wall s |")
 w("|---|---|---|---|---|")
-
 C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
-
-
-def front(d):
-    """The 2D front run's speed fitted over 0.4-1 s (m/s) and the time it
-    reaches the cube's face, x = 5.2 m ("> 1" if it does not)."""
-    P = np.array([[float(r["t"]), float(r["front_x"])] for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
-    fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
-    hit = P[P[:, 1] >= 5.2, 0]
-    return np.polyfit(P[fit, 0], P[fit, 1], 1)[0], "%.2f" % hit[0] if len(hit) else "> 1"
-
-
 for dp in SEL["FRONT_DPS"].split():
     d = run("canelas2d_front", "canelas2d_front_dp%s" % dp, ["dp=%s" % dp])
     st, wall, _ = status(d)
@@ -669,6 +572,7 @@ qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating")
 if qiu_dps:
     qiu_rows.append(("qiu_floating", "mdbc", qiu_dps[0], "lifted"))
 qiu_figs = {}  # case -> [(dp, RMS in m or None)] of the mDBC runs from the floor
+qiu_tracks = {}  # case -> [(label, run dir)] of the runs that have a track
 for case, key, dp, start in qiu_rows:
     data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
     label, sets = VARIANTS[key]
@@ -683,9 +587,34 @@ for case, key, dp, start in qiu_rows:
         rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
                                        os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
     w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
+    if rms:
+        qiu_tracks.setdefault(case, []).append(("%s, dp %s" % (label, dp), d))
     if key == "mdbc" and start == "floor":
         qiu_figs.setdefault(case, []).append((dp, float(rms.split()[0]) if rms and rms != "no overlap" else None))
 w()
+
+
+def qiu_plot(png):
+    """z(t) of each Qiu run against its data, one panel per case, into IMG/png."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    cases = [c for c in ("qiu_sinking", "qiu_floating") if c in qiu_tracks]
+    fig, axs = plt.subplots(1, len(cases), figsize=(5.5 * len(cases), 3.6), squeeze=False)
+    for ax, case in zip(axs[0], cases):
+        data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
+        rows = list(csv.DictReader(open(os.path.join(DATA, "qiu-2017", data))))
+        ax.plot([float(r["t_s"]) for r in rows], [1e3 * float(r["z_m"]) for r in rows], "ko",
+                ms=4, label="experiment")
+        for label, d in qiu_tracks[case]:
+            b = [r for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))) if r["body"] == "0"]
+            ax.plot([float(r["t"]) for r in b], [1e3 * float(r["z"]) for r in b], lw=1, label=label)
+        label_axes(ax, "t (s)", "z of the centre (mm)", case, 6)
+    doc.figure(fig, IMG, png, "Qiu et al. 2017, z(t)")
+
+
+if qiu_tracks:
+    qiu_plot("qiu.png")
 for case, goal in (("qiu_sinking", "RMS <= 3 mm (mDBC body particles), at two resolutions"),
                    ("qiu_floating", "RMS stated at two resolutions (no bound)")):
     figs = qiu_figs.get(case, [])

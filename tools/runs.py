@@ -1,0 +1,117 @@
+"""What the validation tools share about runs: starting one (or reusing the
+one there), reading its summary and checkpoint, and the two measurements
+more than one page takes from a dam-break run (the 2D front's speed, the
+canelas1 cube's track against the data)."""
+import csv
+import json
+import os
+import subprocess
+import sys
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+class Runs:
+    """Runs of one page into OUT/name. REUSE=1 in the environment: a run
+    done and newer than its case file is not run again; REUSE=only:
+    nothing is run and the page shows what is there (a missing run says
+    so). Every command is recorded on the page's fragment."""
+
+    def __init__(self, sd, out, doc):
+        self.sd, self.out, self.doc = sd, out, doc
+        self.reuse = os.environ.get("REUSE") in ("1", "only")
+        self.reuse_only = os.environ.get("REUSE") == "only"
+        os.makedirs(out, exist_ok=True)
+
+    def run(self, case, name, sets, extra=(), partial_ok=False):
+        """Run a case into OUT/name (unless REUSE keeps what is there); with
+        partial_ok, REUSE goes on from the checkpoint of a run not yet done
+        (a run of hours spread over several calls), and REUSE=only shows it
+        as it stands."""
+        out = os.path.join(self.out, name)
+        summ = os.path.join(out, "summary.json")
+        ck = os.path.join(out, "checkpoint.h5")
+        cmd = [self.sd, "run", "cases/%s.json" % case, "--out", out, "--quiet"] \
+            + sum((["--set", s] for s in sets), []) + list(extra)
+        self.doc.command(cmd)
+        if self.reuse and os.path.exists(summ) and \
+                os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
+            if json.load(open(summ)).get("status") == "done":
+                return out
+        if self.reuse_only:
+            return out
+        if self.reuse and partial_ok and os.path.exists(ck):
+            cmd = [self.sd, "run", "--restart", ck, "--out", out, "--quiet"] + list(extra)
+            self.doc.command(cmd)
+        subprocess.run(cmd)
+        return out
+
+
+def summary(d):
+    try:
+        return json.load(open(os.path.join(d, "summary.json")))
+    except (OSError, ValueError):
+        return {}
+
+
+def status(d):
+    """A run's status, its wall time (s) and particle count; "missing" when
+    it has no summary."""
+    s = summary(d)
+    if not s:
+        return "missing", 0, 0
+    # a run continued from checkpoints: its whole wall time, not the last call's
+    return (s.get("status"), s.get("wall_s_total", s.get("wall_s", 0)),
+            s.get("n_fluid", 0) + s.get("n_boundary", 0))
+
+
+def checkpoint_state(d):
+    """t, particle count and particles lost of the run's checkpoint, or None."""
+    ck = os.path.join(d, "checkpoint.h5")
+    if not os.path.exists(ck):
+        return None
+    with h5py.File(ck, "r") as f:
+        return float(f.attrs["t"]), int(f.attrs["n"]), int(f.attrs["n_lost"])
+
+
+CANELAS_TANK = ("0,0,0", "8,0.7,1")  # the Canelas tank's inner box (fsi_check.py's lo, hi)
+
+
+def fsi_check(*args):
+    return json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py")] + list(args)))
+
+
+def in_walls(d, lost, with_t=False):
+    """'in walls / lost' for a Canelas run: fluid past the first wall layer in
+    its last snapshot (and that snapshot's time), and the fluid the domain
+    removed."""
+    o = fsi_check("outside", d, *CANELAS_TANK)
+    n = "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]) if with_t else o["outside"]
+    return "%s / %s" % (n, "-" if lost is None else lost)
+
+
+CUBE_FACE_X = 5.2  # m: the canelas1 cube's upstream face (1.7 m past the gate at x = 3.5 m)
+
+
+def front(d):
+    """A canelas2d_front run's front speed, a line fitted to front_x over
+    0.4-1 s (m/s), and the time it reaches the cube's face ("> 1" if it
+    does not)."""
+    P = np.array([[float(r["t"]), float(r["front_x"])]
+                  for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+    fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
+    hit = P[P[:, 1] >= CUBE_FACE_X, 0]
+    return np.polyfit(P[fit, 0], P[fit, 1], 1)[0], "%.2f" % hit[0] if len(hit) else "> 1"
+
+
+def canelas1_track(d, data_dir, lag_d):
+    """compare_track.py on a canelas1 run: RMS of x(t) against the data, the
+    lag (by a move of lag_d metres) and the RMS with the lag removed
+    (strings as the tool prints them)."""
+    return subprocess.check_output(
+        [sys.executable, os.path.join(HERE, "compare_track.py"), d,
+         os.path.join(data_dir, "canelas-single-cube", "cube_x.csv"), "x", "3.5",
+         "--lag", str(lag_d)]).decode().strip().split("\t")
