@@ -7,8 +7,9 @@ docs/img/.
   validate_choices.py SPHDEM OUT_DIR DATA_DIR FRAGMENT IMG_DIR
 
 REUSE as in tools/runs.py. CHOICE_FRONT_DPS: the 2D front's resolutions
-(default "0.04 0.02 0.01"); CHOICE_FRONT_REF: the finest run, the
-reference (default "0.005"); CHOICE_CANELAS_DPS: canelas1's with the
+(default "0.04 0.02 0.01"); CHOICE_FRONT_REF: the dp of the reference run,
+with the chosen settings (default "0.01", the table's own; a finer one, e.g.
+0.005, is a run of its own, half an hour on 2 cores); CHOICE_CANELAS_DPS: canelas1's with the
 chosen settings (default "0.04 0.03 0.02"; from 0.02 m an hour or more on
 2 cores, checkpointed, going on from its checkpoint with REUSE=1).
 """
@@ -16,6 +17,7 @@ import csv
 import json
 import math
 import os
+import re
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -24,7 +26,7 @@ from runs import CUBE_FACE_X, Runs, canelas1_track, checkpoint_state, front, in_
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
-    ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.005"),
+    ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
     ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
@@ -52,6 +54,7 @@ CANELAS_RMS_TARGET = 0.05  # m, issue 5's bound on canelas1's x(t) RMS at dp <= 
 # canelas1.json with DBC body particles (boundary.mdbc at rates[1] removed last,
 # so sph.eos is rates[2] and sph.forces rates[3] when the others are set).
 CANELAS_CHOSEN = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02"]
+DATA_END = max(float(r["t_s"]) for r in csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"))))
 CANELAS_SETTINGS = {
     "case": ("as the case (unclamped, alpha 0.1)", []),
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
@@ -207,7 +210,11 @@ for which, key, dp in rows:
             partial_ok=long_run)
     st, wall, _ = status(d)
     rms = lag = rms_lag = ""
-    if st == "done":
+    t_reached = summary(d).get("t_end", 0)
+    if st == "interrupted" and t_reached >= DATA_END:
+        # stopped at a checkpoint past the data's span: compared over all of it, and shown as stopped
+        st = "stopped at t = %.2f s, past the data (%.2f s); checkpointed" % (t_reached, DATA_END)
+    if st == "done" or st.startswith("stopped"):
         rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
         if key == "dbc":
             tracks.append(("%s, dp %s" % (slabel, dp), d))
@@ -238,6 +245,25 @@ def track_plot(png):
 
 if tracks:
     track_plot("choices_canelas1.png")
+
+
+def case_rms_by_dp():
+    """The coupling section's canelas1 figures with DBC body particles and the case's settings,
+    {dp: RMS}, from its targets file (empty when that section has not been generated)."""
+    try:
+        rows = [r.split("\t") for r in open(os.path.join(os.path.dirname(FRAG), "fsi.targets.tsv"))]
+    except OSError:
+        return {}
+    row = next((r for r in rows if r[0] == "canelas1 cube x(t), %s" % CANELAS_COUPLINGS["dbc"][0]), None)
+    return dict(re.findall(r"dp ([0-9.]+): ([0-9.]+) m", row[2])) if row else {}
+
+
+case_rms = case_rms_by_dp()
+both = [(dp, r, float(case_rms[dp])) for dp, r in chosen_rms if dp in case_rms]
+if both:
+    w("Against the case's settings (the coupling section's DBC row): %s." % "; ".join(
+        "dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1)) for dp, r, c in both))
+    w()
 
 # What holds the cube back once it slides: the flow in its lane against its own speed.
 CUBE_L, CUBE_M = 0.15, 800 * 0.15 ** 3  # m, kg (canelas1.json)
