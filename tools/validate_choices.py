@@ -193,14 +193,25 @@ w("Columns as in the coupling section's canelas table; *in walls / lost*: fluid 
 w("wall layer at the end / removed by the domain. The case's own settings and the clamp alone")
 w("at dp = %s m in the first rows, for comparison (the coupling section has the case's at every dp)." % dp0)
 w()
-w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | in walls / lost |")
-w("|---|---|---|---|---|---|---|---|---|")
+w("*Lifted*: the cube's centre's highest rise above its start over the data's span: water under it.")
+w()
+w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | in walls / lost |")
+w("|---|---|---|---|---|---|---|---|---|---|")
+
+
+def lifted(d):
+    """The cube's largest rise (m) above its start while t <= the data's end."""
+    z = [float(r["z"]) for r in csv.DictReader(open(os.path.join(d, "bodies.csv")))
+         if r["body"] == "0" and float(r["t"]) <= DATA_END]
+    return max(z) - z[0]
+
+
 # (settings, coupling, dp): the case's own and the paper's clamp alone at the
 # first dp, beside the chosen settings with each coupling there and at every dp with DBC.
 rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()]
 tracks = []  # (label, run dir) for the plot
-chosen_rms = []  # (dp, RMS) of the DBC runs with the chosen settings
+chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 for which, key, dp in rows:
     label, sets = CANELAS_COUPLINGS[key]
     slabel, ssets = CANELAS_SETTINGS[which]
@@ -218,13 +229,14 @@ for which, key, dp in rows:
         rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
         if key == "dbc":
             tracks.append(("%s, dp %s" % (slabel, dp), d))
-        if which == "clamp_a02" and key == "dbc":
-            chosen_rms.append((dp, float(rms.split()[0])))
+        if which == "clamp_a02":
+            chosen_by_coupling.setdefault(key, []).append((dp, float(rms.split()[0])))
     elif long_run and checkpoint_state(d):
         st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st,
                                                 checkpoint_state(d)[0])
-    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s |" % (
-        slabel, label, dp, st, wall, rms, lag, rms_lag, in_walls(d, summary(d).get("n_lost")) if rms else ""))
+    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s |" % (
+        slabel, label, dp, st, wall, rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
+        in_walls(d, summary(d).get("n_lost")) if rms else ""))
 w()
 
 
@@ -247,24 +259,25 @@ if tracks:
     track_plot("choices_canelas1.png")
 
 
-def case_rms_by_dp():
-    """The coupling section's canelas1 figures with DBC body particles and the case's settings,
+def case_rms_by_dp(key):
+    """The coupling section's canelas1 figures for a coupling with the case's settings,
     {dp: RMS}, from its targets file (empty when that section has not been generated)."""
     try:
         rows = [r.split("\t") for r in open(os.path.join(os.path.dirname(FRAG), "fsi.targets.tsv"))]
     except OSError:
         return {}
-    row = next((r for r in rows if r[0] == "canelas1 cube x(t), %s" % CANELAS_COUPLINGS["dbc"][0]), None)
+    row = next((r for r in rows if r[0] == "canelas1 cube x(t), %s" % CANELAS_COUPLINGS[key][0]), None)
     return dict(re.findall(r"dp ([0-9.]+): ([0-9.]+) m", row[2])) if row else {}
 
 
-case_rms = case_rms_by_dp()
-both = [(dp, r, float(case_rms[dp])) for dp, r in chosen_rms if dp in case_rms]
-if both:
-    w("Against the case's settings (the coupling section's DBC row): %s." % "; ".join(
-        "dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1)) for dp, r, c in both))
-    w()
-
+for key, rms_at in chosen_by_coupling.items():
+    case_rms = case_rms_by_dp(key)
+    both = [(dp, r, float(case_rms[dp])) for dp, r in rms_at if dp in case_rms]
+    if both:
+        w("%s, against the case's settings (the coupling section's row): %s." % (
+            CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
+                dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
+        w()
 # What holds the cube back once it slides: the flow in its lane against its own speed.
 CUBE_L, CUBE_M = 0.15, 800 * 0.15 ** 3  # m, kg (canelas1.json)
 MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the two materials')
@@ -329,6 +342,7 @@ if lane_runs:
         w("times: %s" % ("the cube is held by friction on most of its weight, as if no water were under it."
                          if sum(nearer) * 2 >= len(nearer) else "the friction holding it is less than its weight's."))
         w()
+chosen_rms = chosen_by_coupling.get("dbc", [])
 at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
 doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), the paper's clamp and alpha 0.02",
            "RMS <= %g m at dp <= 0.02 m; three resolutions" % CANELAS_RMS_TARGET,
