@@ -11,23 +11,26 @@ REUSE as in tools/runs.py. CHOICE_FRONT_DPS: the 2D front's resolutions
 with the chosen settings (default "0.01", the table's own; a finer one, e.g.
 0.005, is a run of its own, half an hour on 2 cores); CHOICE_CANELAS_DPS: canelas1's with the
 chosen settings (default "0.04 0.03 0.02"; from 0.02 m an hour or more on
-2 cores, checkpointed, going on from its checkpoint with REUSE=1).
+2 cores, checkpointed, going on from its checkpoint with REUSE=1);
+CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
+"0.04").
 """
 import csv
 import json
 import math
 import os
 import re
+import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes  # noqa: E402
-from runs import CUBE_FACE_X, Runs, canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
+from runs import CUBE_FACE_X, HERE, Runs, canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
-    ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"))}
+    ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -342,6 +345,58 @@ if lane_runs:
         w("times: %s" % ("the cube is held by friction on most of its weight, as if no water were under it."
                          if sum(nearer) * 2 >= len(nearer) else "the friction holding it is less than its weight's."))
         w()
+
+# SPHERIC Test 2's front is late too (the fluid section: P1 peaks late); it already runs
+# alpha 0.02 (Wendland, mDBC walls), so the clamp is what is left to try. sph.eos is rates[2].
+SPHERIC_DP = SEL["CHOICE_SPHERIC_DP"]
+w("### SPHERIC Test 2 with the paper's clamp")
+w()
+w("spheric2.json (Wendland, alpha 0.02, mDBC walls, unclamped) at dp = %s m as shipped and with" % SPHERIC_DP)
+w("`pipeline.rates[2].clamp=true`; figures as in the fluid section (compare_spheric2.py). A coarse")
+w("test: the targets are at dp <= 0.02 m. The peak is the largest P1 before 1 s (as in the fluid")
+w("section); *first above 3 kPa*: when the impact arrives, whatever spike follows.")
+w()
+sph = [(lab, run("spheric2", "spheric2_%s_dp%s" % (lab, SPHERIC_DP), ["dp=%s" % SPHERIC_DP] + sets))
+       for lab, sets in (("case", []), ("clamp", ["pipeline.rates[2].clamp=true"]))]
+sph_done = [(lab, d) for lab, d in sph if status(d)[0] != "missing"]  # a run the guard stopped: over its span
+w("| settings | status | simulated to (s) | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp | P1 first above 3 kPa (s) | wall s |")
+w("|---|---|---|---|---|---|---|---|---|")
+
+
+def p1_rise(d, level=3000.0):
+    """When P1 first exceeds level (Pa): the impact's arrival, whatever the peak does."""
+    return next((float(r["t"]) for r in csv.DictReader(open(os.path.join(d, "probes.csv")))
+                 if float(r["P1"]) > level), float("nan"))
+
+
+if sph_done:
+    out = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_spheric2.py"),
+                                   os.path.join(DATA, "spheric-test2"), os.path.join(IMG, "choices_spheric2.png")]
+                                  + ["%s=%s" % (lab, d) for lab, d in sph_done]).decode()
+    for line in out.splitlines():
+        r = json.loads(line)
+        d = dict(sph_done)[r["run"]]
+        w("| %s | %s | %.3g | %.4f | %.4f | %+.3f | %.3g / %.3g | %.3f | %.0f |" % (
+            "as the case" if r["run"] == "case" else "the paper's clamp", status(d)[0], r["t_end"],
+            r["H2_rms_m"], r["H4_rms_m"], r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3, r["P1_peak_Pa_exp"] / 1e3,
+            p1_rise(d), status(d)[1]))
+    w()
+    exp = [ln.split() for ln in open(os.path.join(DATA, "spheric-test2", "pressure.tsv")) if not ln.startswith("#")]
+    t_exp = next((float(c[0]) for c in exp if len(c) > 1 and float(c[1]) > 3000), float("nan"))
+    w("The experiment's P1 first exceeds 3 kPa at t = %.3f s." % t_exp)
+    rise = {lab: p1_rise(d) for lab, d in sph_done}
+    if "case" in rise and "clamp" in rise:
+        w("The clamp moves the impact's arrival by %+.3f s." % (rise["clamp"] - rise["case"]))
+    for lab, d in sph_done:
+        if status(d)[0] not in ("done", "interrupted"):
+            w("The %s run was stopped (%s) at t = %.2f s: its RMS figures are over that span only, and" % (
+                "case's" if lab == "case" else "clamped", status(d)[0], summary(d).get("t_end", 0)))
+            w("its peak is whatever spike came before; a hard case for the stability suite.")
+    w()
+    w("![SPHERIC Test 2, the clamp](img/choices_spheric2.png)")
+else:
+    w("| not run | | | | | | | | |")
+w()
 chosen_rms = chosen_by_coupling.get("dbc", [])
 at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
 doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), the paper's clamp and alpha 0.02",
