@@ -93,6 +93,14 @@ def in_walls(d, lost, with_t=False):
     return "%s / %s" % (n, "-" if lost is None else lost)
 
 
+# The couplings a case with bodies is run with: key -> (label, --set list turning the
+# cases' own (fsi.boundary_particles with mDBC body particles, boundary.mdbc at rates[1],
+# the coupling at rates[4]) into this one).
+COUPLINGS = {
+    "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
+    "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
+    "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
+}
 CUBE_FACE_X = 5.2  # m: the canelas1 cube's upstream face (1.7 m past the gate at x = 3.5 m)
 
 

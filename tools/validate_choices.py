@@ -25,7 +25,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes  # noqa: E402
-from runs import CUBE_FACE_X, HERE, Runs, canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
+from runs import COUPLINGS, CUBE_FACE_X, HERE, Runs, canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -63,11 +63,7 @@ CANELAS_SETTINGS = {
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
     "clamp_a02": ("the paper's clamp, alpha 0.02", CANELAS_CHOSEN),
 }
-CANELAS_COUPLINGS = {
-    "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
-    "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
-    "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
-}
+CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 
 w("## Stage choices: a thin front, speed against error")
 w()

@@ -36,7 +36,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes  # noqa: E402
-from runs import CANELAS_TANK, Runs, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, \
+from runs import CANELAS_TANK, COUPLINGS, Runs, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, \
     summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
@@ -50,9 +50,7 @@ SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FRONT_DPS", "0.04 0.02 0.01"))}
 # key: (label, --set list turning the case's coupling into this one)
 VARIANTS = {
-    "mdbc": ("fsi.boundary_particles + boundary.mdbc", []),
-    "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
-    "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
+    **COUPLINGS,
     # The paper's form, pair distances from the spheres' centres: the floating box at one dp.
     "potential_centres": ("fsi.contact_potential, from the centres (paper)",
                           ['pipeline.rates[4]={"stage":"fsi.contact_potential","from_surface":false}',
