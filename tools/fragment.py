@@ -6,6 +6,14 @@ it, which tools/validate.sh puts at the top of docs/validation.md."""
 import os
 
 
+def subplots(*args, **kw):
+    """matplotlib's subplots, off screen (the pages are made without a display)."""
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    return plt.subplots(*args, **kw)
+
+
 def label_axes(ax, xlabel, ylabel, title, legend_size=7, ncol=1):
     """The labels, title, light grid and legend every page plot has."""
     ax.set_xlabel(xlabel)

@@ -102,6 +102,15 @@ COUPLINGS = {
     "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
 }
 CUBE_FACE_X = 5.2  # m: the canelas1 cube's upstream face (1.7 m past the gate at x = 3.5 m)
+C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
+CANELAS_RMS_TARGET = 0.05  # m, issue 5's bound on the canelas1 cube's x(t) RMS at dp <= 0.02 m
+CANELAS_LAG_D = 0.2  # m the cube has moved when the lag is read (past the data's slow creep)
+
+
+def body_track(d, axis, body="0"):
+    """t and one coordinate of a body's centre from a run's bodies.csv, as arrays."""
+    rows = [r for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))) if r["body"] == body]
+    return np.array([float(r["t"]) for r in rows]), np.array([float(r[axis]) for r in rows])
 
 
 def front(d):

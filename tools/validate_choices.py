@@ -24,8 +24,9 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fragment import Fragment, label_axes  # noqa: E402
-from runs import COUPLINGS, CUBE_FACE_X, HERE, Runs, canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
+from fragment import Fragment, label_axes, subplots  # noqa: E402
+from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, body_track, \
+    canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -50,14 +51,12 @@ FRONT_SETTINGS = {
                             "pipeline.rates[2].kernel=wendland"]),
 }
 REF_KEY = "clamp_a02"  # the setting the reference run (finest dp) is made with
-H_DAM = 0.4  # m, the canelas reservoir's depth
-C_DAM = (9.81 * H_DAM) ** 0.5
-CANELAS_LAG_D = 0.2  # m, as the coupling section reads the lag
-CANELAS_RMS_TARGET = 0.05  # m, issue 5's bound on canelas1's x(t) RMS at dp <= 0.02 m
 # canelas1.json with DBC body particles (boundary.mdbc at rates[1] removed last,
 # so sph.eos is rates[2] and sph.forces rates[3] when the others are set).
 CANELAS_CHOSEN = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02"]
-DATA_END = max(float(r["t_s"]) for r in csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"))))
+CUBE_DATA = [(float(r["t_s"]), float(r["x_m"]))
+             for r in csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv")))]
+DATA_END = max(t for t, _ in CUBE_DATA)
 CANELAS_SETTINGS = {
     "case": ("as the case (unclamped, alpha 0.1)", []),
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
@@ -118,12 +117,17 @@ w()
 w("| settings | dp (m) | front speed (m/s) | error against the reference | at the cube (s) | particle-steps | wall s (threads) |")
 w("|---|---|---|---|---|---|---|")
 speed_err = {}  # key -> [(particle-steps, |error|, dp)] for the plot
+speeds = {}  # (key, dp) -> front speed of the runs done
+failed = []  # the runs stopped before their end, for the prose
 for key, dp, d in front_runs:
     st, wall, _ = status(d)
     if st != "done":
         w("| %s | %s | run %s | | | | |" % (FRONT_SETTINGS[key][0], dp, st))
+        if st != "missing":
+            failed.append("%s at dp = %s m (%s)" % (FRONT_SETTINGS[key][0], dp, st))
         continue
     speed, hit = front(d)
+    speeds[(key, dp)] = speed
     s = summary(d)
     work = (s["n_fluid"] + s["n_boundary"]) * s["steps"]
     err = "" if ref_speed is None else "%+.1f %%" % (100 * (speed / ref_speed - 1))
@@ -136,10 +140,7 @@ w()
 
 def speed_error_plot(png):
     """Cost (particle-steps) against the front-speed error, one line per setting across dp."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(6.5, 4))
+    fig, ax = subplots(figsize=(6.5, 4))
     for key, pts in speed_err.items():
         pts.sort()
         ax.plot([p[0] for p in pts], [100 * p[1] for p in pts], "o-", lw=1, ms=4, label=FRONT_SETTINGS[key][0])
@@ -154,7 +155,6 @@ def speed_error_plot(png):
 if speed_err:
     speed_error_plot("choices_front_speed_error.png")
 
-speeds = {(key, dp): front(d)[0] for key, dp, d in front_runs if status(d)[0] == "done"}
 for dp in SEL["CHOICE_FRONT_DPS"].split():
     case_v, chosen_v, a01_v = (speeds.get((k, dp)) for k in ("case", "clamp_a02", "clamp_a01"))
     if case_v and chosen_v:
@@ -173,8 +173,6 @@ for coarse_dp, fine_dp in zip(fdps, fdps[1:]):
         w("The chosen settings at dp = %s m give %.2f m/s, the case's at %s m %.2f m/s: %s." % (
             coarse_dp, vc, fine_dp, vf, "the settings are worth at least that refinement here (8 times the"
             " particles in 3D)" if vc >= vf else "the settings are worth less than that refinement"))
-failed = ["%s at dp = %s m (%s)" % (FRONT_SETTINGS[key][0], dp, status(d)[0]) for key, dp, d in front_runs
-          if status(d)[0] not in ("done", "missing")]
 if failed:
     w("Stopped by the guard (particles thrown out of the domain): %s. Why is not measured here;" % "; ".join(failed))
     w("low viscosity at the coarsest dp is where a stability suite should look.")
@@ -200,16 +198,15 @@ w("|---|---|---|---|---|---|---|---|---|---|")
 
 def lifted(d):
     """The cube's largest rise (m) above its start while t <= the data's end."""
-    z = [float(r["z"]) for r in csv.DictReader(open(os.path.join(d, "bodies.csv")))
-         if r["body"] == "0" and float(r["t"]) <= DATA_END]
-    return max(z) - z[0]
+    t, z = body_track(d, "z")
+    return z[t <= DATA_END].max() - z[0]
 
 
 # (settings, coupling, dp): the case's own and the paper's clamp alone at the
 # first dp, beside the chosen settings with each coupling there and at every dp with DBC.
 rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()]
-tracks = []  # (label, run dir) for the plot
+tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 for which, key, dp in rows:
     label, sets = CANELAS_COUPLINGS[key]
@@ -227,12 +224,11 @@ for which, key, dp in rows:
     if st == "done" or st.startswith("stopped"):
         rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
         if key == "dbc":
-            tracks.append(("%s, dp %s" % (slabel, dp), d))
+            tracks.append((which, "%s, dp %s" % (slabel, dp), d))
         if which == "clamp_a02":
             chosen_by_coupling.setdefault(key, []).append((dp, float(rms.split()[0])))
-    elif long_run and checkpoint_state(d):
-        st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st,
-                                                checkpoint_state(d)[0])
+    elif long_run and (ck := checkpoint_state(d)):  # an hour-long run not finished: how far it has come
+        st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
     w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s |" % (
         slabel, label, dp, st, wall, rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
         in_walls(d, summary(d).get("n_lost")) if rms else ""))
@@ -240,15 +236,11 @@ w()
 
 
 def track_plot(png):
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    fig, ax = plt.subplots(figsize=(7.5, 4))
-    data = list(csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"))))
-    ax.plot([float(r["t_s"]) for r in data], [float(r["x_m"]) for r in data], "ko", ms=3, label="experiment")
-    for label, d in tracks:
-        b = [r for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))) if r["body"] == "0"]
-        ax.plot([float(r["t"]) for r in b], [float(r["x"]) - 3.5 for r in b], lw=1, label=label)
+    fig, ax = subplots(figsize=(7.5, 4))
+    ax.plot([t for t, _ in CUBE_DATA], [x for _, x in CUBE_DATA], "ko", ms=3, label="experiment")
+    for _, label, d in tracks:
+        t, x = body_track(d, "x")
+        ax.plot(t, x - 3.5, lw=1, label=label)
     label_axes(ax, "t (s)", "x of the cube's centre from the gate (m)",
                "canelas1, DBC body particles: the case's settings and the paper's clamp", 6)
     doc.figure(fig, IMG, png, "canelas1 with the chosen settings")
@@ -288,8 +280,7 @@ def cube_lane(d, times):
     percentile of z) over 0.1-0.4 m upstream of the cube's centre, across the channel (m/s, m)."""
     import h5py
     import numpy as np
-    rows = [r for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))) if r["body"] == "0"]
-    bt, bx = np.array([float(r["t"]) for r in rows]), np.array([float(r["x"]) for r in rows])
+    bt, bx = body_track(d, "x")
     out = []
     with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
         snaps = {round(float(f[s].attrs["time"]), 6): s for s in f if s.startswith("step")}
@@ -307,7 +298,7 @@ def cube_lane(d, times):
     return out
 
 
-lane_runs = [(label, d) for label, d in tracks if "alpha 0.02" in label]
+lane_runs = [(label, d) for which, label, d in tracks if which == "clamp_a02"]
 if lane_runs:
     label, d = lane_runs[-1]  # the finest run with the chosen settings
     lane = cube_lane(d, (1.0, 1.2, 1.4))
@@ -366,21 +357,22 @@ def p1_rise(d, level=3000.0):
 
 
 if sph_done:
+    rise = {lab: p1_rise(d) for lab, d in sph_done}
     out = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_spheric2.py"),
                                    os.path.join(DATA, "spheric-test2"), os.path.join(IMG, "choices_spheric2.png")]
                                   + ["%s=%s" % (lab, d) for lab, d in sph_done]).decode()
     for line in out.splitlines():
         r = json.loads(line)
         d = dict(sph_done)[r["run"]]
+        st, wall, _ = status(d)
         w("| %s | %s | %.3g | %.4f | %.4f | %+.3f | %.3g / %.3g | %.3f | %.0f |" % (
-            "as the case" if r["run"] == "case" else "the paper's clamp", status(d)[0], r["t_end"],
+            "as the case" if r["run"] == "case" else "the paper's clamp", st, r["t_end"],
             r["H2_rms_m"], r["H4_rms_m"], r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3, r["P1_peak_Pa_exp"] / 1e3,
-            p1_rise(d), status(d)[1]))
+            rise[r["run"]], wall))
     w()
     exp = [ln.split() for ln in open(os.path.join(DATA, "spheric-test2", "pressure.tsv")) if not ln.startswith("#")]
     t_exp = next((float(c[0]) for c in exp if len(c) > 1 and float(c[1]) > 3000), float("nan"))
     w("The experiment's P1 first exceeds 3 kPa at t = %.3f s." % t_exp)
-    rise = {lab: p1_rise(d) for lab, d in sph_done}
     if "case" in rise and "clamp" in rise:
         w("The clamp moves the impact's arrival by %+.3f s." % (rise["clamp"] - rise["case"]))
     for lab, d in sph_done:

@@ -35,12 +35,11 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from fragment import Fragment, label_axes  # noqa: E402
-from runs import CANELAS_TANK, COUPLINGS, Runs, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, \
-    summary  # noqa: E402
+from fragment import Fragment, label_axes, subplots  # noqa: E402
+from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, CANELAS_TANK, COUPLINGS, HERE, Runs, body_track, \
+    canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
-HERE = os.path.dirname(os.path.abspath(__file__))
 # What this page runs: each selection from the environment, or its default.
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("FSI_DPS", "0.03 0.02 0.015 0.01"), ("FSI_DPS_OTHERS", "0.03 0.02"),
@@ -63,8 +62,6 @@ w = doc.w
 run = Runs(SD, OUT, doc).run  # REUSE in the environment: see tools/runs.py
 
 
-CANELAS_RMS_TARGET = 0.05  # m, the issue's bound on the canelas1 cube's x(t) RMS
-CANELAS_LAG_D = 0.2  # m the cube has moved when the lag is read (past the data's slow creep)
 def margins(d):
     """'wall / pair' tunnelling margins of a Canelas run's cubes (m)."""
     t = fsi_check("tunnel", d, "0.15", *CANELAS_TANK)
@@ -168,11 +165,8 @@ for key in ("mdbc", "dbc", "potential"):
 def draft_plot(tracks, title, png):
     """The draft error against time of each (label, run dir), into IMG/png,
     and its line on the page."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
     from fsi_check import draft_track
-    fig, ax = plt.subplots(figsize=(8, 3.6))
+    fig, ax = subplots(figsize=(8, 3.6))
     ax.axhspan(-100 * BOX_BAND, 100 * BOX_BAND, color="0.9", label="target +-%g %%" % (100 * BOX_BAND))
     for label, d in tracks:
         t, dr, _ = draft_track(d, BOX_L)
@@ -479,7 +473,6 @@ w("one dp, sqrt(gH) (2 - 3 sqrt(dp/H)): a particle front is no thinner than abou
 w()
 w("| dp (m) | front speed (m/s) | Ritter's, where h = dp (m/s) | front at the cube (x = 5.2 m) at t (s) | wall s |")
 w("|---|---|---|---|---|")
-C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
 for dp in SEL["FRONT_DPS"].split():
     d = run("canelas2d_front", "canelas2d_front_dp%s" % dp, ["dp=%s" % dp])
     st, wall, _ = status(d)
@@ -565,6 +558,7 @@ if not qiu_dps:
 # (case, coupling, dp, start): DBC body particles at the first dp only (they float the sinking
 # cube); the floating block also started one dp above the floor, a layer of water under it.
 QIU_BLOCK_Z = 0.012  # qiu_floating.json: the block's centre resting on the floor
+QIU_DATA = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}
 qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating") for dp in qiu_dps
             for key in ("mdbc", "dbc") if key == "mdbc" or dp == qiu_dps[0]]
 if qiu_dps:
@@ -572,7 +566,7 @@ if qiu_dps:
 qiu_figs = {}  # case -> [(dp, RMS in m or None)] of the mDBC runs from the floor
 qiu_tracks = {}  # case -> [(label, run dir)] of the runs that have a track
 for case, key, dp, start in qiu_rows:
-    data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
+    data = QIU_DATA[case]
     label, sets = VARIANTS[key]
     if start == "lifted":
         label += ", one dp of water under the block"
@@ -594,19 +588,15 @@ w()
 
 def qiu_plot(png):
     """z(t) of each Qiu run against its data, one panel per case, into IMG/png."""
-    import matplotlib
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    cases = [c for c in ("qiu_sinking", "qiu_floating") if c in qiu_tracks]
-    fig, axs = plt.subplots(1, len(cases), figsize=(5.5 * len(cases), 3.6), squeeze=False)
+    cases = [c for c in QIU_DATA if c in qiu_tracks]
+    fig, axs = subplots(1, len(cases), figsize=(5.5 * len(cases), 3.6), squeeze=False)
     for ax, case in zip(axs[0], cases):
-        data = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}[case]
-        rows = list(csv.DictReader(open(os.path.join(DATA, "qiu-2017", data))))
+        rows = list(csv.DictReader(open(os.path.join(DATA, "qiu-2017", QIU_DATA[case]))))
         ax.plot([float(r["t_s"]) for r in rows], [1e3 * float(r["z_m"]) for r in rows], "ko",
                 ms=4, label="experiment")
         for label, d in qiu_tracks[case]:
-            b = [r for r in csv.DictReader(open(os.path.join(d, "bodies.csv"))) if r["body"] == "0"]
-            ax.plot([float(r["t"]) for r in b], [1e3 * float(r["z"]) for r in b], lw=1, label=label)
+            t, z = body_track(d, "z")
+            ax.plot(t, 1e3 * z, lw=1, label=label)
         label_axes(ax, "t (s)", "z of the centre (mm)", case, 6)
     doc.figure(fig, IMG, png, "Qiu et al. 2017, z(t)")
 
