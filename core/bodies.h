@@ -9,6 +9,7 @@
 #ifndef SD_BODIES_H
 #define SD_BODIES_H
 
+#include <math.h>
 #include <stddef.h>
 #include <stdint.h>
 
@@ -39,6 +40,17 @@ typedef struct sd_body {
   double pt_volume; /**< volume each stands for (lattice cell, m^3) */
 } sd_body;
 
+/** An analytic wall the bodies touch (the DEM's case section "walls"): a
+ *  half-space behind a plane, or a solid box obstacle. */
+typedef enum sd_wall_type { SD_WALL_PLANE = 0, SD_WALL_BOX } sd_wall_type;
+
+typedef struct sd_wall {
+  int type; /**< sd_wall_type */
+  double p[3],
+      n[3]; /**< plane: a point and the unit normal into the free side */
+  double lo[3], hi[3]; /**< box */
+} sd_wall;
+
 /**
  * The store.  Besides the poses it holds each body's surface points (the
  * DEM clump's outer spheres) in the body frame and in the world, placed
@@ -53,7 +65,45 @@ typedef struct sd_bodies {
   double *pts;        /**< npts x 3, body frame (about the centre of mass) */
   double *pts_world;  /**< npts x 3, world */
   uint32_t *pts_body; /**< npts: owning body */
+  int nwalls;         /**< the walls' geometry, copied by the DEM stage */
+  sd_wall *walls;
 } sd_bodies;
+
+/**
+ * Signed distance of point c from wall W's surface (negative behind it:
+ * inside the box, past the plane), and into n the unit normal at the
+ * nearest surface point, pointing to c's side (for a centre inside a box:
+ * out through the nearest face).
+ */
+static inline double sd_wall_distance(const sd_wall *W, const double c[3],
+                                      double n[3]) {
+  if (W->type == SD_WALL_PLANE) {
+    for (int d = 0; d < 3; d++)
+      n[d] = W->n[d];
+    return (c[0] - W->p[0]) * W->n[0] + (c[1] - W->p[1]) * W->n[1] +
+           (c[2] - W->p[2]) * W->n[2];
+  }
+  double v[3];
+  for (int d = 0; d < 3; d++)
+    v[d] = c[d] - fmin(fmax(c[d], W->lo[d]), W->hi[d]);
+  const double dist = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+  if (dist > 0) {
+    for (int d = 0; d < 3; d++)
+      n[d] = v[d] / dist;
+    return dist;
+  }
+  double best = INFINITY;
+  int bd = 0, bs = 1;
+  for (int d = 0; d < 3; d++) {
+    if (c[d] - W->lo[d] < best)
+      best = c[d] - W->lo[d], bd = d, bs = -1;
+    if (W->hi[d] - c[d] < best)
+      best = W->hi[d] - c[d], bd = d, bs = 1;
+  }
+  n[0] = n[1] = n[2] = 0;
+  n[bd] = bs;
+  return -best;
+}
 
 /** Velocity of body b's material point x: V + omega x (x - X). */
 static inline void sd_body_point_velocity(const sd_body *b, const double x[3],
@@ -62,6 +112,18 @@ static inline void sd_body_point_velocity(const sd_body *b, const double x[3],
   v[0] = b->v[0] + b->w[1] * r[2] - b->w[2] * r[1];
   v[1] = b->v[1] + b->w[2] * r[0] - b->w[0] * r[2];
   v[2] = b->v[2] + b->w[0] * r[1] - b->w[1] * r[0];
+}
+
+/** Add force F (N) acting at world point x to body b's fluid load: the
+ *  force, and its torque about the centre of mass. */
+static inline void sd_body_add_fluid_load(sd_body *b, const double x[3],
+                                          const double F[3]) {
+  const double r[3] = {x[0] - b->x[0], x[1] - b->x[1], x[2] - b->x[2]};
+  for (int d = 0; d < 3; d++)
+    b->f_fluid[d] += F[d];
+  b->t_fluid[0] += r[1] * F[2] - r[2] * F[1];
+  b->t_fluid[1] += r[2] * F[0] - r[0] * F[2];
+  b->t_fluid[2] += r[0] * F[1] - r[1] * F[0];
 }
 
 /** Rotation matrix R(q) of a unit quaternion q = (w, x, y, z): body-frame

@@ -211,7 +211,9 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
       char *endp;
       long k = strtol(tok, &endp, 10);
       int size = cJSON_IsArray(node) ? cJSON_GetArraySize(node) : -1;
-      if (*endp || k < 0 || k >= size) {
+      /* One past the end, as the last key, appends (a stage to a phase). */
+      const int append = last && k == size && !cJSON_IsNull(value);
+      if (*endp || k < 0 || (k >= size && !append)) {
         cJSON_Delete(value);
         return sd_error_set(err, SD_ERR_INPUT,
                             "--set %s: %s[%s] does not exist (%s)", assignment,
@@ -222,6 +224,8 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
         if (cJSON_IsNull(value)) { /* null removes the element */
           cJSON_Delete(value);
           cJSON_DeleteItemFromArray(node, (int)k);
+        } else if (append) {
+          cJSON_AddItemToArray(node, value);
         } else {
           cJSON_ReplaceItemInArray(node, (int)k, value);
         }
@@ -650,6 +654,7 @@ void sd_bodies_free(sd_bodies *B) {
   free(B->pts);
   free(B->pts_world);
   free(B->pts_body);
+  free(B->walls);
   memset(B, 0, sizeof *B);
 }
 

@@ -10,6 +10,7 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "../../core/bodies.h"
 #include "../../core/options.h"
 #include "../../core/stage.h"
 #include "hertz_mindlin.h"
@@ -17,14 +18,10 @@
 #define DEM_MAX_MATERIALS 32
 #define DEM_NAME_MAX 64
 
-typedef enum dem_wall_type { DEM_WALL_PLANE = 0, DEM_WALL_BOX } dem_wall_type;
-
-/** A wall: a half-space behind a plane, or a solid box obstacle. */
+/** A wall: its geometry (bodies.h, copied into sim->bodies.walls for
+ *  other stages) and its material. */
 typedef struct dem_wall {
-  int type; /**< dem_wall_type */
-  double p[3],
-      n[3]; /**< plane: a point and the unit normal into the free side */
-  double lo[3], hi[3]; /**< box */
+  sd_wall g;
   int mat;
   char label[128]; /**< JSON path and face, for messages */
 } dem_wall;

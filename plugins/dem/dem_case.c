@@ -155,6 +155,15 @@ static void add_wall(dem_state *D, const dem_wall *w) {
   D->w[D->nw++] = *w;
 }
 
+/* The walls' geometry for other stages (sim->bodies.walls). */
+static void publish_walls(const dem_state *D, sd_sim *sim) {
+  sd_bodies *B = &sim->bodies;
+  B->nwalls = D->nw;
+  B->walls = sd_malloc((size_t)(D->nw ? D->nw : 1) * sizeof *B->walls);
+  for (int w = 0; w < D->nw; w++)
+    B->walls[w] = D->w[w].g;
+}
+
 static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
                       sd_error *err) {
   const cJSON *ws = cJSON_GetObjectItemCaseSensitive(json, "walls");
@@ -201,10 +210,10 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
       const double nn = sqrt(dot(o.normal, o.normal));
       if (!(nn > 0))
         return sd_error_set(err, SD_ERR_INPUT, "%s.normal: zero vector", p);
-      w.type = DEM_WALL_PLANE;
+      w.g.type = SD_WALL_PLANE;
       for (int d = 0; d < 3; d++) {
-        w.p[d] = o.point[d];
-        w.n[d] = o.normal[d] / nn;
+        w.g.p[d] = o.point[d];
+        w.g.n[d] = o.normal[d] / nn;
       }
       snprintf(w.label, sizeof w.label, "%s", p);
       add_wall(D, &w);
@@ -217,9 +226,9 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
                             "= %g",
                             p, d, o.max[d], d, o.min[d]);
     if (o.type == 1) {
-      w.type = DEM_WALL_BOX;
-      memcpy(w.lo, o.min, sizeof w.lo);
-      memcpy(w.hi, o.max, sizeof w.hi);
+      w.g.type = SD_WALL_BOX;
+      memcpy(w.g.lo, o.min, sizeof w.g.lo);
+      memcpy(w.g.hi, o.max, sizeof w.g.hi);
       snprintf(w.label, sizeof w.label, "%s", p);
       add_wall(D, &w);
       continue;
@@ -233,10 +242,10 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
         continue;
       dem_wall t;
       memset(&t, 0, sizeof t);
-      t.type = DEM_WALL_PLANE;
+      t.g.type = SD_WALL_PLANE;
       t.mat = f == 4 ? fmat : mat;
-      t.p[d] = hi ? o.max[d] : o.min[d];
-      t.n[d] = hi ? -1 : 1;
+      t.g.p[d] = hi ? o.max[d] : o.min[d];
+      t.g.n[d] = hi ? -1 : 1;
       snprintf(t.label, sizeof t.label, "%s (%s)", p, face[f]);
       add_wall(D, &t);
     }
@@ -599,6 +608,7 @@ int dem_read_case(dem_state *D, sd_sim *sim, sd_error *err) {
   }
   if ((rc = check_pairs(D, err)))
     return rc;
+  publish_walls(D, sim);
   if (D->f_offset >= 0)
     add_body_particles(D, sim);
   return SD_OK;

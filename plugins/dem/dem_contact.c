@@ -168,39 +168,11 @@ static void wall_contact(dem_state *D, sd_sim *sim, size_t i, size_t k, int w,
   dem_body *db = &D->b[i];
   const sd_body *b = &sim->bodies.b[i];
   const double *c = sim->bodies.pts_world + 3 * k, r = b->pt_radius;
-  double n[3], dist;
-  if (W->type == DEM_WALL_PLANE) {
-    dist = (c[0] - W->p[0]) * W->n[0] + (c[1] - W->p[1]) * W->n[1] +
-           (c[2] - W->p[2]) * W->n[2];
-    if (dist >= r || dist <= -r)
-      return; /* apart, or through the wall (the guard reports that) */
-    memcpy(n, W->n, sizeof n);
-  } else {
-    double q[3], v[3];
-    for (int d = 0; d < 3; d++) {
-      q[d] = fmin(fmax(c[d], W->lo[d]), W->hi[d]);
-      v[d] = c[d] - q[d];
-    }
-    dist = sqrt(dot(v, v));
-    if (dist >= r)
-      return;
-    if (dist > 0) {
-      for (int d = 0; d < 3; d++)
-        n[d] = v[d] / dist;
-    } else { /* centre inside the box: out through the nearest face */
-      double best = INFINITY;
-      int bd = 0, bs = 1;
-      for (int d = 0; d < 3; d++) {
-        if (c[d] - W->lo[d] < best)
-          best = c[d] - W->lo[d], bd = d, bs = -1;
-        if (W->hi[d] - c[d] < best)
-          best = W->hi[d] - c[d], bd = d, bs = 1;
-      }
-      memset(n, 0, sizeof n);
-      n[bd] = bs;
-      dist = -best;
-    }
-  }
+  double n[3];
+  const double dist = sd_wall_distance(&W->g, c, n);
+  /* Apart, or (a plane's) through the wall: the guard reports that. */
+  if (dist >= r || (W->g.type == SD_WALL_PLANE && dist <= -r))
+    return;
   const double delta = r - dist;
   double xc[3], v1[3];
   for (int d = 0; d < 3; d++)
@@ -298,16 +270,14 @@ void dem_contacts(dem_state *D, sd_sim *sim, double h, double t) {
     for (int w = 0; w < D->nw; w++) {
       const dem_wall *W = &D->w[w];
       /* Whole body clear of the wall: skip its spheres. */
-      if (W->type == DEM_WALL_PLANE) {
-        const double d = (sb->x[0] - W->p[0]) * W->n[0] +
-                         (sb->x[1] - W->p[1]) * W->n[1] +
-                         (sb->x[2] - W->p[2]) * W->n[2];
-        if (d >= b->rbound)
+      if (W->g.type == SD_WALL_PLANE) {
+        double n[3];
+        if (sd_wall_distance(&W->g, sb->x, n) >= b->rbound)
           continue;
       } else {
         int apart = 0;
         for (int d = 0; d < 3; d++)
-          apart |= b->lo[d] > W->hi[d] || b->hi[d] < W->lo[d];
+          apart |= b->lo[d] > W->g.hi[d] || b->hi[d] < W->g.lo[d];
         if (apart)
           continue;
       }

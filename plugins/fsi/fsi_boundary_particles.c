@@ -48,16 +48,9 @@ static int fsi_bp_run(sd_sim *sim, void *priv) {
   for (size_t i = 0; i < P->n; i++) {
     if (kind[i] != SD_KIND_BODY)
       continue;
-    sd_body *b = &sim->bodies.b[body[i]];
     const double f[3] = {m[i] * a[0][i], m[i] * a[1][i], m[i] * a[2][i]};
-    const double r[3] = {x[0][i] - b->x[0], x[1][i] - b->x[1],
-                         x[2][i] - b->x[2]};
-    b->f_fluid[0] += f[0];
-    b->f_fluid[1] += f[1];
-    b->f_fluid[2] += f[2];
-    b->t_fluid[0] += r[1] * f[2] - r[2] * f[1];
-    b->t_fluid[1] += r[2] * f[0] - r[0] * f[2];
-    b->t_fluid[2] += r[0] * f[1] - r[1] * f[0];
+    const double xi[3] = {x[0][i], x[1][i], x[2][i]};
+    sd_body_add_fluid_load(&sim->bodies.b[body[i]], xi, f);
   }
   return SD_OK;
 }

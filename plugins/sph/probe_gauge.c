@@ -63,7 +63,7 @@ static int probe_gauge_run(sd_sim *sim, void *priv) {
   for (int k = 0; k <= n; k++) {
     const double X[3] = {p->x, sim->dim == 2 ? 0.0 : p->y, p->z_min + k * step};
     double s0, sp;
-    sph_point_sums(sim, &p->k, X, &s0, &sp);
+    sph_point_sums(sim, &p->k, X, &s0, &sp, NULL);
     if (s0 >= p->threshold) {
       wet = 1;
       height = X[2];

@@ -44,7 +44,7 @@ static int probe_pressure_run(sd_sim *sim, void *priv) {
     return rc;
   double X[3] = {p->point[0], sim->dim == 2 ? 0.0 : p->point[1], p->point[2]};
   double s0, sp;
-  sph_point_sums(sim, &p->k, X, &s0, &sp);
+  sph_point_sums(sim, &p->k, X, &s0, &sp, NULL);
   double v = s0 >= p->min_fraction ? sp / s0 : 0.0;
   sim->probe_value[p->column] = v > 0 ? v : 0.0;
   return SD_OK;

@@ -2,8 +2,10 @@
  * @file sph_interp.h
  * @brief Kernel interpolation of the fluid at an arbitrary point (probes):
  * S0 = sum_f V_f W(X - x_f) and Sp = sum_f V_f p_f W(X - x_f) over fluid
- * particles f within 2h of X, V_f = m_f/rho_f.  Needs a fresh cell grid
- * (call sd_sim_sort first).
+ * particles f within 2h of X, V_f = m_f/rho_f, and, when asked, the first
+ * moment Sx = sum_f V_f x_f W(X - x_f) (with it a caller can carry each
+ * p_f to X along the hydrostatic gradient).  Needs a fresh cell grid (call
+ * sd_sim_sort first).
  */
 #ifndef SD_SPH_INTERP_H
 #define SD_SPH_INTERP_H
@@ -22,14 +24,15 @@ static inline int sph_probe_init(sd_sim *sim, const void *priv, int kernel,
 }
 
 static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
-                                  const double X[3], double *S0, double *Sp) {
+                                  const double X[3], double *S0, double *Sp,
+                                  double Sx[3]) {
   const sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const double *x = sd_f64(P, SD_POS, 0), *y = sd_f64(P, SD_POS, 1),
                *z = sd_f64(P, SD_POS, 2);
   const double *rho = sd_f64(P, SD_RHO, 0), *m = sd_f64(P, SD_MASS, 0),
                *p = sd_f64(P, SD_PRESS, 0);
-  double s0 = 0, sp = 0;
+  double s0 = 0, sp = 0, sx[3] = {0, 0, 0};
   if (g->built && P->n) {
     size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
     const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
@@ -44,10 +47,16 @@ static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
           const double vw = m[j] / rho[j] * sd_kernel_w(k, sqrt(r2));
           s0 += vw;
           sp += vw * p[j];
+          sx[0] += vw * x[j];
+          sx[1] += vw * y[j];
+          sx[2] += vw * z[j];
         }
   }
   *S0 = s0;
   *Sp = sp;
+  if (Sx)
+    for (int d = 0; d < 3; d++)
+      Sx[d] = sx[d];
 }
 
 #endif

@@ -118,6 +118,22 @@ static void set_overrides_by_dotted_path(void **state) {
   assert_int_equal(sd_case_set(root, "particles[0]=null", &e), SD_OK);
   assert_int_equal(cJSON_GetArraySize(cJSON_GetObjectItem(root, "particles")),
                    0);
+  /* One past the end appends; two past it, or a key below it, do not. */
+  assert_int_equal(sd_case_set(root, "particles[0]={\"name\":\"a\"}", &e),
+                   SD_OK);
+  assert_int_equal(sd_case_set(root, "particles[1]=\"b\"", &e), SD_OK);
+  cJSON *ps = cJSON_GetObjectItem(root, "particles");
+  assert_int_equal(cJSON_GetArraySize(ps), 2);
+  assert_string_equal(cJSON_GetArrayItem(ps, 1)->valuestring, "b");
+  assert_int_equal(sd_case_set(root, "particles[3]=1", &e), SD_ERR_INPUT);
+  memset(&e, 0, sizeof e);
+  assert_int_equal(sd_case_set(root, "particles[2].name=c", &e), SD_ERR_INPUT);
+  memset(&e, 0, sizeof e);
+  assert_int_equal(sd_case_set(root, "particles[2]=null", &e), SD_ERR_INPUT);
+  assert_int_equal(cJSON_GetArraySize(ps), 2);
+  assert_int_equal(sd_case_set(root, "particles[1]=null", &e), SD_OK);
+  assert_int_equal(sd_case_set(root, "particles[0]=null", &e), SD_OK);
+  memset(&e, 0, sizeof e);
   /* Errors: missing '=', index out of range, through a number. */
   assert_int_equal(sd_case_set(root, "dp", &e), SD_ERR_INPUT);
   memset(&e, 0, sizeof e);

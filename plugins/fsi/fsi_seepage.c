@@ -1,0 +1,390 @@
+/**
+ * @file fsi_seepage.c
+ * @brief Stage fsi.seepage: the water's pressure under a body that rests on
+ * a wall.
+ *
+ * Why: a body resting on the floor has its bottom face against the
+ * floor's boundary particles, with no room for a fluid particle between
+ * them, so the coupling stages give that face no pressure at all: the
+ * body is pressed down by its whole weight (and the water above it) as if
+ * the contact were sealed.  A real contact is not sealed: water seeps
+ * into it, and a block on the floor of a tank is lifted by the same
+ * pressure that acts on its free faces (Qiu et al. 2017's block released
+ * from the floor), a cube on a dry floor hit by a surge slides on a load
+ * reduced by buoyancy (Canelas et al. 2016).  This stage models the gap as
+ * a thin film of water whose pressure obeys the steady Reynolds equation
+ * of a rigid gap of constant height, Laplace's equation in the plane of
+ * the contact, with the pressure of the water at the contact's rim as its
+ * boundary value:
+ *   lap p = 0 inside the patch,   p = p_rim on its rim,
+ *   F_body = sum_k w(g_k) p_k A_k n_k (force at the face point of sphere k,
+ *   and its torque about the centre of mass), -F on the wall.
+ * The fluid particles are not touched: the water in the film is not
+ * resolved by them, so the pair acts between the body and the wall only.
+ *
+ * Discretely (for each body, at every force evaluation):
+ *  - the patch: the body's surface spheres whose gap g = dist - r to the
+ *    nearest wall (sd_wall_distance) is below `gap` dp, and that face the
+ *    wall (no sphere of the body between them and it);
+ *  - neighbours along the body's two axes that lie in the contact's plane
+ *    (the clump's lattice; for a box the patch is a grid), and each
+ *    sphere's area A_k, the product of the half distances to its
+ *    neighbours (r, the sphere's reach to the face, where one is
+ *    missing): the areas of a box's face sum to the face's area;
+ *  - a sphere with a neighbour missing is on the rim: its pressure is the
+ *    fluid's just outside the rim (dp/2 off the wall and past the face's
+ *    open edges), interpolated with the kernel (sph_interp.h), each
+ *    particle's pressure carried to the face point X = c - r n along the
+ *    hydrostatic gradient rho0 g (`hydrostatic`), times a wetness
+ *    min(1, S0 / cover) that fades it to the air's 0 where the fluid is
+ *    absent; suction is clipped at 0 (the film opens to the air);
+ *  - inside the rim, Gauss-Seidel sweeps of the five-point Laplacian
+ *    (p_k = the mean of its four neighbours) from the rim's mean;
+ *  - w(g) = clamp(2 (1 - g / (gap dp)), 0, 1): the film carries the whole
+ *    pressure up to half the gap and fades out over the other half, as
+ *    the body lifts off and the fluid's own particles start to fit under
+ *    it (they sit dp/2 off an mDBC surface, more off a DBC one: one layer
+ *    needs a gap of about dp).  In between the two act together: a
+ *    floating body passes that band on its way up; a body that stays down
+ *    stays at g <= 0.
+ * Exact for boxes (a lattice along the body's axes); for clumps of other
+ * shapes the neighbour search along the body's axes misses neighbours and
+ * treats more of the patch as rim.  Contacts between two bodies are not
+ * included (only the walls of sim->bodies.walls).
+ */
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <cJSON.h>
+
+#include "../../core/bins.h"
+#include "../../core/kernel.h"
+#include "../../core/sim.h"
+#include "../sph/sph_interp.h"
+
+typedef struct seep {
+  int kernel, hydrostatic;
+  double gap, cover;
+  sd_kernel k;
+  size_t cap;     /* per-body scratch, for the body with the most spheres */
+  int *slot;      /* sphere (body-local) -> patch index, or -1 */
+  size_t *member; /* patch index -> sphere (body-local) */
+  double *gp;     /* gap (m) */
+  double *nrm;    /* 3 per member: wall normal, towards the body */
+  double *area, *p;
+  double *probe; /* 3 per member: where the rim's fluid is sampled */
+  int *nb;       /* 4 per member: neighbours u+, u-, v+, v- (or -1) */
+  unsigned char *rim;
+} seep;
+
+/* clang-format off */
+static const sd_option seep_options[] = {
+    {"kernel", "kernel of the rim's interpolation (the one sph.forces uses)", "", SD_OPT_CHOICE,
+      offsetof(seep, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
+    {"gap", "gap at which the film's pressure has faded out (whole up to half of it)", "dp",
+      SD_OPT_DOUBLE, offsetof(seep, gap), 2, 0.05, 10, 0, NULL, {0}},
+    {"cover", "kernel sum sum V W of the fluid at a rim point above which it counts as wet", "1",
+      SD_OPT_DOUBLE, offsetof(seep, cover), 0.05, 1e-6, 1, 0, NULL, {0}},
+    {"hydrostatic", "carry each fluid particle's pressure to the rim point along rho0 g", "",
+      SD_OPT_BOOL, offsetof(seep, hydrostatic), 1, 0, 1, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+static int seep_init(sd_sim *sim, void *priv, sd_error *err) {
+  seep *s = priv;
+  const char *path = sd_sim_instance_path(sim, priv);
+  if (!cJSON_GetObjectItemCaseSensitive(sim->case_json, "bodies"))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: fsi.seepage: the case has no \"bodies\"", path);
+  /* The rim's pressure is the fluid's of this evaluation: sph.eos first. */
+  int eos = 0;
+  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
+    const sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
+    if (in->priv == priv)
+      break;
+    eos |= strcmp(in->stage->name, "sph.eos") == 0;
+  }
+  if (!eos)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: fsi.seepage must come after sph.eos in "
+                        "pipeline.rates (it reads the fluid's pressure)",
+                        path);
+  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  sd_sim_need_radius(sim, s->k.support);
+  return SD_OK;
+}
+
+static void reserve(seep *s, size_t n) {
+  if (n <= s->cap)
+    return;
+  s->cap = n;
+  s->slot = sd_realloc(s->slot, n * sizeof *s->slot);
+  s->member = sd_realloc(s->member, n * sizeof *s->member);
+  s->gp = sd_realloc(s->gp, n * sizeof *s->gp);
+  s->nrm = sd_realloc(s->nrm, 3 * n * sizeof *s->nrm);
+  s->area = sd_realloc(s->area, n * sizeof *s->area);
+  s->p = sd_realloc(s->p, n * sizeof *s->p);
+  s->probe = sd_realloc(s->probe, 3 * n * sizeof *s->probe);
+  s->nb = sd_realloc(s->nb, 4 * n * sizeof *s->nb);
+  s->rim = sd_realloc(s->rim, n * sizeof *s->rim);
+}
+
+static double dot3(const double a[3], const double b[3]) {
+  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The body's spheres in the 27 bins around x (body-local indices) into
+ * out, at most cap of them; returns how many. */
+static size_t near_spheres(const sd_bins *bins, const double x[3], size_t *out,
+                           size_t cap) {
+  int id[3];
+  size_t n = 0;
+  sd_bins_coords(bins, x, id);
+  for (int z = id[2] - 1; z <= id[2] + 1; z++)
+    for (int y = id[1] - 1; y <= id[1] + 1; y++)
+      for (int xx = id[0] - 1; xx <= id[0] + 1; xx++) {
+        const long q = sd_bins_index(bins, xx, y, z);
+        if (q < 0)
+          continue;
+        for (size_t t = bins->start[q]; t < bins->start[q + 1] && n < cap; t++)
+          out[n++] = bins->order[t];
+      }
+  return n;
+}
+
+/* Bins of cell 1.6 lattice spacings hold at most a few dozen spheres
+ * each (a clump's surface is a shell one sphere thick). */
+#define SEEP_NEAR_MAX 512
+
+/* The patch of body b: members, gaps, normals.  Returns its size. */
+static size_t find_patch(seep *s, const sd_sim *sim, const sd_body *b,
+                         const sd_bins *bins, double spacing, double gmax) {
+  const sd_bodies *B = &sim->bodies;
+  const double *pw = B->pts_world + 3 * b->pt0, r = b->pt_radius;
+  size_t m = 0;
+  for (size_t k = 0; k < b->npts; k++) {
+    s->slot[k] = -1;
+    double best = INFINITY, nb[3] = {0, 0, 0};
+    for (int w = 0; w < B->nwalls; w++) {
+      double n[3];
+      const double g = sd_wall_distance(&B->walls[w], pw + 3 * k, n) - r;
+      if (g < best)
+        best = g, memcpy(nb, n, sizeof nb);
+    }
+    if (!(best < gmax))
+      continue;
+    /* Faces the wall: no sphere of the body between it and the wall. */
+    int hidden = 0;
+    const double *c = pw + 3 * k;
+    size_t near[SEEP_NEAR_MAX];
+    const size_t nn = near_spheres(bins, c, near, SEEP_NEAR_MAX);
+    for (size_t q = 0; q < nn; q++) {
+      const double *o = pw + 3 * near[q];
+      const double d[3] = {c[0] - o[0], c[1] - o[1], c[2] - o[2]};
+      const double t = dot3(d, nb);
+      if (t > 0.3 * spacing && t < 1.6 * spacing) {
+        const double e[3] = {d[0] - t * nb[0], d[1] - t * nb[1],
+                             d[2] - t * nb[2]};
+        hidden |= dot3(e, e) < 0.25 * spacing * spacing;
+      }
+    }
+    if (hidden)
+      continue;
+    s->slot[k] = (int)m;
+    s->member[m] = k;
+    s->gp[m] = best;
+    memcpy(s->nrm + 3 * m, nb, sizeof nb);
+    m++;
+  }
+  return m;
+}
+
+/* Neighbours in the contact's plane along the body's two axes most
+ * nearly in it, each sphere's area, and the rim. */
+static void patch_grid(seep *s, const sd_sim *sim, const sd_body *b,
+                       const sd_bins *bins, double spacing, size_t m) {
+  const double *pw = sim->bodies.pts_world + 3 * b->pt0, r = b->pt_radius;
+  double R[3][3];
+  sd_quat_matrix(b->q, R);
+  for (size_t i = 0; i < m; i++) {
+    const double *n = s->nrm + 3 * i, *c = pw + 3 * s->member[i];
+    /* The body axis most nearly along n is the patch's normal; the other
+     * two, projected on the plane, its grid directions. */
+    int ax = 0;
+    double best = -1;
+    for (int a = 0; a < 3; a++) {
+      const double e[3] = {R[0][a], R[1][a], R[2][a]};
+      if (fabs(dot3(e, n)) > best)
+        best = fabs(dot3(e, n)), ax = a;
+    }
+    double dir[2][3];
+    for (int t = 0, a = 0; a < 3; a++) {
+      if (a == ax)
+        continue;
+      const double e[3] = {R[0][a], R[1][a], R[2][a]}, en = dot3(e, n);
+      double u[3] = {e[0] - en * n[0], e[1] - en * n[1], e[2] - en * n[2]};
+      const double lu = sqrt(dot3(u, u));
+      for (int d = 0; d < 3; d++)
+        dir[t][d] = u[d] / lu;
+      t++;
+    }
+    double reach[4] = {INFINITY, INFINITY, INFINITY, INFINITY};
+    int *nb = s->nb + 4 * i;
+    nb[0] = nb[1] = nb[2] = nb[3] = -1;
+    size_t near[SEEP_NEAR_MAX];
+    const size_t nn = near_spheres(bins, c, near, SEEP_NEAR_MAX);
+    for (size_t q = 0; q < nn; q++) {
+      const int j = s->slot[near[q]];
+      if (j >= 0 && (size_t)j != i) {
+        const double *o = pw + 3 * near[q];
+        const double d[3] = {o[0] - c[0], o[1] - c[1], o[2] - c[2]};
+        for (int t = 0; t < 2; t++) {
+          const double along = dot3(d, dir[t]), across = dot3(d, dir[1 - t]);
+          const int side = 2 * t + (along < 0);
+          if (fabs(across) < 0.5 * spacing && fabs(along) > 0.3 * spacing &&
+              fabs(along) < 1.6 * spacing && fabs(along) < reach[side])
+            reach[side] = fabs(along), nb[side] = j;
+        }
+      }
+    }
+    double ext[4];
+    for (int q = 0; q < 4; q++)
+      ext[q] = nb[q] >= 0 ? 0.5 * reach[q] : r;
+    s->area[i] = (ext[0] + ext[1]) * (ext[2] + ext[3]);
+    s->rim[i] = nb[0] < 0 || nb[1] < 0 || nb[2] < 0 || nb[3] < 0;
+    /* A rim sphere samples the water where the fluid's first particles
+     * sit: dp/2 off the wall, dp/2 past the face's edge on each open
+     * side (at the face point itself most of the kernel's support is
+     * wall and body, and the sum would read wet water as half dry). */
+    double *X = s->probe + 3 * i;
+    for (int d = 0; d < 3; d++)
+      X[d] = c[d] + (0.5 * sim->dp - r) * n[d];
+    for (int q = 0; q < 4; q++)
+      if (nb[q] < 0)
+        for (int d = 0; d < 3; d++)
+          X[d] += (q % 2 ? -1 : 1) * (r + 0.5 * sim->dp) * dir[q / 2][d];
+  }
+}
+
+/* The rim's pressure from the fluid, then the inside's by Gauss-Seidel. */
+static void patch_pressure(seep *s, const sd_sim *sim, const sd_body *b,
+                           size_t m) {
+  const double *pw = sim->bodies.pts_world + 3 * b->pt0, r = b->pt_radius;
+  double sum = 0, pmax = 0;
+  size_t nrim = 0;
+  for (size_t i = 0; i < m; i++) {
+    if (!s->rim[i])
+      continue;
+    const double *c = pw + 3 * s->member[i], *n = s->nrm + 3 * i;
+    const double X[3] = {c[0] - r * n[0], c[1] - r * n[1], c[2] - r * n[2]};
+    double S0, Sp, Sx[3];
+    sph_point_sums(sim, &s->k, s->probe + 3 * i, &S0, &Sp, Sx);
+    double p = 0;
+    if (S0 > 0) {
+      /* sum V W (p_f + rho0 g . (X - x_f)) / S0 */
+      double hyd = 0;
+      if (s->hydrostatic)
+        for (int d = 0; d < 3; d++)
+          hyd += sim->gravity[d] * (X[d] * S0 - Sx[d]);
+      p = (Sp + sim->rho0 * hyd) / S0;
+      p = fmax(p, 0.0) * fmin(1.0, S0 / s->cover);
+    }
+    s->p[i] = p;
+    sum += p;
+    pmax = fmax(pmax, p);
+    nrim++;
+  }
+  const double p0 = nrim ? sum / (double)nrim : 0;
+  for (size_t i = 0; i < m; i++)
+    if (!s->rim[i])
+      s->p[i] = p0;
+  if (!(pmax > 0))
+    return;
+  const double tol = 1e-9 * pmax;
+  for (size_t it = 0; it < 20 * m + 100; it++) {
+    double change = 0;
+    for (size_t i = 0; i < m; i++) {
+      if (s->rim[i])
+        continue;
+      const int *nb = s->nb + 4 * i;
+      const double v =
+          0.25 * (s->p[nb[0]] + s->p[nb[1]] + s->p[nb[2]] + s->p[nb[3]]);
+      change = fmax(change, fabs(v - s->p[i]));
+      s->p[i] = v;
+    }
+    if (change <= tol)
+      break;
+  }
+}
+
+static int seep_run(sd_sim *sim, void *priv) {
+  seep *s = priv;
+  sd_bodies *B = &sim->bodies;
+  if (!B->nwalls)
+    return SD_OK;
+  const double gmax = s->gap * sim->dp;
+  for (size_t ib = 0; ib < B->n; ib++) {
+    sd_body *b = &B->b[ib];
+    if (!b->npts)
+      continue;
+    const double *pw = B->pts_world + 3 * b->pt0;
+    const double spacing = cbrt(b->pt_volume), cell = 1.6 * spacing;
+    reserve(s, b->npts);
+    double lo[3] = {INFINITY, INFINITY, INFINITY},
+           hi[3] = {-INFINITY, -INFINITY, -INFINITY};
+    for (size_t k = 0; k < b->npts; k++)
+      for (int d = 0; d < 3; d++) {
+        lo[d] = fmin(lo[d], pw[3 * k + d] - cell);
+        hi[d] = fmax(hi[d], pw[3 * k + d] + cell);
+      }
+    sd_bins bins;
+    sd_bins_build(&bins, pw, b->npts, lo, hi, cell);
+    const size_t m = find_patch(s, sim, b, &bins, spacing, gmax);
+    if (m) {
+      patch_grid(s, sim, b, &bins, spacing, m);
+      patch_pressure(s, sim, b, m);
+    }
+    sd_bins_free(&bins);
+    for (size_t i = 0; i < m; i++) {
+      const double g = s->gp[i];
+      const double w = fmin(1.0, fmax(0.0, 2.0 * (1.0 - g / gmax)));
+      const double *n = s->nrm + 3 * i, *c = pw + 3 * s->member[i];
+      const double f = w * s->p[i] * s->area[i];
+      const double X[3] = {c[0] - b->pt_radius * n[0],
+                           c[1] - b->pt_radius * n[1],
+                           c[2] - b->pt_radius * n[2]};
+      const double F[3] = {f * n[0], f * n[1], f * n[2]};
+      sd_body_add_fluid_load(b, X, F);
+    }
+  }
+  return SD_OK;
+}
+
+static void seep_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  seep *s = priv;
+  free(s->slot);
+  free(s->member);
+  free(s->gp);
+  free(s->nrm);
+  free(s->area);
+  free(s->p);
+  free(s->probe);
+  free(s->nb);
+  free(s->rim);
+}
+
+const sd_stage sd_stage_fsi_seepage = {
+    .version = SD_STAGE_V2,
+    .name = "fsi.seepage",
+    .description = "the water's pressure in the film under a body resting "
+                   "on a wall: Laplace's equation over the contact patch "
+                   "with the fluid's pressure at its rim",
+    .options = seep_options,
+    .priv_size = sizeof(seep),
+    .phases = 1u << SD_PHASE_RATES,
+    .init = seep_init,
+    .run = seep_run,
+    .uninit = seep_uninit,
+};
