@@ -322,6 +322,25 @@ run "fsi/momentum: Verlet, contact potential conserved" "$PY" tools/fsi_check.py
 run "fsi/restart Verlet: stop at step 61" "$SD" run $FM --out "$TMP/fvr" --quiet --set "$FV" --max-steps 61
 run "fsi/restart Verlet: continue" "$SD" run --restart "$TMP/fvr/checkpoint.h5" --out "$TMP/fvr" --quiet
 run "fsi/restart Verlet: bodies.csv equal" cmp "$TMP/fvr/bodies.csv" "$TMP/fvb/bodies.csv"
+# fsi.seepage: the Qiu block starts on the floor under 52 mm of water and,
+# in the experiment, rises 33 mm by t = 0.3 s.  Coarse (dp = 0.01 m): with
+# the film under it the block rises (measured 39 mm; the bound, 20 mm, is
+# well inside the experiment's rise); without it nothing presses on its
+# bottom face and it stays down (measured 0.7 um; bound 1 mm).
+QT="--set dp=0.01 --set time.end=0.3 --set pipeline.output[3]=null"
+QS='pipeline.rates[5]={"stage":"fsi.seepage","kernel":"wendland"}'
+run "fsi/seepage: resting block run" "$SD" run cases/qiu_floating.json --out "$TMP/qs" --quiet $QT --set "$QS"
+run "fsi/seepage: no film run" "$SD" run cases/qiu_floating.json --out "$TMP/qn" --quiet $QT
+run "fsi/seepage: the film lifts the block off the floor" "$PY" - "$TMP/qs" "$TMP/qn" <<'PYEOF'
+import csv, sys
+def rise(d):
+    rows = list(csv.DictReader(open(d + "/bodies.csv")))
+    assert abs(float(rows[-1]["t"]) - 0.3) < 1e-9, rows[-1]
+    return float(rows[-1]["z"]) - float(rows[0]["z"])
+film, none = rise(sys.argv[1]), rise(sys.argv[2])
+assert film > 0.02, film
+assert abs(none) < 1e-3, none
+PYEOF
 
 echo
 echo "$pass passed, $failn failed"
