@@ -13,7 +13,8 @@ with the chosen settings (default "0.01", the table's own; a finer one, e.g.
 chosen settings (default "0.04 0.03 0.02"; from 0.02 m an hour or more on
 2 cores, checkpointed, going on from its checkpoint with REUSE=1);
 CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
-"0.04").
+"0.04"); CHOICE_QIU_DPS: the Qiu floating block's, with and without
+fsi.seepage (default "0.0067 0.005").
 """
 import csv
 import json
@@ -31,7 +32,8 @@ from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
-    ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"))}
+    ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"),
+    ("CHOICE_QIU_DPS", "0.0067 0.005"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -61,6 +63,8 @@ CANELAS_SETTINGS = {
     "case": ("as the case (unclamped, alpha 0.1)", []),
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
     "clamp_a02": ("the paper's clamp, alpha 0.02", CANELAS_CHOSEN),
+    # fsi.seepage appended as rates[5], before the coupling's own --set move the stages up
+    "clamp_a02_seep": ("the clamp, alpha 0.02, fsi.seepage", CANELAS_CHOSEN + ["pipeline.rates[5]=fsi.seepage"]),
 }
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 
@@ -191,9 +195,17 @@ w("wall layer at the end / removed by the domain. The case's own settings and th
 w("at dp = %s m in the first rows, for comparison (the coupling section has the case's at every dp)." % dp0)
 w()
 w("*Lifted*: the cube's centre's highest rise above its start over the data's span: water under it.")
+w("*Tipped*: its largest rotation from its start over that span (degrees).")
 w()
-w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | in walls / lost |")
-w("|---|---|---|---|---|---|---|---|---|---|")
+w("*fsi.seepage* (the rows so named; `%s` before the coupling's own `--set`):" % CANELAS_SETTINGS["clamp_a02_seep"][1][-1])
+w("the pressure of the water in the film under a body resting on a wall, which none of the")
+w("couplings resolves (the cube's and the floor's particles leave no room for a fluid particle")
+w("between them): Laplace's equation over the contact patch with the fluid's pressure at the")
+w("patch's rim, and the air's 0 where the rim is dry (plugins/fsi/fsi_seepage.c). It acts between")
+w("the body and the wall only, and fades out as the body lifts off.")
+w()
+w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
+w("|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def lifted(d):
@@ -202,10 +214,18 @@ def lifted(d):
     return z[t <= DATA_END].max() - z[0]
 
 
+def tipped(d):
+    """The cube's largest rotation (degrees) from its start while t <= the data's end."""
+    t, qw = body_track(d, "qw")
+    return math.degrees(2 * math.acos(min(1.0, abs(qw[t <= DATA_END]).min())))
+
+
 # (settings, coupling, dp): the case's own and the paper's clamp alone at the
 # first dp, beside the chosen settings with each coupling there and at every dp with DBC.
 rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) for c in ("mdbc", "potential")] \
-    + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()]
+    + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 for which, key, dp in rows:
@@ -225,13 +245,13 @@ for which, key, dp in rows:
         rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
         if key == "dbc":
             tracks.append((which, "%s, dp %s" % (slabel, dp), d))
-        if which == "clamp_a02":
-            chosen_by_coupling.setdefault(key, []).append((dp, float(rms.split()[0])))
+        if which.startswith("clamp_a02"):
+            chosen_by_coupling.setdefault((which, key), []).append((dp, float(rms.split()[0])))
     elif long_run and (ck := checkpoint_state(d)):  # an hour-long run not finished: how far it has come
         st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
-    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s |" % (
+    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s | %s |" % (
         slabel, label, dp, st, wall, rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
-        in_walls(d, summary(d).get("n_lost")) if rms else ""))
+        "%.0f" % tipped(d) if rms else "", in_walls(d, summary(d).get("n_lost")) if rms else ""))
 w()
 
 
@@ -261,7 +281,9 @@ def case_rms_by_dp(key):
     return dict(re.findall(r"dp ([0-9.]+): ([0-9.]+) m", row[2])) if row else {}
 
 
-for key, rms_at in chosen_by_coupling.items():
+for (which, key), rms_at in chosen_by_coupling.items():
+    if which != "clamp_a02":
+        continue
     case_rms = case_rms_by_dp(key)
     both = [(dp, r, float(case_rms[dp])) for dp, r in rms_at if dp in case_rms]
     if both:
@@ -298,40 +320,90 @@ def cube_lane(d, times):
     return out
 
 
-lane_runs = [(label, d) for which, label, d in tracks if which == "clamp_a02"]
+# the finest DBC run with the chosen settings, without and with the film under the cube
+lane_runs = [[(label, d) for which, label, d in tracks if which == k][-1:] for k in ("clamp_a02", "clamp_a02_seep")]
+lane_runs = [r[0] for r in lane_runs if r]
 if lane_runs:
-    label, d = lane_runs[-1]  # the finest run with the chosen settings
+    w("The cube once it slides: the flow in its lane, 0.1-0.4 m upstream of its centre, against its")
+    w("own speed; the experiment's cube reaches about 2 m/s by t = 1.3 s (the data's slope).")
+    w("*Slip if dry underneath*: the relative speed at which a drag 0.5 rho Cd L d u^2 (Cd = %g, the" % CD_CUBE)
+    w("order of a bluff body's) balances the floor's friction mu M g (mu = %.2f) with no water under" % MU_FLOOR)
+    w("the cube (it rests on the floor; the floor's and the cube's particles leave no room for any);")
+    w("*with water under it*: the same with the buoyancy of the lane's depth taken off the weight, as")
+    w("water seeping under a real cube would give, and as fsi.seepage models.")
+    w()
+for label, d in lane_runs:
     lane = cube_lane(d, (1.0, 1.2, 1.4))
-    if lane:
-        w("The cube once it slides (%s): the flow in its lane, 0.1-0.4 m upstream of its centre," % label)
-        w("against its own speed; the experiment's cube reaches about 2 m/s by t = 1.3 s (the data's")
-        w("slope). *Slip if dry underneath*: the relative speed at which a drag 0.5 rho Cd L d u^2")
-        w("(Cd = %g, the order of a bluff body's) balances the floor's friction mu M g (mu = %.2f) with" % (
-            CD_CUBE, MU_FLOOR))
-        w("no water under the cube, as in these runs (it rests on the floor, the floor's and the")
-        w("cube's particles leave no room for any); *with water under it*: the same with the buoyancy")
-        w("of the lane's depth taken off the weight, as water seeping under a real cube would give.")
-        w()
-        w("| t (s) | cube speed (m/s) | flow speed (m/s) | flow depth d (m) | slip (m/s) | slip if dry underneath | with water under it |")
-        w("|---|---|---|---|---|---|---|")
-        nearer = []  # per time: True where the slip is nearer (in ratio) the dry estimate
-        for t, uc, uf, dep in lane:
-            drag = 0.5 * 1000 * CD_CUBE * CUBE_L * dep  # N per (m/s)^2
-            dry = (MU_FLOOR * CUBE_M * 9.81 / drag) ** 0.5
-            wet_w = max(CUBE_M * 9.81 - 1000 * 9.81 * CUBE_L ** 2 * min(dep, CUBE_L), 0)
-            wet = (MU_FLOOR * wet_w / drag) ** 0.5
-            slip = uf - uc
-            if slip > 0 and wet > 0:
-                nearer.append(abs(math.log(slip / dry)) < abs(math.log(slip / wet)))
-            w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f |" % (t, uc, uf, dep, slip, dry, wet))
-        w()
-        w("Cd is known to a factor of about 2, which moves both estimates by a factor of 1.4: the")
-        w("estimates can tell the two apart, not more. Here the slip is nearer the %s estimate at %d of %d" % (
-            "dry" if sum(nearer) * 2 >= len(nearer) else "wet", max(sum(nearer), len(nearer) - sum(nearer)),
-            len(nearer)))
-        w("times: %s" % ("the cube is held by friction on most of its weight, as if no water were under it."
-                         if sum(nearer) * 2 >= len(nearer) else "the friction holding it is less than its weight's."))
-        w()
+    if not lane:
+        continue
+    w("%s:" % label)
+    w()
+    w("| t (s) | cube speed (m/s) | flow speed (m/s) | flow depth d (m) | slip (m/s) | slip if dry underneath | with water under it |")
+    w("|---|---|---|---|---|---|---|")
+    nearer = []  # per time: True where the slip is nearer (in ratio) the dry estimate
+    for t, uc, uf, dep in lane:
+        drag = 0.5 * 1000 * CD_CUBE * CUBE_L * dep  # N per (m/s)^2
+        dry = (MU_FLOOR * CUBE_M * 9.81 / drag) ** 0.5
+        wet_w = max(CUBE_M * 9.81 - 1000 * 9.81 * CUBE_L ** 2 * min(dep, CUBE_L), 0)
+        wet = (MU_FLOOR * wet_w / drag) ** 0.5
+        slip = uf - uc
+        if slip > 0 and wet > 0:
+            nearer.append(abs(math.log(slip / dry)) < abs(math.log(slip / wet)))
+        w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.2f | %.2f |" % (t, uc, uf, dep, slip, dry, wet))
+    w()
+    w("The slip is nearer the %s estimate at %d of %d times: %s" % (
+        "dry" if sum(nearer) * 2 >= len(nearer) else "wet", max(sum(nearer), len(nearer) - sum(nearer)),
+        len(nearer), "the cube is held by friction on most of its weight, as if no water were under it."
+        if sum(nearer) * 2 >= len(nearer) else "the friction holding it is less than its weight's."))
+    w()
+if lane_runs:
+    w("Cd is known to a factor of about 2, which moves both estimates by a factor of 1.4: the")
+    w("estimates can tell the two apart, not more.")
+    w()
+
+# The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
+QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\"}"]
+QIU_DATA = os.path.join(DATA, "qiu-2017", "floating_block_z.csv")
+w("### Water under a resting body: the Qiu floating block with fsi.seepage")
+w()
+w("qiu_floating.json (mDBC body particles, Wendland) as shipped and with `%s`: the block" % QIU_SEEP[0])
+w("(relative density 0.8) starts on the floor of a tank with 52 mm of water and, in the")
+w("experiment, rises to float. Its centre's z(t) against the data (compare_track.py).")
+w()
+w("| settings | dp (m) | status | wall s | threads | z(t) RMS vs data (m) | highest z (m) |")
+w("|---|---|---|---|---|---|---|")
+qiu_tracks, qiu_rms = [], {}
+for dp in SEL["CHOICE_QIU_DPS"].split():
+    for lab, sets in (("as the case", []), ("fsi.seepage", QIU_SEEP)):
+        d = run("qiu_floating", "qiu_floating_%s_dp%s" % ("seep" if sets else "case", dp), ["dp=%s" % dp] + sets)
+        st, wall, _ = status(d)
+        rms, top = "", ""
+        if st == "done":
+            rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d, QIU_DATA,
+                                           "z"]).decode().strip()
+            top = "%.4f" % body_track(d, "z")[1].max()
+            qiu_tracks.append(("%s, dp %s" % (lab, dp), d))
+            qiu_rms[(lab, dp)] = float(rms.split()[0])
+        w("| %s | %s | %s | %.0f | %s | %s | %s |" % (lab, dp, st, wall, summary(d).get("threads", ""), rms, top))
+w()
+
+
+def qiu_plot(png):
+    fig, ax = subplots(figsize=(7, 3.6))
+    rows = list(csv.DictReader(open(QIU_DATA)))
+    ax.plot([float(r["t_s"]) for r in rows], [float(r["z_m"]) for r in rows], "ko", ms=3, label="experiment")
+    for label, d in qiu_tracks:
+        t, z = body_track(d, "z")
+        ax.plot(t, z, lw=1, label=label)
+    label_axes(ax, "t (s)", "z of the block's centre (m)", "Qiu floating block released from the floor", 7)
+    doc.figure(fig, IMG, png, "the Qiu block with and without fsi.seepage")
+
+
+if qiu_tracks:
+    qiu_plot("choices_qiu.png")
+    w("Without the film the block stays on the floor: the water above it presses it down and")
+    w("nothing presses up on its bottom face. With it the block rises as in the experiment.")
+    w()
 
 # SPHERIC Test 2's front is late too (the fluid section: P1 peaks late); it already runs
 # alpha 0.02 (Wendland, mDBC walls), so the clamp is what is left to try. sph.eos is rates[2].
@@ -385,11 +457,18 @@ if sph_done:
 else:
     w("| not run | | | | | | | | |")
 w()
-chosen_rms = chosen_by_coupling.get("dbc", [])
-at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
-doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), the paper's clamp and alpha 0.02",
-           "RMS <= %g m at dp <= 0.02 m; three resolutions" % CANELAS_RMS_TARGET,
-           "; ".join("dp %s: %.3f m" % x for x in chosen_rms) or "-",
-           ("met" if min(at_02) <= CANELAS_RMS_TARGET else "NOT met") if at_02 else "not run at dp 0.02 m")
+for which in ("clamp_a02", "clamp_a02_seep"):
+    chosen_rms = chosen_by_coupling.get((which, "dbc"), [])
+    at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
+    doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), %s" % CANELAS_SETTINGS[which][0],
+               "RMS <= %g m at dp <= 0.02 m; three resolutions" % CANELAS_RMS_TARGET,
+               "; ".join("dp %s: %.3f m" % x for x in chosen_rms) or "-",
+               ("met" if min(at_02) <= CANELAS_RMS_TARGET else "NOT met") if at_02 else "not run at dp 0.02 m")
+for dp in SEL["CHOICE_QIU_DPS"].split():
+    if ("fsi.seepage", dp) in qiu_rms:
+        doc.target("qiu_floating z(t), mDBC body particles with fsi.seepage (dp %s m)" % dp,
+                   "RMS stated at two resolutions (no bound)",
+                   "%.4f m (as the case: %s)" % (qiu_rms[("fsi.seepage", dp)], "%.4f m" % qiu_rms[("as the case", dp)]
+                                                 if ("as the case", dp) in qiu_rms else "not run"), "stated")
 doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
