@@ -262,7 +262,7 @@ def track_plot(png):
         t, x = body_track(d, "x")
         ax.plot(t, x - 3.5, lw=1, label=label)
     label_axes(ax, "t (s)", "x of the cube's centre from the gate (m)",
-               "canelas1, DBC body particles: the case's settings and the paper's clamp", 6)
+               "canelas1, DBC body particles: the fluid's settings and fsi.seepage", 6)
     doc.figure(fig, IMG, png, "canelas1 with the chosen settings")
 
 
@@ -288,6 +288,14 @@ for (which, key), rms_at in chosen_by_coupling.items():
     both = [(dp, r, float(case_rms[dp])) for dp, r in rms_at if dp in case_rms]
     if both:
         w("%s, against the case's settings (the coupling section's row): %s." % (
+            CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
+                dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
+        w()
+for key in CANELAS_COUPLINGS:
+    without = dict(chosen_by_coupling.get(("clamp_a02", key), []))
+    both = [(dp, r, without[dp]) for dp, r in chosen_by_coupling.get(("clamp_a02_seep", key), []) if dp in without]
+    if both:
+        w("%s with fsi.seepage, against the same settings without it: %s." % (
             CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
                 dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
         w()
