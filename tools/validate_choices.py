@@ -59,12 +59,16 @@ CANELAS_CHOSEN = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02"
 CUBE_DATA = [(float(r["t_s"]), float(r["x_m"]))
              for r in csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv")))]
 DATA_END = max(t for t, _ in CUBE_DATA)
+H_OVER_DP_3D = json.load(open("cases/canelas1.json"))["physics"]["h_over_dp"]
 CANELAS_SETTINGS = {
     "case": ("as the case (unclamped, alpha 0.1)", []),
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
     "clamp_a02": ("the paper's clamp, alpha 0.02", CANELAS_CHOSEN),
     # fsi.seepage appended as rates[5], before the coupling's own --set move the stages up
     "clamp_a02_seep": ("the clamp, alpha 0.02, fsi.seepage", CANELAS_CHOSEN + ["pipeline.rates[5]=fsi.seepage"]),
+    # the film's rim sampled h off the wall and the face, where DBC particles hold the fluid
+    "clamp_a02_seep_h": ("the clamp, alpha 0.02, fsi.seepage, rim at h", CANELAS_CHOSEN + [
+        "pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":%r}" % H_OVER_DP_3D]),
 }
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 
@@ -202,7 +206,10 @@ w("the pressure of the water in the film under a body resting on a wall, which n
 w("couplings resolves (the cube's and the floor's particles leave no room for a fluid particle")
 w("between them): Laplace's equation over the contact patch with the fluid's pressure at the")
 w("patch's rim, and the air's 0 where the rim is dry (plugins/fsi/fsi_seepage.c). It acts between")
-w("the body and the wall only, and fades out as the body lifts off.")
+w("the body and the wall only, and fades out as the body lifts off. *Rim at h*: the rim's pressure")
+w("sampled h off the wall and the face (`rim_offset`) instead of dp/2: DBC floors and bodies hold")
+w("the fluid about h off their particles (the front flies 2-3 dp above a DBC floor), so at dp/2")
+w("a DBC rim can read wet water as dry; dp/2 is where the fluid sits against mDBC ones.")
 w()
 w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -225,7 +232,8 @@ def tipped(d):
 rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
-    + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")]
+    + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")] \
+    + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()[:2]]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 for which, key, dp in rows:
@@ -291,14 +299,16 @@ for (which, key), rms_at in chosen_by_coupling.items():
             CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
                 dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
         w()
-for key in CANELAS_COUPLINGS:
-    without = dict(chosen_by_coupling.get(("clamp_a02", key), []))
-    both = [(dp, r, without[dp]) for dp, r in chosen_by_coupling.get(("clamp_a02_seep", key), []) if dp in without]
-    if both:
-        w("%s with fsi.seepage, against the same settings without it: %s." % (
-            CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
-                dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
-        w()
+for which in ("clamp_a02_seep", "clamp_a02_seep_h"):
+    for key in CANELAS_COUPLINGS:
+        without = dict(chosen_by_coupling.get(("clamp_a02", key), []))
+        both = [(dp, r, without[dp]) for dp, r in chosen_by_coupling.get((which, key), []) if dp in without]
+        if both:
+            w("%s with %s, against the same settings without it: %s." % (
+                CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0].split(", ", 2)[2],
+                "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1))
+                          for dp, r, c in both)))
+            w()
 # What holds the cube back once it slides: the flow in its lane against its own speed.
 CUBE_L, CUBE_M = 0.15, 800 * 0.15 ** 3  # m, kg (canelas1.json)
 MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the two materials')
@@ -371,6 +381,8 @@ if lane_runs:
 
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
 QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\"}"]
+QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":%r}" % (
+    json.load(open("cases/qiu_floating.json"))["physics"]["h_over_dp"])]
 QIU_DATA = os.path.join(DATA, "qiu-2017", "floating_block_z.csv")
 w("### Water under a resting body: the Qiu floating block with fsi.seepage")
 w()
@@ -381,9 +393,13 @@ w()
 w("| settings | dp (m) | status | wall s | threads | z(t) RMS vs data (m) | highest z (m) |")
 w("|---|---|---|---|---|---|---|")
 qiu_tracks, qiu_rms = [], {}
+qiu_dp0 = SEL["CHOICE_QIU_DPS"].split()[0]
 for dp in SEL["CHOICE_QIU_DPS"].split():
-    for lab, sets in (("as the case", []), ("fsi.seepage", QIU_SEEP)):
-        d = run("qiu_floating", "qiu_floating_%s_dp%s" % ("seep" if sets else "case", dp), ["dp=%s" % dp] + sets)
+    for lab, key, sets in (("as the case", "case", []), ("fsi.seepage", "seep", QIU_SEEP),
+                           ("fsi.seepage, rim at h", "seep_h", QIU_SEEP_H)):
+        if key == "seep_h" and dp != qiu_dp0:
+            continue
+        d = run("qiu_floating", "qiu_floating_%s_dp%s" % (key, dp), ["dp=%s" % dp] + sets)
         st, wall, _ = status(d)
         rms, top = "", ""
         if st == "done":
@@ -465,7 +481,7 @@ if sph_done:
 else:
     w("| not run | | | | | | | | |")
 w()
-for which in ("clamp_a02", "clamp_a02_seep"):
+for which in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h"):
     chosen_rms = chosen_by_coupling.get((which, "dbc"), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
     doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), %s" % CANELAS_SETTINGS[which][0],

@@ -32,9 +32,9 @@
  *    neighbours (r, the sphere's reach to the face, where one is
  *    missing): the areas of a box's face sum to the face's area;
  *  - a sphere with a neighbour missing is on the rim: its pressure is the
- *    fluid's just outside the rim (dp/2 off the wall and past the face's
- *    open edges), interpolated with the kernel (sph_interp.h), each
- *    particle's pressure carried to the face point X = c - r n along the
+ *    fluid's just outside the rim (`rim_offset`, dp/2, off the wall and
+ *    past the face's open edges), interpolated with the kernel (sph_interp.h),
+ * each particle's pressure carried to the face point X = c - r n along the
  *    hydrostatic gradient rho0 g (`hydrostatic`), times a wetness
  *    min(1, S0 / cover) that fades it to the air's 0 where the fluid is
  *    absent; suction is clipped at 0 (the film opens to the air);
@@ -65,7 +65,7 @@
 
 typedef struct seep {
   int kernel, hydrostatic;
-  double gap, cover;
+  double gap, cover, rim_offset;
   sd_kernel k;
   size_t cap;     /* per-body scratch, for the body with the most spheres */
   int *slot;      /* sphere (body-local) -> patch index, or -1 */
@@ -86,6 +86,8 @@ static const sd_option seep_options[] = {
       SD_OPT_DOUBLE, offsetof(seep, gap), 2, 0.05, 10, 0, NULL, {0}},
     {"cover", "kernel sum sum V W of the fluid at a rim point above which it counts as wet", "1",
       SD_OPT_DOUBLE, offsetof(seep, cover), 0.05, 1e-6, 1, 0, NULL, {0}},
+    {"rim_offset", "the rim's sample point: this far off the wall and past the face's open edges", "dp",
+      SD_OPT_DOUBLE, offsetof(seep, rim_offset), 0.5, 0, 4, 0, NULL, {0}},
     {"hydrostatic", "carry each fluid particle's pressure to the rim point along rho0 g", "",
       SD_OPT_BOOL, offsetof(seep, hydrostatic), 1, 0, 1, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
@@ -254,16 +256,19 @@ static void patch_grid(seep *s, const sd_sim *sim, const sd_body *b,
     s->area[i] = (ext[0] + ext[1]) * (ext[2] + ext[3]);
     s->rim[i] = nb[0] < 0 || nb[1] < 0 || nb[2] < 0 || nb[3] < 0;
     /* A rim sphere samples the water where the fluid's first particles
-     * sit: dp/2 off the wall, dp/2 past the face's edge on each open
+     * sit: rim_offset off the wall and past the face's edge on each open
      * side (at the face point itself most of the kernel's support is
-     * wall and body, and the sum would read wet water as half dry). */
+     * wall and body, and the sum would read wet water as half dry).  The
+     * default dp/2 is where they sit against mDBC walls and bodies; DBC
+     * ones hold them about h off. */
+    const double off = s->rim_offset * sim->dp;
     double *X = s->probe + 3 * i;
     for (int d = 0; d < 3; d++)
-      X[d] = c[d] + (0.5 * sim->dp - r) * n[d];
+      X[d] = c[d] + (off - r) * n[d];
     for (int q = 0; q < 4; q++)
       if (nb[q] < 0)
         for (int d = 0; d < 3; d++)
-          X[d] += (q % 2 ? -1 : 1) * (r + 0.5 * sim->dp) * dir[q / 2][d];
+          X[d] += (q % 2 ? -1 : 1) * (r + off) * dir[q / 2][d];
   }
 }
 

@@ -35,7 +35,7 @@ typedef struct scene {
  * x < -L/2 when one_side; hydrostatic pressure; the box's clump: NB^3
  * lattice of spacing a = DP, radius a (the clump's P(dim, R = 1)), only
  * the surface spheres, its bottom spheres `lift` above touching. */
-static void build(scene *S, int one_side, double lift) {
+static void build(scene *S, int one_side, double lift, const char *options) {
   memset(S, 0, sizeof *S);
   sd_sim *sim = &S->sim;
   sim->dim = 3;
@@ -103,7 +103,7 @@ static void build(scene *S, int one_side, double lift) {
   S->st = sd_stage_find("fsi.seepage");
   assert_non_null(S->st);
   S->priv = calloc(1, S->st->priv_size);
-  cJSON *o = cJSON_Parse("{}");
+  cJSON *o = cJSON_Parse(options);
   sd_error e = {0};
   assert_int_equal(sd_options_apply(S->st->options, o, "t", NULL, S->priv, &e),
                    0);
@@ -136,21 +136,26 @@ static void teardown(scene *S) {
   cJSON_Delete(sim->case_json);
 }
 
-/* Water all round: F = rho0 g H L^2 upwards, nothing else. */
+/* Water all round: F = rho0 g H L^2 upwards, nothing else, wherever the
+ * rim is sampled (every particle's pressure carried to the wall is
+ * rho0 g H). */
 static void film_carries_the_bottom_pressure(void **state) {
   (void)state;
-  scene S;
-  build(&S, 0, 0);
-  const sd_body *b = &S.sim.bodies.b[0];
-  const double full = 1000 * 9.81 * DEPTH * S.L * S.L;
-  if (fabs(b->f_fluid[2] - full) > 1e-9 * full)
-    fail_msg("film force %.12g N, rho0 g H L^2 = %.12g N", b->f_fluid[2], full);
-  for (int d = 0; d < 3; d++) {
-    assert_true(fabs(b->t_fluid[d]) < 1e-9 * full * S.L);
-    if (d < 2)
-      assert_true(fabs(b->f_fluid[d]) < 1e-9 * full);
+  for (int v = 0; v < 2; v++) {
+    scene S;
+    build(&S, 0, 0, v ? "{\"rim_offset\": 1.7320508}" : "{}");
+    const sd_body *b = &S.sim.bodies.b[0];
+    const double full = 1000 * 9.81 * DEPTH * S.L * S.L;
+    if (fabs(b->f_fluid[2] - full) > 1e-9 * full)
+      fail_msg("film force %.12g N, rho0 g H L^2 = %.12g N", b->f_fluid[2],
+               full);
+    for (int d = 0; d < 3; d++) {
+      assert_true(fabs(b->t_fluid[d]) < 1e-9 * full * S.L);
+      if (d < 2)
+        assert_true(fabs(b->f_fluid[d]) < 1e-9 * full);
+    }
+    teardown(&S);
   }
-  teardown(&S);
 }
 
 /* Water upstream (x < 0) only: the film is wet at that edge and open to
@@ -159,7 +164,7 @@ static void film_carries_the_bottom_pressure(void **state) {
 static void one_wet_side_tilts(void **state) {
   (void)state;
   scene S;
-  build(&S, 1, 0);
+  build(&S, 1, 0, "{}");
   const sd_body *b = &S.sim.bodies.b[0];
   const double full = 1000 * 9.81 * DEPTH * S.L * S.L;
   const double F = b->f_fluid[2], Ty = b->t_fluid[1];
@@ -180,7 +185,7 @@ static void film_fades_as_the_box_lifts(void **state) {
   const double lifts[] = {0.5 * DP, 1.5 * DP, 2.01 * DP}, share[] = {1, 0.5, 0};
   for (int i = 0; i < 3; i++) {
     scene S;
-    build(&S, 0, lifts[i]);
+    build(&S, 0, lifts[i], "{}");
     const double F = S.sim.bodies.b[0].f_fluid[2];
     const double full = 1000 * 9.81 * (DEPTH - lifts[i]) * S.L * S.L;
     if (fabs(F - share[i] * full) > 1e-9 * full)
