@@ -79,6 +79,15 @@ const char *sd_sim_instance_path(const sd_sim *sim, const void *priv) {
   return in ? in->path : "";
 }
 
+int sd_sim_rates_index(const sd_sim *sim, const char *name, const void *priv) {
+  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
+    const sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
+    if (name ? strcmp(in->stage->name, name) == 0 : in->priv == priv)
+      return k;
+  }
+  return -1;
+}
+
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...) {
   if (sim->err.code)
     return sim->err.code;

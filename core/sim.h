@@ -128,6 +128,11 @@ int sd_sim_count_flag(const sd_sim *sim, unsigned flag,
  *  ("" if none), for messages. */
 const char *sd_sim_instance_path(const sd_sim *sim, const void *priv);
 
+/** Position in pipeline.rates of the instance owning priv (name NULL) or
+ *  of the first stage called name; -1 if absent.  For stages at init that
+ *  must run before or after another. */
+int sd_sim_rates_index(const sd_sim *sim, const char *name, const void *priv);
+
 /** Record a failure during run(); returns code. */
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -124,6 +124,21 @@ def front(d):
     return np.polyfit(P[fit, 0], P[fit, 1], 1)[0], "%.2f" % hit[0] if len(hit) else "> 1"
 
 
+QIU_DATA = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}  # in qiu-2017/
+
+
+def qiu_data(data_dir, case):
+    """The path of a Qiu case's digitized z(t)."""
+    return os.path.join(data_dir, "qiu-2017", QIU_DATA[case])
+
+
+def qiu_track(d, data_dir, case):
+    """compare_track.py on a Qiu run: RMS of z(t) against the data (the string
+    the tool prints)."""
+    return subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
+                                    qiu_data(data_dir, case), "z"]).decode().strip()
+
+
 def canelas1_track(d, data_dir, lag_d):
     """compare_track.py on a canelas1 run: RMS of x(t) against the data, the
     lag (by a move of lag_d metres) and the RMS with the lag removed

@@ -27,7 +27,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, body_track, \
-    canelas1_track, checkpoint_state, front, in_walls, status, summary  # noqa: E402
+    canelas1_track, checkpoint_state, front, in_walls, qiu_data, qiu_track, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -383,7 +383,6 @@ if lane_runs:
 QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\"}"]
 QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":%r}" % (
     json.load(open("cases/qiu_floating.json"))["physics"]["h_over_dp"])]
-QIU_DATA = os.path.join(DATA, "qiu-2017", "floating_block_z.csv")
 w("### Water under a resting body: the Qiu floating block with fsi.seepage")
 w()
 w("qiu_floating.json (mDBC body particles, Wendland) as shipped and with `%s`: the block" % QIU_SEEP[0])
@@ -403,8 +402,7 @@ for dp in SEL["CHOICE_QIU_DPS"].split():
         st, wall, _ = status(d)
         rms, top = "", ""
         if st == "done":
-            rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d, QIU_DATA,
-                                           "z"]).decode().strip()
+            rms = qiu_track(d, DATA, "qiu_floating")
             top = "%.4f" % body_track(d, "z")[1].max()
             qiu_tracks.append(("%s, dp %s" % (lab, dp), d))
             qiu_rms[(lab, dp)] = float(rms.split()[0])
@@ -414,7 +412,7 @@ w()
 
 def qiu_plot(png):
     fig, ax = subplots(figsize=(7, 3.6))
-    rows = list(csv.DictReader(open(QIU_DATA)))
+    rows = list(csv.DictReader(open(qiu_data(DATA, "qiu_floating"))))
     ax.plot([float(r["t_s"]) for r in rows], [float(r["z_m"]) for r in rows], "ko", ms=3, label="experiment")
     for label, d in qiu_tracks:
         t, z = body_track(d, "z")

@@ -36,8 +36,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, CANELAS_TANK, COUPLINGS, HERE, Runs, body_track, \
-    canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, status, summary  # noqa: E402
+from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, CANELAS_TANK, COUPLINGS, HERE, QIU_DATA, Runs, \
+    body_track, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, qiu_data, qiu_track, \
+    status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 # What this page runs: each selection from the environment, or its default.
@@ -558,7 +559,6 @@ if not qiu_dps:
 # (case, coupling, dp, start): DBC body particles at the first dp only (they float the sinking
 # cube); the floating block also started one dp above the floor, a layer of water under it.
 QIU_BLOCK_Z = 0.012  # qiu_floating.json: the block's centre resting on the floor
-QIU_DATA = {"qiu_sinking": "sinking_cube_z.csv", "qiu_floating": "floating_block_z.csv"}
 qiu_rows = [(case, key, dp, "floor") for case in ("qiu_sinking", "qiu_floating") for dp in qiu_dps
             for key in ("mdbc", "dbc") if key == "mdbc" or dp == qiu_dps[0]]
 if qiu_dps:
@@ -566,7 +566,6 @@ if qiu_dps:
 qiu_figs = {}  # case -> [(dp, RMS in m or None)] of the mDBC runs from the floor
 qiu_tracks = {}  # case -> [(label, run dir)] of the runs that have a track
 for case, key, dp, start in qiu_rows:
-    data = QIU_DATA[case]
     label, sets = VARIANTS[key]
     if start == "lifted":
         label += ", one dp of water under the block"
@@ -576,8 +575,7 @@ for case, key, dp, start in qiu_rows:
     st, wall, _ = status(d)
     rms = ""
     if st in ("done", "interrupted"):
-        rms = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
-                                       os.path.join(DATA, "qiu-2017", data), "z"]).decode().strip()
+        rms = qiu_track(d, DATA, case)
     w("| %s | %s | %s | %s | %.0f | %s |" % (case, label, dp, st, wall, rms))
     if rms:
         qiu_tracks.setdefault(case, []).append(("%s, dp %s" % (label, dp), d))
@@ -591,7 +589,7 @@ def qiu_plot(png):
     cases = [c for c in QIU_DATA if c in qiu_tracks]
     fig, axs = subplots(1, len(cases), figsize=(5.5 * len(cases), 3.6), squeeze=False)
     for ax, case in zip(axs[0], cases):
-        rows = list(csv.DictReader(open(os.path.join(DATA, "qiu-2017", QIU_DATA[case]))))
+        rows = list(csv.DictReader(open(qiu_data(DATA, case))))
         ax.plot([float(r["t_s"]) for r in rows], [1e3 * float(r["z_m"]) for r in rows], "ko",
                 ms=4, label="experiment")
         for label, d in qiu_tracks[case]:

@@ -63,17 +63,6 @@ static const sd_option mdbc_options[] = {
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
-/* Position in the rates pipeline of this instance (name NULL) or of the
- * first stage called name; -1 if absent. */
-static int rates_index(const sd_sim *sim, const char *name, const void *priv) {
-  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
-    const sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
-    if (name ? strcmp(in->stage->name, name) == 0 : in->priv == priv)
-      return k;
-  }
-  return -1;
-}
-
 /* wall.ghost: each wall particle's vector to its mirror through the faces
  * of the entry that made it (found by id, sd_geom_first_id(); the store
  * carries ids through every sort). */
@@ -131,8 +120,8 @@ static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
                         "the bodies boundary particles (add "
                         "fsi.boundary_particles, or set \"on\": \"walls\")",
                         sd_sim_instance_path(sim, priv));
-  const int me = rates_index(sim, NULL, priv),
-            eos = rates_index(sim, "sph.eos", priv);
+  const int me = sd_sim_rates_index(sim, NULL, priv),
+            eos = sd_sim_rates_index(sim, "sph.eos", priv);
   if (eos < 0 || eos < me)
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: boundary.mdbc must come before sph.eos in "

@@ -100,14 +100,8 @@ static int seep_init(sd_sim *sim, void *priv, sd_error *err) {
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: fsi.seepage: the case has no \"bodies\"", path);
   /* The rim's pressure is the fluid's of this evaluation: sph.eos first. */
-  int eos = 0;
-  for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
-    const sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
-    if (in->priv == priv)
-      break;
-    eos |= strcmp(in->stage->name, "sph.eos") == 0;
-  }
-  if (!eos)
+  const int eos = sd_sim_rates_index(sim, "sph.eos", priv);
+  if (eos < 0 || eos > sd_sim_rates_index(sim, NULL, priv))
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: fsi.seepage must come after sph.eos in "
                         "pipeline.rates (it reads the fluid's pressure)",
@@ -134,6 +128,14 @@ static void reserve(seep *s, size_t n) {
 
 static double dot3(const double a[3], const double b[3]) {
   return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+}
+
+/* The face point of a patch sphere (centre c, radius r, wall normal n):
+ * where its share of the face meets the film. */
+static void face_point(const double c[3], double r, const double n[3],
+                       double X[3]) {
+  for (int d = 0; d < 3; d++)
+    X[d] = c[d] - r * n[d];
 }
 
 /* The body's spheres in the 27 bins around x (body-local indices) into
@@ -282,7 +284,8 @@ static void patch_pressure(seep *s, const sd_sim *sim, const sd_body *b,
     if (!s->rim[i])
       continue;
     const double *c = pw + 3 * s->member[i], *n = s->nrm + 3 * i;
-    const double X[3] = {c[0] - r * n[0], c[1] - r * n[1], c[2] - r * n[2]};
+    double X[3];
+    face_point(c, r, n, X);
     double S0, Sp, Sx[3];
     sph_point_sums(sim, &s->k, s->probe + 3 * i, &S0, &Sp, Sx);
     double p = 0;
@@ -356,9 +359,8 @@ static int seep_run(sd_sim *sim, void *priv) {
       const double w = fmin(1.0, fmax(0.0, 2.0 * (1.0 - g / gmax)));
       const double *n = s->nrm + 3 * i, *c = pw + 3 * s->member[i];
       const double f = w * s->p[i] * s->area[i];
-      const double X[3] = {c[0] - b->pt_radius * n[0],
-                           c[1] - b->pt_radius * n[1],
-                           c[2] - b->pt_radius * n[2]};
+      double X[3];
+      face_point(c, b->pt_radius, n, X);
       const double F[3] = {f * n[0], f * n[1], f * n[2]};
       sd_body_add_fluid_load(b, X, F);
     }
