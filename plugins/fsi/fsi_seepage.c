@@ -161,14 +161,13 @@ static size_t near_spheres(const sd_bins *bins, const double x[3], size_t *out,
  * each (a clump's surface is a shell one sphere thick). */
 #define SEEP_NEAR_MAX 512
 
-/* The patch of body b: members, gaps, normals.  Returns its size. */
-static size_t find_patch(seep *s, const sd_sim *sim, const sd_body *b,
-                         const sd_bins *bins, double spacing, double gmax) {
-  const sd_bodies *B = &sim->bodies;
+/* The candidates of body b's patch: its spheres within gmax of a wall,
+ * with their gap and the nearest wall's normal.  Returns their number. */
+static size_t near_walls(seep *s, const sd_bodies *B, const sd_body *b,
+                         double gmax) {
   const double *pw = B->pts_world + 3 * b->pt0, r = b->pt_radius;
   size_t m = 0;
   for (size_t k = 0; k < b->npts; k++) {
-    s->slot[k] = -1;
     double best = INFINITY, nb[3] = {0, 0, 0};
     for (int w = 0; w < B->nwalls; w++) {
       double n[3];
@@ -178,9 +177,27 @@ static size_t find_patch(seep *s, const sd_sim *sim, const sd_body *b,
     }
     if (!(best < gmax))
       continue;
-    /* Faces the wall: no sphere of the body between it and the wall. */
+    s->member[m] = k;
+    s->gp[m] = best;
+    memcpy(s->nrm + 3 * m, nb, sizeof nb);
+    m++;
+  }
+  return m;
+}
+
+/* The patch of body b from its m candidates: those that face their wall
+ * (no sphere of the body between them and it), kept in order; slot[] set.
+ * Returns the patch's size. */
+static size_t find_patch(seep *s, const sd_sim *sim, const sd_body *b,
+                         const sd_bins *bins, double spacing, size_t m) {
+  const double *pw = sim->bodies.pts_world + 3 * b->pt0;
+  for (size_t k = 0; k < b->npts; k++)
+    s->slot[k] = -1;
+  size_t kept = 0;
+  for (size_t i = 0; i < m; i++) {
+    const size_t k = s->member[i];
+    const double *c = pw + 3 * k, *nb = s->nrm + 3 * i;
     int hidden = 0;
-    const double *c = pw + 3 * k;
     size_t near[SEEP_NEAR_MAX];
     const size_t nn = near_spheres(bins, c, near, SEEP_NEAR_MAX);
     for (size_t q = 0; q < nn; q++) {
@@ -195,13 +212,13 @@ static size_t find_patch(seep *s, const sd_sim *sim, const sd_body *b,
     }
     if (hidden)
       continue;
-    s->slot[k] = (int)m;
-    s->member[m] = k;
-    s->gp[m] = best;
-    memcpy(s->nrm + 3 * m, nb, sizeof nb);
-    m++;
+    s->slot[k] = (int)kept;
+    s->member[kept] = k;
+    s->gp[kept] = s->gp[i];
+    memmove(s->nrm + 3 * kept, nb, 3 * sizeof *nb);
+    kept++;
   }
-  return m;
+  return kept;
 }
 
 /* Neighbours in the contact's plane along the body's two axes most
@@ -339,6 +356,10 @@ static int seep_run(sd_sim *sim, void *priv) {
     const double *pw = B->pts_world + 3 * b->pt0;
     const double spacing = cbrt(b->pt_volume), cell = 1.6 * spacing;
     reserve(s, b->npts);
+    /* Away from every wall (a floating or falling body): no bins. */
+    size_t m = near_walls(s, B, b, gmax);
+    if (!m)
+      continue;
     double lo[3] = {INFINITY, INFINITY, INFINITY},
            hi[3] = {-INFINITY, -INFINITY, -INFINITY};
     for (size_t k = 0; k < b->npts; k++)
@@ -348,7 +369,7 @@ static int seep_run(sd_sim *sim, void *priv) {
       }
     sd_bins bins;
     sd_bins_build(&bins, pw, b->npts, lo, hi, cell);
-    const size_t m = find_patch(s, sim, b, &bins, spacing, gmax);
+    m = find_patch(s, sim, b, &bins, spacing, m);
     if (m) {
       patch_grid(s, sim, b, &bins, spacing, m);
       patch_pressure(s, sim, b, m);
