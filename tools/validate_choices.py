@@ -65,7 +65,8 @@ CANELAS_SETTINGS = {
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
     "clamp_a02": ("the paper's clamp, alpha 0.02", CANELAS_CHOSEN),
     # fsi.seepage appended as rates[5], before the coupling's own --set move the stages up
-    "clamp_a02_seep": ("the clamp, alpha 0.02, fsi.seepage", CANELAS_CHOSEN + ["pipeline.rates[5]=fsi.seepage"]),
+    "clamp_a02_seep": ("the clamp, alpha 0.02, fsi.seepage, rim at dp/2", CANELAS_CHOSEN + [
+        "pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":0.5}"]),
     # the film's rim sampled h off the wall and the face, where DBC particles hold the fluid
     "clamp_a02_seep_h": ("the clamp, alpha 0.02, fsi.seepage, rim at h", CANELAS_CHOSEN + [
         "pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":%r}" % H_OVER_DP_3D]),
@@ -201,15 +202,16 @@ w()
 w("*Lifted*: the cube's centre's highest rise above its start over the data's span: water under it.")
 w("*Tipped*: its largest rotation from its start over that span (degrees).")
 w()
-w("*fsi.seepage* (the rows so named; `%s` before the coupling's own `--set`):" % CANELAS_SETTINGS["clamp_a02_seep"][1][-1])
+w("*fsi.seepage* (the rows so named; `%s` before the coupling's own `--set`):" % CANELAS_SETTINGS["clamp_a02_seep_h"][1][-1])
 w("the pressure of the water in the film under a body resting on a wall, which none of the")
 w("couplings resolves (the cube's and the floor's particles leave no room for a fluid particle")
 w("between them): Laplace's equation over the contact patch with the fluid's pressure at the")
 w("patch's rim, and the air's 0 where the rim is dry (plugins/fsi/fsi_seepage.c). It acts between")
-w("the body and the wall only, and fades out as the body lifts off. *Rim at h*: the rim's pressure")
-w("sampled h off the wall and the face (`rim_offset`) instead of dp/2: DBC floors and bodies hold")
-w("the fluid about h off their particles (the front flies 2-3 dp above a DBC floor), so at dp/2")
-w("a DBC rim can read wet water as dry; dp/2 is where the fluid sits against mDBC ones.")
+w("the body and the wall only, and fades out as the body lifts off. *Rim at h* and *at dp/2*: where")
+w("the rim's pressure is sampled (`rim_offset`), that far off the wall and past the face. DBC floors")
+w("and bodies hold the fluid about h off their particles (the front flies 2-3 dp above a DBC floor),")
+w("so at dp/2 a DBC rim can read wet water as dry; dp/2 is where the fluid sits against mDBC ones.")
+w("h is the stage's default (it was dp/2 when the dp/2 rows were run: the same runs).")
 w()
 w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -233,7 +235,8 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")] \
-    + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()[:2]]
+    + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 for which, key, dp in rows:
@@ -380,24 +383,22 @@ if lane_runs:
     w()
 
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
-QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\"}"]
+QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":0.5}"]
 QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":%r}" % (
     json.load(open("cases/qiu_floating.json"))["physics"]["h_over_dp"])]
 w("### Water under a resting body: the Qiu floating block with fsi.seepage")
 w()
-w("qiu_floating.json (mDBC body particles, Wendland) as shipped and with `%s`: the block" % QIU_SEEP[0])
+w("qiu_floating.json (mDBC body particles, Wendland) as shipped and with `%s` (rim at h), or" % QIU_SEEP_H[0])
+w("`rim_offset` 0.5 (rim at dp/2): the block")
 w("(relative density 0.8) starts on the floor of a tank with 52 mm of water and, in the")
 w("experiment, rises to float. Its centre's z(t) against the data (compare_track.py).")
 w()
 w("| settings | dp (m) | status | wall s | threads | z(t) RMS vs data (m) | highest z (m) |")
 w("|---|---|---|---|---|---|---|")
 qiu_tracks, qiu_rms = [], {}
-qiu_dp0 = SEL["CHOICE_QIU_DPS"].split()[0]
 for dp in SEL["CHOICE_QIU_DPS"].split():
-    for lab, key, sets in (("as the case", "case", []), ("fsi.seepage", "seep", QIU_SEEP),
+    for lab, key, sets in (("as the case", "case", []), ("fsi.seepage, rim at dp/2", "seep", QIU_SEEP),
                            ("fsi.seepage, rim at h", "seep_h", QIU_SEEP_H)):
-        if key == "seep_h" and dp != qiu_dp0:
-            continue
         d = run("qiu_floating", "qiu_floating_%s_dp%s" % (key, dp), ["dp=%s" % dp] + sets)
         st, wall, _ = status(d)
         rms, top = "", ""
@@ -479,18 +480,21 @@ if sph_done:
 else:
     w("| not run | | | | | | | | |")
 w()
-for which in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h"):
-    chosen_rms = chosen_by_coupling.get((which, "dbc"), [])
+# the three resolutions: DBC with each setting, every coupling with the film's rim at h
+for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h")] \
+        + [("clamp_a02_seep_h", c) for c in ("mdbc", "potential")]:
+    chosen_rms = chosen_by_coupling.get((which, key), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
-    doc.target("canelas1 cube x(t), fsi.boundary_particles (DBC), %s" % CANELAS_SETTINGS[which][0],
+    doc.target("canelas1 cube x(t), %s, %s" % (CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0]),
                "RMS <= %g m at dp <= 0.02 m; three resolutions" % CANELAS_RMS_TARGET,
                "; ".join("dp %s: %.3f m" % x for x in chosen_rms) or "-",
                ("met" if min(at_02) <= CANELAS_RMS_TARGET else "NOT met") if at_02 else "not run at dp 0.02 m")
 for dp in SEL["CHOICE_QIU_DPS"].split():
-    if ("fsi.seepage", dp) in qiu_rms:
+    if ("fsi.seepage, rim at h", dp) in qiu_rms:
         doc.target("qiu_floating z(t), mDBC body particles with fsi.seepage (dp %s m)" % dp,
                    "RMS stated at two resolutions (no bound)",
-                   "%.4f m (as the case: %s)" % (qiu_rms[("fsi.seepage", dp)], "%.4f m" % qiu_rms[("as the case", dp)]
-                                                 if ("as the case", dp) in qiu_rms else "not run"), "stated")
+                   "%.4f m (rim at dp/2: %s; as the case: %s)" % (qiu_rms[("fsi.seepage, rim at h", dp)], *(
+                       "%.4f m" % qiu_rms[(k, dp)] if (k, dp) in qiu_rms else "not run"
+                       for k in ("fsi.seepage, rim at dp/2", "as the case"))), "stated")
 doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)

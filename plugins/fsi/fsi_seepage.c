@@ -32,7 +32,7 @@
  *    neighbours (r, the sphere's reach to the face, where one is
  *    missing): the areas of a box's face sum to the face's area;
  *  - a sphere with a neighbour missing is on the rim: its pressure is the
- *    fluid's just outside the rim (`rim_offset`, dp/2, off the wall and
+ *    fluid's just outside the rim (`rim_offset`, h, off the wall and
  *    past the face's open edges), interpolated with the kernel (sph_interp.h),
  * each particle's pressure carried to the face point X = c - r n along the
  *    hydrostatic gradient rho0 g (`hydrostatic`), times a wetness
@@ -86,8 +86,8 @@ static const sd_option seep_options[] = {
       SD_OPT_DOUBLE, offsetof(seep, gap), 2, 0.05, 10, 0, NULL, {0}},
     {"cover", "kernel sum sum V W of the fluid at a rim point above which it counts as wet", "1",
       SD_OPT_DOUBLE, offsetof(seep, cover), 0.05, 1e-6, 1, 0, NULL, {0}},
-    {"rim_offset", "the rim's sample point: this far off the wall and past the face's open edges", "dp",
-      SD_OPT_DOUBLE, offsetof(seep, rim_offset), 0.5, 0, 4, 0, NULL, {0}},
+    {"rim_offset", "the rim's sample point: this far off the wall and past the face's open edges (0: h)", "dp",
+      SD_OPT_DOUBLE, offsetof(seep, rim_offset), 0, 0, 4, 0, NULL, {0}},
     {"hydrostatic", "carry each fluid particle's pressure to the rim point along rho0 g", "",
       SD_OPT_BOOL, offsetof(seep, hydrostatic), 1, 0, 1, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
@@ -108,6 +108,8 @@ static int seep_init(sd_sim *sim, void *priv, sd_error *err) {
                         path);
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
+  if (s->rim_offset == 0)
+    s->rim_offset = sim->h / sim->dp;
   return SD_OK;
 }
 
@@ -278,8 +280,9 @@ static void patch_grid(seep *s, const sd_sim *sim, const sd_body *b,
      * sit: rim_offset off the wall and past the face's edge on each open
      * side (at the face point itself most of the kernel's support is
      * wall and body, and the sum would read wet water as half dry).  The
-     * default dp/2 is where they sit against mDBC walls and bodies; DBC
-     * ones hold them about h off. */
+     * default h is where DBC walls and bodies hold them (a thin flow
+     * beside the body rides that high on a DBC floor; mDBC ones let the
+     * fluid come to dp/2). */
     const double off = s->rim_offset * sim->dp;
     double *X = s->probe + 3 * i;
     for (int d = 0; d < 3; d++)

@@ -143,7 +143,7 @@ static void film_carries_the_bottom_pressure(void **state) {
   (void)state;
   for (int v = 0; v < 2; v++) {
     scene S;
-    build(&S, 0, 0, v ? "{\"rim_offset\": 1.7320508}" : "{}");
+    build(&S, 0, 0, v ? "{\"rim_offset\": 0.5}" : "{}");
     const sd_body *b = &S.sim.bodies.b[0];
     const double full = 1000 * 9.81 * DEPTH * S.L * S.L;
     if (fabs(b->f_fluid[2] - full) > 1e-9 * full)
