@@ -24,6 +24,8 @@ import re
 import subprocess
 import sys
 
+import numpy as np
+
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, body_track, \
@@ -342,7 +344,8 @@ def cube_lane(d, times):
 
 
 # the finest DBC run with the chosen settings, without and with the film under the cube
-lane_runs = [[(label, d) for which, label, d in tracks if which == k][-1:] for k in ("clamp_a02", "clamp_a02_seep")]
+lane_runs = [[(label, d) for which, label, d in tracks if which == k][-1:]
+             for k in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h")]
 lane_runs = [r[0] for r in lane_runs if r]
 if lane_runs:
     w("The cube once it slides: the flow in its lane, 0.1-0.4 m upstream of its centre, against its")
@@ -380,6 +383,63 @@ for label, d in lane_runs:
 if lane_runs:
     w("Cd is known to a factor of about 2, which moves both estimates by a factor of 1.4: the")
     w("estimates can tell the two apart, not more.")
+    w()
+
+# A diagnostic, not a setting: what the fluid alone does to the cube. With no friction between
+# the cube and the floor, whatever holds it back is the water's drag.
+MU0 = ["materials.cube.friction=0", "materials.floor.friction=0"]
+d_mu0 = run("canelas1", "canelas1_dbc_clamp_a02_seep_mu0_dp%s" % dp0,
+            ["dp=%s" % dp0] + CANELAS_CHOSEN + ["pipeline.rates[5]=fsi.seepage"] + CANELAS_COUPLINGS["dbc"][1] + MU0)
+if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0) >= DATA_END:
+    rms0, lag0, _ = canelas1_track(d_mu0, DATA, CANELAS_LAG_D)
+    bt, bx = body_track(d_mu0, "x")
+    late = (bt >= 1.07) & (bt <= 1.51)  # where the experiment's cube slides at about 2 m/s
+    slope = float(np.polyfit(bt[late], bx[late], 1)[0])
+    dt_, dx_ = zip(*[(t, x) for t, x in CUBE_DATA if 1.07 <= t <= 1.51])
+    w("*Without friction* (a diagnostic: the DBC run at dp = %s m with the film, the cube's and the" % dp0)
+    w("floor's friction set to 0, `%s`): RMS %s m, lag %s s; between t = 1.07 and 1.51 s the cube" % (
+        "`, `".join(MU0), rms0, lag0))
+    w("runs at %.2f m/s, the experiment's at %.2f m/s (least-squares slopes). The water alone" % (
+        slope, float(np.polyfit(dt_, dx_, 1)[0])))
+    w("carries the cube as fast as the experiment's once it slides: what the runs with friction")
+    w("lack is the weight the water takes off the floor (or a lower friction), not the drag.")
+    w()
+
+
+def floor_cushion(d, t):
+    """On the snapshot at t: over 0.3-0.6 m upstream of the cube, across the channel, the top
+    layer of floor particles' mean density and pressure, the lowest fluid particle above the
+    floor (in dp) and the flow's depth (95th percentile of z) with its hydrostatic pressure."""
+    import h5py
+    s = summary(d)
+    dp = s["dp"]
+    bt, bx = body_track(d, "x")
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        g = next(f[k] for k in f if k.startswith("step") and abs(f[k].attrs["time"] - t) < 1e-6)
+        x, kind, p, rho = g["position"][:], g["kind"][:], g["pressure"][:], g["density"][:]
+    cx = np.interp(t, bt, bx)
+    lane = (x[:, 0] > cx - 0.6) & (x[:, 0] < cx - 0.3)
+    top = lane & (kind == 1) & (abs(x[:, 2] + 0.5 * dp) < 0.25 * dp) & (x[:, 1] > 0) & (x[:, 1] < 0.7)
+    fl = lane & (kind == 0)
+    depth = np.percentile(x[fl, 2], 95)
+    return rho[top].mean(), p[top].mean(), x[fl, 2].min() / dp, depth, 1000 * 9.81 * depth
+
+
+cushion_runs = [(lab, d) for which, lab, d in tracks if which == "clamp_a02_seep_h"][-1:]
+for lab, d in cushion_runs:
+    t_c = 1.5
+    rho_b, p_b, zmin, depth, p_h = floor_cushion(d, t_c)
+    w("*The DBC floor's cushion* (%s, dp = %s m, t = %.1f s, 0.3-0.6 m upstream of the cube): the" % (
+        CANELAS_SETTINGS["clamp_a02_seep_h"][0], summary(d)["dp"], t_c))
+    w("floor's top layer of particles has density %.2f kg/m^3 and pressure %.0f Pa, the water over it is" % (
+        rho_b, p_b))
+    w("%.3f m deep (hydrostatic pressure at the floor %.0f Pa), and its lowest particle is %.1f dp above" % (
+        depth, p_h, zmin))
+    w("the floor (%.0f %% of the depth). A floor particle that starts dry, at rho0, gains by continuity" % (
+        100 * zmin * summary(d)["dp"] / depth))
+    w("the fluid's kernel sum sum m W once the flow covers it (d rho_b/dt = sum m_j (u_b - u_j) . grad W is the time")
+    w("derivative of that sum for a particle at rest): so the flow stands off where that sum is small,")
+    w("a layer of the flow's depth with no water in it, under the stream that meets the cube.")
     w()
 
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
