@@ -241,6 +241,7 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
+partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
 for which, key, dp in rows:
     label, sets = CANELAS_COUPLINGS[key]
     slabel, ssets = CANELAS_SETTINGS[which]
@@ -262,6 +263,7 @@ for which, key, dp in rows:
             chosen_by_coupling.setdefault((which, key), []).append((dp, float(rms.split()[0])))
     elif long_run and (ck := checkpoint_state(d)):  # an hour-long run not finished: how far it has come
         st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
+        partial_at[(which, key)] = ck[0]
     w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s | %s |" % (
         slabel, label, dp, st, wall, rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
         "%.0f" % tipped(d) if rms else "", in_walls(d, summary(d).get("n_lost")) if rms else ""))
@@ -548,7 +550,9 @@ for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_
     doc.target("canelas1 cube x(t), %s, %s" % (CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0]),
                "RMS <= %g m at dp <= 0.02 m; three resolutions" % CANELAS_RMS_TARGET,
                "; ".join("dp %s: %.3f m" % x for x in chosen_rms) or "-",
-               ("met" if min(at_02) <= CANELAS_RMS_TARGET else "NOT met") if at_02 else "not run at dp 0.02 m")
+               ("met" if min(at_02) <= CANELAS_RMS_TARGET else "NOT met") if at_02 else
+               "dp 0.02 m run at t = %.2f s (checkpoint)" % partial_at[(which, key)] if (which, key) in partial_at
+               else "not run at dp 0.02 m")
 for dp in SEL["CHOICE_QIU_DPS"].split():
     if ("fsi.seepage, rim at h", dp) in qiu_rms:
         doc.target("qiu_floating z(t), mDBC body particles with fsi.seepage (dp %s m)" % dp,
