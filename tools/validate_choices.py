@@ -403,8 +403,22 @@ if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0
         "`, `".join(MU0), rms0, lag0))
     w("runs at %.2f m/s, the experiment's at %.2f m/s (least-squares slopes). The water alone" % (
         slope, float(np.polyfit(dt_, dx_, 1)[0])))
-    w("carries the cube as fast as the experiment's once it slides: what the runs with friction")
-    w("lack is the weight the water takes off the floor (or a lower friction), not the drag.")
+    w("carries the cube as fast as the experiment's once it slides. That does not say the real")
+    w("cube slides without friction: its stream may be faster than the runs'. Ritter's ideal dam")
+    w("break (H = 0.4 m, no friction; an upper bound) at the experiment's cube, against the stream")
+    w("in the cube's lane in the finest run with friction (the lane table's flow speed and depth):")
+    w()
+    w("| t (s) | experiment's cube from the gate (m) | Ritter's u (m/s) | Ritter's depth (m) | run's flow speed (m/s) | run's flow depth (m) |")
+    w("|---|---|---|---|---|---|")
+    lane_h = cube_lane(lane_runs[-1][1], (1.0, 1.2, 1.4)) if lane_runs else []
+    for t, _, uf, dep in lane_h:
+        xe = float(np.interp(t, [p[0] for p in CUBE_DATA], [p[1] for p in CUBE_DATA]))
+        w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.3f |" % (
+            t, xe, 2 / 3 * (C_DAM + xe / t), (2 * C_DAM - xe / t) ** 2 / (9 * 9.81), uf, dep))
+    w()
+    w("The lane is just upstream of the cube, where the cube backs the water up (deeper and slower")
+    w("than the open stream Ritter's solution describes), so the two tell the size of the gap, not")
+    w("which of a faster stream and a lighter contact the runs lack.")
     w()
 
 
