@@ -322,26 +322,29 @@ MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the 
 CD_CUBE = 2.0  # drag coefficient of a cube face-on in a shallow stream, the order of magnitude only
 
 
+def snapshot(d, t, fields):
+    """The arrays `fields` of the run's particles.h5 snapshot at time t, or None if it has none."""
+    import h5py
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        g = next((f[k] for k in f if k.startswith("step") and abs(f[k].attrs["time"] - t) < 1e-6), None)
+        return None if g is None else [g[k][:] for k in fields]
+
+
 def cube_lane(d, times):
     """At each snapshot time: the cube's speed, and the fluid's mean x velocity and depth (95th
     percentile of z) over 0.1-0.4 m upstream of the cube's centre, across the channel (m/s, m)."""
-    import h5py
-    import numpy as np
     bt, bx = body_track(d, "x")
     out = []
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        snaps = {round(float(f[s].attrs["time"]), 6): s for s in f if s.startswith("step")}
-        for t in times:
-            s = snaps.get(round(t, 6))
-            if s is None:
-                continue
-            g = f[s]
-            x, kind, v = g["position"][:], g["kind"][:], g["velocity"][:]
-            cx = np.interp(t, bt, bx)
-            m = (kind == 0) & (x[:, 0] > cx - 0.4) & (x[:, 0] < cx - 0.1)
-            if m.sum() < 10:
-                continue
-            out.append((t, np.gradient(bx, bt)[np.argmin(abs(bt - t))], v[m, 0].mean(), np.percentile(x[m, 2], 95)))
+    for t in times:
+        snap = snapshot(d, t, ("position", "kind", "velocity"))
+        if snap is None:
+            continue
+        x, kind, v = snap
+        cx = np.interp(t, bt, bx)
+        m = (kind == 0) & (x[:, 0] > cx - 0.4) & (x[:, 0] < cx - 0.1)
+        if m.sum() < 10:
+            continue
+        out.append((t, np.gradient(bx, bt)[np.argmin(abs(bt - t))], v[m, 0].mean(), np.percentile(x[m, 2], 95)))
     return out
 
 
@@ -358,8 +361,9 @@ if lane_runs:
     w("*with water under it*: the same with the buoyancy of the lane's depth taken off the weight, as")
     w("water seeping under a real cube would give, and as fsi.seepage models.")
     w()
+lanes = {d: cube_lane(d, (1.0, 1.2, 1.4)) for _, d in lane_runs}  # run dir -> its lane's rows
 for label, d in lane_runs:
-    lane = cube_lane(d, (1.0, 1.2, 1.4))
+    lane = lanes[d]
     if not lane:
         continue
     w("%s:" % label)
@@ -410,7 +414,7 @@ if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0
     w()
     w("| t (s) | experiment's cube from the gate (m) | Ritter's u (m/s) | Ritter's depth (m) | run's flow speed (m/s) | run's flow depth (m) |")
     w("|---|---|---|---|---|---|")
-    lane_h = cube_lane(lane_runs[-1][1], (1.0, 1.2, 1.4)) if lane_runs else []
+    lane_h = lanes[lane_runs[-1][1]] if lane_runs else []
     for t, _, uf, dep in lane_h:
         xe = float(np.interp(t, [p[0] for p in CUBE_DATA], [p[1] for p in CUBE_DATA]))
         w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.3f |" % (
@@ -426,13 +430,9 @@ def floor_cushion(d, t):
     """On the snapshot at t: over 0.3-0.6 m upstream of the cube, across the channel, the top
     layer of floor particles' mean density and pressure, the lowest fluid particle above the
     floor (in dp) and the flow's depth (95th percentile of z) with its hydrostatic pressure."""
-    import h5py
-    s = summary(d)
-    dp = s["dp"]
+    dp = summary(d)["dp"]
     bt, bx = body_track(d, "x")
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        g = next(f[k] for k in f if k.startswith("step") and abs(f[k].attrs["time"] - t) < 1e-6)
-        x, kind, p, rho = g["position"][:], g["kind"][:], g["pressure"][:], g["density"][:]
+    x, kind, p, rho = snapshot(d, t, ("position", "kind", "pressure", "density"))
     cx = np.interp(t, bt, bx)
     lane = (x[:, 0] > cx - 0.6) & (x[:, 0] < cx - 0.3)
     top = lane & (kind == 1) & (abs(x[:, 2] + 0.5 * dp) < 0.25 * dp) & (x[:, 1] > 0) & (x[:, 1] < 0.7)
