@@ -84,6 +84,12 @@ FRONT_CASE = json.load(open("cases/canelas2d_front.json"))["physics"]
 H_OVER_DP, C0 = FRONT_CASE["h_over_dp"], FRONT_CASE["coef_sound"] * C_DAM
 
 
+def ritter(s):
+    """Ritter's ideal dam break (H = 0.4 m, a dry frictionless bed; the canelas reservoir):
+    the stream's speed and depth (m/s, m) at x/t = s from the gate, inside the wave."""
+    return 2 / 3 * (C_DAM + s), (2 * C_DAM - s) ** 2 / (9 * 9.81)
+
+
 def nu_av(alpha, dp):
     """The artificial viscosity's kinematic viscosity in 2D, alpha h c0 / 8 (Monaghan 2005)."""
     return alpha * H_OVER_DP * dp * C0 / 8
@@ -417,12 +423,68 @@ if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0
     lane_h = lanes[lane_runs[-1][1]] if lane_runs else []
     for t, _, uf, dep in lane_h:
         xe = float(np.interp(t, [p[0] for p in CUBE_DATA], [p[1] for p in CUBE_DATA]))
-        w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.3f |" % (
-            t, xe, 2 / 3 * (C_DAM + xe / t), (2 * C_DAM - xe / t) ** 2 / (9 * 9.81), uf, dep))
+        w("| %.1f | %.2f | %.2f | %.3f | %.2f | %.3f |" % ((t, xe) + ritter(xe / t) + (uf, dep)))
     w()
     w("The lane is just upstream of the cube, where the cube backs the water up (deeper and slower")
     w("than the open stream Ritter's solution describes), so the two tell the size of the gap, not")
     w("which of a faster stream and a lighter contact the runs lack.")
+    w()
+
+
+def open_stream(d, x0, t):
+    """On the snapshot at t: the fluid's mean x velocity and depth (95th percentile of z, m) within
+    1.5 dp of x = x0, across the channel 0.05-0.65 m; None if it has no snapshot there or is dry."""
+    snap = snapshot(d, t, ("position", "kind", "velocity"))
+    if snap is None:
+        return None
+    x, kind, v = snap
+    m = (kind == 0) & (abs(x[:, 0] - x0) < 1.5 * summary(d)["dp"]) & (x[:, 1] > 0.05) & (x[:, 1] < 0.65)
+    return (v[m, 0].mean(), np.percentile(x[m, 2], 95)) if m.sum() >= 10 else None
+
+
+# Which of the two: the runs' stream where no cube backs it up (the cube's start, once it has
+# moved on) against Ritter's there; and the experiment's cube against Ritter's stream at its face.
+if lane_runs:
+    lab_s, d_s = lane_runs[-1]
+    rows_s = [(t, open_stream(d_s, CUBE_FACE_X, t)) for t in (0.9, 1.0, 1.1, 1.2)]
+    rows_s = [(t, r) for t, r in rows_s if r]
+if lane_runs and rows_s:
+    w("*The open stream* where the cube started (x = %.1f m, the cube gone downstream; %s)," % (
+        CUBE_FACE_X, lab_s))
+    w("across the channel (0.05-0.65 m), against Ritter's there. The run's depth is to the top")
+    w("particles' centres, over the DBC floor's stand-off; Ritter's to the free surface:")
+    w()
+    w("| t (s) | run's speed (m/s) | Ritter's u (m/s) | run / Ritter | run's depth (m) | Ritter's depth (m) |")
+    w("|---|---|---|---|---|---|")
+    ratios = []
+    for t, (u, dep) in rows_s:
+        ur, hr = ritter((CUBE_FACE_X - 3.5) / t)
+        ratios.append(u / ur)
+        w("| %.1f | %.2f | %.2f | %.3f | %.3f | %.3f |" % (t, u, ur, u / ur, dep, hr))
+    w()
+    # the experiment's cube while it slides fastest, against Ritter's stream at its upstream face
+    te, xe = (np.array(a) for a in zip(*[(t, x) for t, x in CUBE_DATA if 1.05 <= t <= 1.34]))
+    v_exp = float(np.polyfit(te, xe, 1)[0])
+    u_face, h_face = (float(np.mean(a)) for a in ritter((xe - CUBE_L / 2) / te))
+    slip = u_face - v_exp
+    # the drag on the upstream face wet to the stream's depth, and to the cube's top (run-up)
+    drag_lo, drag_hi = (0.5 * 1000 * CD_CUBE * CUBE_L * wet * slip ** 2 for wet in (h_face, CUBE_L))
+    weight = CUBE_M * 9.81
+    w("The run's open stream is within %.0f %% of Ritter's (%.3f-%.3f): at this dp the stream the cube" % (
+        100 * max(abs(r - 1) for r in ratios), min(ratios), max(ratios)))
+    w("meets is not what the runs lack. The experiment's cube, from t = 1.05 to 1.34 s, slides at")
+    w("%.2f m/s (least-squares slope), %.0f %% of the speed of Ritter's stream at its upstream face" % (
+        v_exp, 100 * v_exp / u_face))
+    w("(%.2f m/s, %.3f m deep; an upper bound for a real stream): a slip of %.2f m/s, whose drag" % (
+        u_face, h_face, slip))
+    w("(Cd = %g) is %.1f N with the face wet to the stream's depth, %.1f N wet to the cube's top" % (
+        CD_CUBE, drag_lo, drag_hi))
+    w("(the water runs up it). Sliding steadily, the floor's friction (mu = %.2f) can then take" % MU_FLOOR)
+    w("%.0f-%.0f N: the floor carries at most %.0f-%.0f %% of the cube's %.1f N weight, the water the rest" % (
+        drag_lo / MU_FLOOR, drag_hi / MU_FLOOR, 100 * drag_lo / MU_FLOOR / weight,
+        100 * drag_hi / MU_FLOOR / weight, weight))
+    w("(or the cube is not sliding but tumbling, which x(t) alone does not tell). That is the contact")
+    w("the runs have to reproduce; the film under the cube (fsi.seepage) is the stage for it.")
     w()
 
 
