@@ -83,61 +83,67 @@ void sd_particles_resize(sd_particles *p, size_t n) {
       cap += cap / 2 + 1;
     for (int f = 0; f < p->nfields; f++) {
       size_t es = sd_dtype_size(p->field[f].type);
-      for (int c = 0; c < p->field[f].ncomp; c++) {
-        char *a = sd_realloc(p->field[f].comp[c], cap * es);
-        memset(a + p->cap * es, 0, (cap - p->cap) * es);
-        p->field[f].comp[c] = a;
-      }
+      for (int c = 0; c < p->field[f].ncomp; c++)
+        p->field[f].comp[c] = sd_realloc(p->field[f].comp[c], cap * es);
     }
     p->scratch = sd_realloc(p->scratch, cap * 8);
     p->cap = cap;
   }
-  /* Elements between n and the old n are zeroed, so a shrink then a grow
-   * never resurrects stale values. */
-  for (int f = 0; f < p->nfields && n < p->n; f++) {
+  /* New elements are zero.  The tail past n is not kept zero (the sort
+   * swaps arrays with the scratch buffer), so growing clears what it adds. */
+  for (int f = 0; f < p->nfields && n > p->n; f++) {
     size_t es = sd_dtype_size(p->field[f].type);
     for (int c = 0; c < p->field[f].ncomp; c++)
-      memset((char *)p->field[f].comp[c] + n * es, 0, (p->n - n) * es);
+      memset((char *)p->field[f].comp[c] + p->n * es, 0, (n - p->n) * es);
   }
   p->n = n;
 }
 
-/* Gather one array through perm into scratch and copy it back. */
-static void gather(void *restrict a, void *restrict tmp, size_t es,
+/* dst[i] = src[perm[i]] for elements of es bytes. */
+static void gather(const void *restrict src_, void *restrict dst_, size_t es,
                    const size_t *restrict perm, size_t n) {
   switch (es) {
   case 8: {
-    const uint64_t *src = a;
-    uint64_t *dst = tmp;
+    const uint64_t *restrict src = src_;
+    uint64_t *restrict dst = dst_;
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < n; i++)
       dst[i] = src[perm[i]];
     break;
   }
   case 4: {
-    const uint32_t *src = a;
-    uint32_t *dst = tmp;
+    const uint32_t *restrict src = src_;
+    uint32_t *restrict dst = dst_;
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < n; i++)
       dst[i] = src[perm[i]];
     break;
   }
   default: {
-    const uint8_t *src = a;
-    uint8_t *dst = tmp;
+    const uint8_t *restrict src = src_;
+    uint8_t *restrict dst = dst_;
 #pragma omp parallel for schedule(static)
     for (size_t i = 0; i < n; i++)
       dst[i] = src[perm[i]];
   }
   }
-  memcpy(a, tmp, n * es);
 }
 
 void sd_particles_permute(sd_particles *p, const size_t *perm) {
-  for (int f = 0; f < p->nfields; f++)
-    for (int c = 0; c < p->field[f].ncomp; c++)
-      gather(p->field[f].comp[c], p->scratch, sd_dtype_size(p->field[f].type),
-             perm, p->n);
+  for (int f = 0; f < p->nfields; f++) {
+    const size_t es = sd_dtype_size(p->field[f].type);
+    for (int c = 0; c < p->field[f].ncomp; c++) {
+      void **a = &p->field[f].comp[c];
+      gather(*a, p->scratch, es, perm, p->n);
+      if (es == 8 && p->scratch) { /* both cap * 8 bytes: trade them */
+        void *t = *a;
+        *a = p->scratch;
+        p->scratch = t;
+      } else {
+        memcpy(*a, p->scratch, p->n * es);
+      }
+    }
+  }
 }
 
 size_t sd_particles_compact(sd_particles *p, const unsigned char *keep) {

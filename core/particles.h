@@ -81,7 +81,9 @@ int sd_particles_find(const sd_particles *p, const char *name);
 /** Set the particle count, growing every field; new elements are zero. */
 void sd_particles_resize(sd_particles *p, size_t n);
 
-/** Reorder all fields: new element i is old element perm[i]. */
+/** Reorder all fields: new element i is old element perm[i].  An 8-byte
+ * field's array is traded for the scratch buffer, not copied back, so its
+ * address changes: take field pointers after a sort, never keep them. */
 void sd_particles_permute(sd_particles *p, const size_t *perm);
 
 /** Keep only the particles with keep[i] != 0 (order preserved); returns n. */

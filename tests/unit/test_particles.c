@@ -77,9 +77,17 @@ static void resize_permute_compact_copy(void **state) {
   assert_memory_equal(sd_f32(&q, w, 0), sd_f32(&p, w, 0), m * sizeof(float));
   assert_memory_equal(sd_i64(&q, SD_ID), sd_i64(&p, SD_ID),
                       m * sizeof(int64_t));
-  /* Growing again zero-fills: no stale values come back. */
+  /* Growing again zero-fills: no stale values come back, in any field
+   * (the sort trades 8-byte arrays with its scratch buffer, whose tail
+   * holds old data). */
   sd_particles_resize(&p, n);
-  assert_true(sd_f32(&p, w, 0)[n - 1] == 0.0f);
+  for (int f = 0; f < p.nfields; f++)
+    for (int c = 0; c < p.field[f].ncomp; c++) {
+      const size_t es = sd_dtype_size(p.field[f].type);
+      const unsigned char *a = p.field[f].comp[c];
+      for (size_t b = m * es; b < n * es; b++)
+        assert_int_equal(a[b], 0);
+    }
   sd_particles_free(&p);
   sd_particles_free(&q);
 }
