@@ -31,9 +31,10 @@ void sd_particles_init(sd_particles *p) {
   /* The order must match enum sd_core_field. */
   sd_particles_add_field(p, "position", SD_F64, 3, ck);
   sd_particles_add_field(p, "velocity", SD_F64, 3, ck);
-  sd_particles_add_field(p, "acceleration", SD_F64, 3, 0);
+  /* rates: zeroed after each sort, then summed by the rate stages */
+  sd_particles_add_field(p, "acceleration", SD_F64, 3, SD_FIELD_SCRATCH);
   sd_particles_add_field(p, "density", SD_F64, 1, ck);
-  sd_particles_add_field(p, "density_rate", SD_F64, 1, 0);
+  sd_particles_add_field(p, "density_rate", SD_F64, 1, SD_FIELD_SCRATCH);
   sd_particles_add_field(p, "pressure", SD_F64, 1, ck);
   sd_particles_add_field(p, "mass", SD_F64, 1, ck);
   sd_particles_add_field(p, "kind", SD_I8, 1, ck);
@@ -131,6 +132,8 @@ static void gather(const void *restrict src_, void *restrict dst_, size_t es,
 
 void sd_particles_permute(sd_particles *p, const size_t *perm) {
   for (int f = 0; f < p->nfields; f++) {
+    if (p->field[f].flags & SD_FIELD_SCRATCH)
+      continue;
     const size_t es = sd_dtype_size(p->field[f].type);
     for (int c = 0; c < p->field[f].ncomp; c++) {
       void **a = &p->field[f].comp[c];

@@ -25,6 +25,10 @@ typedef enum sd_dtype { SD_F64, SD_F32, SD_I64, SD_I32, SD_I8 } sd_dtype;
 enum {
   SD_FIELD_CHECKPOINT =
       1u << 0, /**< saved in checkpoints (state, not scratch) */
+  /** Not carried through a sort: its owner writes every element after each
+   * sort before anything reads it (values computed afresh in each force
+   * evaluation).  The sort leaves such a field's contents stale. */
+  SD_FIELD_SCRATCH = 1u << 1,
 };
 
 /** Particle kinds (stored in the int8 field "kind"). */
@@ -81,7 +85,8 @@ int sd_particles_find(const sd_particles *p, const char *name);
 /** Set the particle count, growing every field; new elements are zero. */
 void sd_particles_resize(sd_particles *p, size_t n);
 
-/** Reorder all fields: new element i is old element perm[i].  An 8-byte
+/** Reorder all fields but the SD_FIELD_SCRATCH ones: new element i is old
+ * element perm[i].  An 8-byte
  * field's array is traded for the scratch buffer, not copied back, so its
  * address changes: take field pointers after a sort, never keep them. */
 void sd_particles_permute(sd_particles *p, const size_t *perm);

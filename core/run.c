@@ -162,6 +162,11 @@ int sd_sim_sort(sd_sim *sim) { return sim->grid_fresh ? SD_OK : sort_now(sim); }
 
 int sd_sim_eval_rates(sd_sim *sim) {
   sd_particles *P = &sim->P;
+  /* Always: the integrator may have moved particles since. */
+  int rc = sort_now(sim);
+  if (rc)
+    return rc;
+  /* After the sort: the rates are scratch fields it does not carry. */
   for (int d = 0; d < 3; d++)
     memset(sd_f64(P, SD_ACC, d), 0, P->n * sizeof(double));
   memset(sd_f64(P, SD_DRHO, 0), 0, P->n * sizeof(double));
@@ -169,10 +174,6 @@ int sd_sim_eval_rates(sd_sim *sim) {
     memset(sim->bodies.b[b].f_fluid, 0, sizeof sim->bodies.b[b].f_fluid);
     memset(sim->bodies.b[b].t_fluid, 0, sizeof sim->bodies.b[b].t_fluid);
   }
-  /* Always: the integrator may have moved particles since. */
-  int rc = sort_now(sim);
-  if (rc)
-    return rc;
   for (int k = 0; k < sim->npipe[SD_PHASE_RATES]; k++) {
     sd_instance *in = &sim->pipe[SD_PHASE_RATES][k];
     int rc = run_instance(sim, in);

@@ -70,8 +70,11 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
   sph_forces *f = priv;
   sd_kernel_init(&f->k, f->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, f->k.support);
-  f->f_prho2 = sd_particles_add_field(&sim->P, "sph.p_over_rho2", SD_F64, 1, 0);
-  f->f_vol = sd_particles_add_field(&sim->P, "sph.volume", SD_F64, 1, 0);
+  /* filled at the start of every call, after the sort */
+  f->f_prho2 = sd_particles_add_field(&sim->P, "sph.p_over_rho2", SD_F64, 1,
+                                      SD_FIELD_SCRATCH);
+  f->f_vol = sd_particles_add_field(&sim->P, "sph.volume", SD_F64, 1,
+                                    SD_FIELD_SCRATCH);
   f->f_xsph = f->xsph > 0
                   ? sd_particles_add_field(&sim->P, "xsph.dv", SD_F64, 3, 0)
                   : -1;

@@ -36,7 +36,8 @@ static int sph_shepard_init(sd_sim *sim, void *priv, sd_error *err) {
   sph_shepard *s = priv;
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
-  s->f_new = sd_particles_add_field(&sim->P, "shepard.rho", SD_F64, 1, 0);
+  s->f_new = sd_particles_add_field(&sim->P, "shepard.rho", SD_F64, 1,
+                                    SD_FIELD_SCRATCH); /* within one call */
   return s->f_new < 0 ? sd_error_set(err, SD_ERR_FAIL, "sph.shepard: field")
                       : SD_OK;
 }

@@ -36,6 +36,8 @@ static void resize_permute_compact_copy(void **state) {
   sd_particles p;
   sd_particles_init(&p);
   int w = sd_particles_add_field(&p, "test.w", SD_F32, 1, 0);
+  int sc =
+      sd_particles_add_field(&p, "test.scratch", SD_F64, 1, SD_FIELD_SCRATCH);
   const size_t n = 1000;
   sd_particles_resize(&p, n);
   for (size_t i = 0; i < n; i++) {
@@ -43,6 +45,7 @@ static void resize_permute_compact_copy(void **state) {
     sd_f64(&p, SD_POS, 2)[i] = 0.5 * (double)i;
     sd_f32(&p, w, 0)[i] = (float)i;
     sd_i8(&p, SD_KINDF)[i] = (int8_t)(i % 3);
+    sd_f64(&p, sc, 0)[i] = (double)i;
   }
   /* Reverse the order. */
   size_t perm[1000];
@@ -55,6 +58,7 @@ static void resize_permute_compact_copy(void **state) {
     assert_true(sd_f64(&p, SD_POS, 2)[i] == 0.5 * (double)id);
     assert_true(sd_f32(&p, w, 0)[i] == (float)id);
     assert_int_equal(sd_i8(&p, SD_KINDF)[i], id % 3);
+    assert_true(sd_f64(&p, sc, 0)[i] == (double)i); /* not carried */
   }
   /* Drop every particle of kind 0. */
   unsigned char keep[1000];
