@@ -131,6 +131,8 @@ static void gather(const void *restrict src_, void *restrict dst_, size_t es,
 }
 
 void sd_particles_permute(sd_particles *p, const size_t *perm) {
+  if (p->n == 0 || !p->scratch) /* scratch exists once anything was stored */
+    return;
   for (int f = 0; f < p->nfields; f++) {
     if (p->field[f].flags & SD_FIELD_SCRATCH)
       continue;
@@ -138,7 +140,7 @@ void sd_particles_permute(sd_particles *p, const size_t *perm) {
     for (int c = 0; c < p->field[f].ncomp; c++) {
       void **a = &p->field[f].comp[c];
       gather(*a, p->scratch, es, perm, p->n);
-      if (es == 8 && p->scratch) { /* both cap * 8 bytes: trade them */
+      if (es == 8) { /* both cap * 8 bytes: trade them */
         void *t = *a;
         *a = p->scratch;
         p->scratch = t;
