@@ -470,9 +470,12 @@ if lane_runs and rows_s:
     # the drag on the upstream face wet to the stream's depth, and to the cube's top (run-up)
     drag_lo, drag_hi = (0.5 * 1000 * CD_CUBE * CUBE_L * wet * slip ** 2 for wet in (h_face, CUBE_L))
     weight = CUBE_M * 9.81
-    w("The run's open stream is within %.0f %% of Ritter's (%.3f-%.3f): at this dp the stream the cube" % (
-        100 * max(abs(r - 1) for r in ratios), min(ratios), max(ratios)))
-    w("meets is not what the runs lack. The experiment's cube, from t = 1.05 to 1.34 s, slides at")
+    bt_s, bx_s = body_track(d_s, "x")
+    behind = [float(np.interp(t, bt_s, bx_s)) - CUBE_L / 2 - CUBE_FACE_X for t, _ in rows_s]
+    w("The run's open stream is within %.0f %% of Ritter's (%.3f-%.3f): at this dp the stream, %.1f-%.1f m" % (
+        100 * max(abs(r - 1) for r in ratios), min(ratios), max(ratios), min(behind), max(behind)))
+    w("behind the cube's upstream face, is the ideal one: a slower stream is not what holds the runs'")
+    w("cube back. The experiment's cube, from t = 1.05 to 1.34 s, slides at")
     w("%.2f m/s (least-squares slope), %.0f %% of the speed of Ritter's stream at its upstream face" % (
         v_exp, 100 * v_exp / u_face))
     w("(%.2f m/s, %.3f m deep; an upper bound for a real stream): a slip of %.2f m/s, whose drag" % (
