@@ -86,9 +86,9 @@ int sd_particles_find(const sd_particles *p, const char *name);
 void sd_particles_resize(sd_particles *p, size_t n);
 
 /** Reorder all fields but the SD_FIELD_SCRATCH ones: new element i is old
- * element perm[i].  An 8-byte
- * field's array is traded for the scratch buffer, not copied back, so its
- * address changes: take field pointers after a sort, never keep them. */
+ * element perm[i].  An 8-byte field's array is traded for the scratch
+ * buffer, not copied back, so its address changes: take field pointers
+ * after a sort, never keep them. */
 void sd_particles_permute(sd_particles *p, const size_t *perm);
 
 /** Keep only the particles with keep[i] != 0 (order preserved); returns n. */
