@@ -336,21 +336,28 @@ def snapshot(d, t, fields):
         return None if g is None else [g[k][:] for k in fields]
 
 
+def flow_in(d, t, window):
+    """On the snapshot at t: the fluid's mean x velocity and depth (95th percentile of z) over the
+    particles window(x) picks (x: the positions); None if there is no snapshot at t or fewer than
+    10 fluid particles there."""
+    snap = snapshot(d, t, ("position", "kind", "velocity"))
+    if snap is None:
+        return None
+    x, kind, v = snap
+    m = (kind == 0) & window(x)
+    return (v[m, 0].mean(), np.percentile(x[m, 2], 95)) if m.sum() >= 10 else None
+
+
 def cube_lane(d, times):
-    """At each snapshot time: the cube's speed, and the fluid's mean x velocity and depth (95th
-    percentile of z) over 0.1-0.4 m upstream of the cube's centre, across the channel (m/s, m)."""
+    """At each snapshot time: the cube's speed, and the fluid's mean x velocity and depth over
+    0.1-0.4 m upstream of the cube's centre, across the channel (m/s, m; flow_in)."""
     bt, bx = body_track(d, "x")
     out = []
     for t in times:
-        snap = snapshot(d, t, ("position", "kind", "velocity"))
-        if snap is None:
-            continue
-        x, kind, v = snap
         cx = np.interp(t, bt, bx)
-        m = (kind == 0) & (x[:, 0] > cx - 0.4) & (x[:, 0] < cx - 0.1)
-        if m.sum() < 10:
-            continue
-        out.append((t, np.gradient(bx, bt)[np.argmin(abs(bt - t))], v[m, 0].mean(), np.percentile(x[m, 2], 95)))
+        flow = flow_in(d, t, lambda x: (x[:, 0] > cx - 0.4) & (x[:, 0] < cx - 0.1))
+        if flow:
+            out.append((t, np.gradient(bx, bt)[np.argmin(abs(bt - t))]) + flow)
     return out
 
 
@@ -431,24 +438,18 @@ if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0
     w()
 
 
-def open_stream(d, x0, t):
-    """On the snapshot at t: the fluid's mean x velocity and depth (95th percentile of z, m) within
-    1.5 dp of x = x0, across the channel 0.05-0.65 m; None if it has no snapshot there or is dry."""
-    snap = snapshot(d, t, ("position", "kind", "velocity"))
-    if snap is None:
-        return None
-    x, kind, v = snap
-    m = (kind == 0) & (abs(x[:, 0] - x0) < 1.5 * summary(d)["dp"]) & (x[:, 1] > 0.05) & (x[:, 1] < 0.65)
-    return (v[m, 0].mean(), np.percentile(x[m, 2], 95)) if m.sum() >= 10 else None
-
-
 # Which of the two: the runs' stream where no cube backs it up (the cube's start, once it has
 # moved on) against Ritter's there; and the experiment's cube against Ritter's stream at its face.
+rows_s = []  # (t, (speed, depth)) of the open stream within 1.5 dp of x = CUBE_FACE_X
 if lane_runs:
     lab_s, d_s = lane_runs[-1]
-    rows_s = [(t, open_stream(d_s, CUBE_FACE_X, t)) for t in (0.9, 1.0, 1.1, 1.2)]
-    rows_s = [(t, r) for t, r in rows_s if r]
-if lane_runs and rows_s:
+    dp_s = summary(d_s)["dp"]
+    for t in (0.9, 1.0, 1.1, 1.2):
+        flow = flow_in(d_s, t, lambda x: (abs(x[:, 0] - CUBE_FACE_X) < 1.5 * dp_s) & (x[:, 1] > 0.05)
+                       & (x[:, 1] < 0.65))
+        if flow:
+            rows_s.append((t, flow))
+if rows_s:
     w("*The open stream* where the cube started (x = %.1f m, the cube gone downstream; %s)," % (
         CUBE_FACE_X, lab_s))
     w("across the channel (0.05-0.65 m), against Ritter's there. The run's depth is to the top")
