@@ -36,6 +36,7 @@
 
 #include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
+#include "../../core/sd_error.h"
 #include "../../core/sim.h"
 
 enum { ON_BODIES, ON_WALLS, ON_BOTH };
@@ -48,6 +49,11 @@ typedef struct mdbc {
   sd_kernel k;
   int f_ghost;      /**< the DEM's "body.ghost" (found at the first run) */
   int f_wall_ghost; /**< "wall.ghost", made at init; -1 if walls are off */
+  /* per-call scratch, kept between calls (grown, never shrunk) */
+  double *vol;       /**< the fluid's volumes m/rho, one per particle */
+  size_t vol_cap;    /**< entries vol holds */
+  double (*R)[3][3]; /**< each body's rotation matrix */
+  size_t R_cap;      /**< entries R holds */
 } mdbc;
 
 /* clang-format off */
@@ -253,9 +259,9 @@ static int mdbc_run(sd_sim *sim, void *priv) {
                        "boundary.mdbc: the bodies' particles carry no ghost "
                        "nodes (field body.ghost)");
   const size_t nb = bodies ? sim->bodies.n : 0;
-  double(*R)[3][3] = malloc((nb ? nb : 1) * sizeof *R);
-  if (!R)
-    return sd_sim_fail(sim, SD_ERR_FAIL, "boundary.mdbc: out of memory");
+  if (nb > s->R_cap)
+    s->R = sd_realloc(s->R, (s->R_cap = nb) * sizeof *s->R);
+  double(*R)[3][3] = s->R;
   for (size_t b = 0; b < nb; b++)
     sd_quat_matrix(sim->bodies.b[b].q, R[b]);
   const double rho0 = sim->rho0;
@@ -264,11 +270,9 @@ static int mdbc_run(sd_sim *sim, void *priv) {
                               sd_f64(P, SD_POS, 2)};
   /* the fluid's volumes m/rho, once per call: a division per pair was a
    * good part of the stage's cost */
-  double *vol = malloc((P->n ? P->n : 1) * sizeof *vol);
-  if (!vol) {
-    free(R);
-    return sd_sim_fail(sim, SD_ERR_FAIL, "boundary.mdbc: out of memory");
-  }
+  if (P->n > s->vol_cap)
+    s->vol = sd_realloc(s->vol, (s->vol_cap = P->n) * sizeof *s->vol);
+  double *restrict vol = s->vol;
   {
     const double *restrict m = sd_f64(P, SD_MASS, 0), *restrict r =
                                                           sd_f64(P, SD_RHO, 0);
@@ -307,9 +311,14 @@ static int mdbc_run(sd_sim *sim, void *priv) {
             : ghost_density(sim, s, SD_KERNEL_WENDLAND, x, vol, xb, n);
     rho[i] = clamp && rb < rho0 ? rho0 : rb;
   }
-  free(R);
-  free(vol);
   return SD_OK;
+}
+
+static void mdbc_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  mdbc *s = priv;
+  free(s->R);
+  free(s->vol);
 }
 
 const sd_stage sd_stage_boundary_mdbc = {
@@ -324,4 +333,5 @@ const sd_stage sd_stage_boundary_mdbc = {
     .phases = 1u << SD_PHASE_RATES,
     .init = mdbc_init,
     .run = mdbc_run,
+    .uninit = mdbc_uninit,
 };

@@ -128,6 +128,7 @@ static void done(scene *S) {
   sd_grid_free(&S->sim.grid);
   sd_particles_free(&S->sim.P);
   free(S->sim.bodies.b);
+  S->st->uninit(&S->sim, S->priv); /* the stage's scratch */
   free(S->priv);
   free(S->eos_priv);
 }
