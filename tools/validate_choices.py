@@ -527,6 +527,76 @@ for lab, d in cushion_runs:
     w("a layer of the flow's depth with no water in it, under the stream that meets the cube.")
     w()
 
+# An mDBC floor has no such cushion (the fluid sits dp/2 off it): boundary.mdbc moved from the
+# cube's particles to the walls' (the cube DBC), the tank given the layers mDBC needs, each run
+# stopped past the data. With the chosen settings, and unclamped (the mDBC walls of spheric2.json).
+MDBC_FLOOR = ["pipeline.rates[1].on=\"walls\"", "particles[0].layers=3",
+              "time.end=%g" % (math.ceil(DATA_END * 10) / 10)]
+FLOOR_SETS = [("clamp_a02_seep_h", CANELAS_SETTINGS["clamp_a02_seep_h"]),
+              ("a02_seep_h", ("unclamped, alpha 0.02, fsi.seepage, rim at h",
+                              CANELAS_SETTINGS["clamp_a02_seep_h"][1][1:]))]
+
+
+def first_loss(d):
+    """The time (s) of the first 'left the domain' warning in a run's log, or None."""
+    for ln in open(os.path.join(d, "log.txt")):
+        if "left the domain" in ln:
+            return float(re.search(r"t = ([0-9.eE+-]+) s", ln).group(1))
+    return None
+
+
+def stage_share(d, name):
+    """A stage's share of the run's wall time (from summary.json)."""
+    s = summary(d)
+    return sum(st["wall_s"] for st in s.get("stages", []) if st["stage"] == name) / s["wall_s"]
+
+
+floor_runs = [(lab, run("canelas1", "canelas1_dbc_mdbcw_%s_dp%s" % (which, dp0),
+                        ["dp=%s" % dp0] + sets + MDBC_FLOOR)) for which, (lab, sets) in FLOOR_SETS]
+floor_runs = [(lab, d) for lab, d in floor_runs if status(d)[0] != "missing"]
+if floor_runs:
+    dbc_floor = dict((lab, d) for which, lab, d in tracks if which == "clamp_a02_seep_h").get(
+        "%s, dp %s" % (CANELAS_SETTINGS["clamp_a02_seep_h"][0], dp0))
+    w("*An mDBC floor* (no cushion: the fluid sits dp/2 off it): the cube's particles DBC, boundary.mdbc")
+    w("on the walls' instead, `%s`, at dp = %s m. *First lost*: when fluid first" % ("`, `".join(MDBC_FLOOR), dp0))
+    w("left the domain (through the floor: the domain ends 0.2 m below it).")
+    w()
+    w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | boundary.mdbc's share of the wall time | wall s |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    for lab, d in floor_runs:
+        st, wall, _ = status(d)
+        rms, lag, _ = canelas1_track(d, DATA, CANELAS_LAG_D)
+        t0 = first_loss(d)
+        w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f %% | %.0f |" % (
+            lab, st, summary(d)["t_end"], rms, lag, summary(d).get("n_lost", 0),
+            "-" if t0 is None else "%.2f" % t0, 100 * stage_share(d, "boundary.mdbc"), wall))
+    w()
+    for lab, d in floor_runs:
+        if status(d)[0] == "unphysical" and (ck := os.path.join(d, "checkpoint.h5")) and os.path.exists(ck):
+            import h5py
+            with h5py.File(ck, "r") as f:
+                fl = f["fields/kind/c0"][:] == 0
+                rho_min = float(f["fields/density/c0"][:][fl].min())
+                below = int((f["fields/position/c2"][:][fl] < 0).sum())
+                t_ck = float(f.attrs["t"])
+            w("With %s the run was stopped at t = %.2f s (the time step fell below its floor); in its" % (
+                lab.split(",")[0], summary(d)["t_end"]))
+            w("last good state (t = %.3f s) %d fluid particles are below the floor and the smallest fluid" % (
+                t_ck, below))
+            w("density is %.0f kg/m^3. A reading, not measured: the clamp gives a wall particle p = 0" % rho_min)
+            w("wherever the fluid at its ghost node is at or below rho0, as a thin tongue is (its kernel sums")
+            w("fall short at the free surface), so nothing pushes a tongue falling onto the floor back, where")
+            w("a DBC floor's density rises by continuity as the fluid comes near.")
+            w()
+    unclamped = [d for lab, d in floor_runs if lab == FLOOR_SETS[1][1][0] and status(d)[0] == "done"]
+    if unclamped and dbc_floor:
+        (rms_u, lag_u, _), (rms_d, lag_d, _) = (canelas1_track(d, DATA, CANELAS_LAG_D) for d in (unclamped[0], dbc_floor))
+        w("Unclamped over the mDBC floor nothing is lost, but the cube is %s s late (RMS %s m) where over the" % (
+            lag_u, rms_u))
+        w("DBC floor with the clamp it is %s s late (RMS %s m): at this dp the mDBC floor does not bring the cube nearer the data." % (
+            lag_d, rms_d))
+        w()
+
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
 QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":0.5}"]
 QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":%r}" % (
