@@ -16,7 +16,9 @@ CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
 "0.04"); CHOICE_QIU_DPS: the Qiu floating block's, with and without
 fsi.seepage (default "0.0067 0.005"); CHOICE_ARRIVAL_DPS: SPHERIC Test 2's short runs to
 the first impact (default "0.04 0.02 0.015"; the finest about an hour);
-CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004").
+CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004");
+CHOICE_SPHERIC_VB0_DP: SPHERIC Test 2's without the wall viscosity over 0-2 s
+(default "0.02", an hour or more on 2 cores, checkpointed).
 """
 import csv
 import json
@@ -38,7 +40,7 @@ SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
     ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"),
     ("CHOICE_QIU_DPS", "0.0067 0.005"), ("CHOICE_ARRIVAL_DPS", "0.04 0.02 0.015"),
-    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004"))}
+    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -790,6 +792,118 @@ if sph_done:
 else:
     w("| not run | | | | | | | | |")
 w()
+
+BOX_X0 = json.load(open("cases/spheric2.json"))["particles"][1]["min"][0]  # the box's face towards the back wall
+BORE_H = 0.28  # m: H2 above it after t = 1 s is the bore reflected from the back wall (the data: 0.2 m before)
+wl_exp = np.loadtxt(os.path.join(DATA, "spheric-test2", "water_level.tsv"), comments="#")
+
+
+def runup(d, t_max=2.0):
+    """From a spheric2 run's snapshots: (t, the fluid's highest z behind the box, x < BOX_X0,
+    between it and the back wall at x = 0) while t <= t_max; 0 where no fluid is there yet."""
+    import h5py
+    out = []
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        for g in sorted((f[k] for k in f if k.startswith("step")), key=lambda g: g.attrs["time"]):
+            if g.attrs["time"] <= t_max + 1e-9:
+                x = g["position"][:][g["kind"][:] == 0]
+                back = x[:, 0] < BOX_X0
+                out.append((float(g.attrs["time"]), float(x[back, 2].max()) if back.any() else 0.0))
+    return out
+
+
+def bore_at_h2(t, h):
+    """When H2 first exceeds BORE_H after t = 1 s (the reflected bore's arrival), or None."""
+    i = np.flatnonzero((h > BORE_H) & (t > 1.0))
+    return float(t[i[0]]) if len(i) else None
+
+
+RUNUP_RUNS = [(lab, d) for lab, d in sph_done if lab in ("case", "vb0") and status(d)[0] == "done"]
+if RUNUP_RUNS:
+    ups = {lab: runup(d) for lab, d in RUNUP_RUNS}
+    w("*The run-up on the back wall* (dp = %s m): the fluid's highest z between the box and the back" % SPHERIC_DP)
+    w("wall (x < %g m) at each snapshot, and when H2 first reads more than %g m after t = 1 s: the bore" % (
+        BOX_X0, BORE_H))
+    w("reflected from that wall (the experiment's H2 stays below 0.25 m from 0.6 to 1.5 s).")
+    w()
+    w("| t (s) | %s |" % " | ".join(SPHERIC_SETS[lab][0] for lab, _ in RUNUP_RUNS))
+    w("|---|%s" % ("---|" * len(RUNUP_RUNS)))
+    for k, (t, _) in enumerate(ups[RUNUP_RUNS[0][0]]):
+        if 0.5 <= t <= 1.45:
+            w("| %.1f | %s |" % (t, " | ".join("%.2f" % ups[lab][k][1] for lab, _ in RUNUP_RUNS)))
+    bores = {lab: bore_at_h2(probes(d)["t"], probes(d)["H2"]) for lab, d in RUNUP_RUNS}
+    bore_exp = bore_at_h2(wl_exp[:, 0], wl_exp[:, 2])
+    w("| H2 > %g m at (s; the experiment's %.2f) | %s |" % (BORE_H, bore_exp, " | ".join(
+        "not before 2 s" if bores[lab] is None else "%.2f" % bores[lab] for lab, _ in RUNUP_RUNS)))
+    w()
+    if "case" in ups and "vb0" in ups:
+        w("The wall viscosity holds the run-up on the back wall to %.2f m; without it the water climbs" % max(
+            z for _, z in ups["case"]))
+        w("%.2f m of the tank's 1 m. It acts on the fluid-wall pairs of a vertical wall as on the floor's," % max(
+            z for _, z in ups["vb0"]))
+        w("and the run-up is a layer a few particles thick. With it no bore reaches H2 before 2 s (the")
+        w("fluid section's mDBC runs at dp 0.04 and 0.02 miss it too); without it one does, %s." % (
+            "%.2f s after the experiment's" % (bores["vb0"] - bore_exp) if bores["vb0"] else "not before 2 s either"))
+        w()
+
+
+def fluid_spheric_row(dp):
+    """The fluid section's SPHERIC Test 2 figures for the case (mDBC walls) at dp, from its
+    fragment's table: (H2 RMS, H4 RMS, P1 peak time - exp, P1 peak kPa) as strings, or None."""
+    try:
+        for ln in open(os.path.join(os.path.dirname(FRAG), "fluid.md")):
+            c = [x.strip() for x in ln.strip().strip("|").split("|")]
+            if len(c) >= 7 and c[0] == "mDBC" and c[1] == dp and c[2] == "2":
+                return c[3], c[4], c[5], c[6].split(" / ")[0]
+    except OSError:
+        pass
+    return None
+
+
+# The no-wall-viscosity setting over 0-2 s at the targets' dp: what the short runs below
+# found on time, with H2 and H4 beside it (a run of an hour or more on 2 cores, checkpointed).
+VB0_FULL_DP = SEL["CHOICE_SPHERIC_VB0_DP"]
+d_vb0 = run("spheric2", "spheric2_vb0_dp%s" % VB0_FULL_DP,
+            ["dp=%s" % VB0_FULL_DP] + SPHERIC_SETS["vb0"][2], ["--checkpoint-every", "600"], partial_ok=True)
+w("### SPHERIC Test 2 without the wall viscosity at dp = %s m, 0-2 s" % VB0_FULL_DP)
+w()
+st_v, wall_v, _ = status(d_vb0)
+if st_v == "done":
+    out = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_spheric2.py"),
+                                   os.path.join(DATA, "spheric-test2"), os.path.join(IMG, "choices_spheric2_vb0.png")]
+                                  + ["%s=%s" % (lab, d) for lab, d in
+                                     [("vb0_dp%s" % VB0_FULL_DP, d_vb0)] + [("%s_dp%s" % (lab, SPHERIC_DP), d)
+                                                                            for lab, d in sph_done
+                                                                            if lab in ("case", "vb0")]]).decode()
+    r = json.loads(out.splitlines()[0])
+    case_row = fluid_spheric_row(VB0_FULL_DP)
+    w("spheric2.json with `%s` at dp = %s m (%.0f s of wall time on %d threads), against the case at" % (
+        "`, `".join(SPHERIC_SETS["vb0"][2]), VB0_FULL_DP, wall_v, summary(d_vb0)["threads"]))
+    w("the same dp in the fluid section's table (figures copied from there by this tool; that run is the")
+    w("fluid section's):")
+    w()
+    w("| settings | H2 RMS (m) | H4 RMS (m) | P1 peak time - exp (s) | P1 peak (kPa) / exp |")
+    w("|---|---|---|---|---|")
+    if case_row:
+        w("| as the case (fluid section) | %s | %s | %s | %s / %.3g |" % (case_row + (r["P1_peak_Pa_exp"] / 1e3,)))
+    w("| %s | %.4f | %.4f | %+.3f | %.3g / %.3g |" % (
+        SPHERIC_SETS["vb0"][0], r["H2_rms_m"], r["H4_rms_m"], r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3,
+        r["P1_peak_Pa_exp"] / 1e3))
+    w()
+    w("![SPHERIC Test 2 without the wall viscosity](img/choices_spheric2_vb0.png)")
+    w()
+    doc.target("SPHERIC Test 2, H2 and H4 RMS, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
+               "<= 0.02 m each", "H2 %.4f m, H4 %.4f m" % (r["H2_rms_m"], r["H4_rms_m"]),
+               "met" if max(r["H2_rms_m"], r["H4_rms_m"]) <= 0.02 else "NOT met")
+    doc.target("SPHERIC Test 2, first P1 peak, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
+               "within 0.02 s and 25 % of the experiment's",
+               "%+.3f s, %.3g kPa against %.3g" % (r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3, r["P1_peak_Pa_exp"] / 1e3),
+               "met" if abs(r["P1_peak_dt"]) <= 0.02 and abs(r["P1_peak_rel"]) <= 0.25 else "NOT met")
+else:
+    ck_v = checkpoint_state(d_vb0)
+    w("Not done yet%s (the command at the end; REUSE=1 goes on from the checkpoint)." % (
+        ": checkpoint at t = %.2f s" % ck_v[0] if ck_v else ""))
+    w()
 
 # Where SPHERIC Test 2's lateness is built: the front's tip (the fluid's
 # smallest x; the column runs towards x = 0) against the experiment's gauges
