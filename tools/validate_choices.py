@@ -818,6 +818,7 @@ def bore_at_h2(t, h):
     return float(t[i[0]]) if len(i) else None
 
 
+bore_exp = bore_at_h2(wl_exp[:, 0], wl_exp[:, 2])
 RUNUP_RUNS = [(lab, d) for lab, d in sph_done if lab in ("case", "vb0") and status(d)[0] == "done"]
 if RUNUP_RUNS:
     ups = {lab: runup(d) for lab, d in RUNUP_RUNS}
@@ -832,7 +833,6 @@ if RUNUP_RUNS:
         if 0.5 <= t <= 1.45:
             w("| %.1f | %s |" % (t, " | ".join("%.2f" % ups[lab][k][1] for lab, _ in RUNUP_RUNS)))
     bores = {lab: bore_at_h2(probes(d)["t"], probes(d)["H2"]) for lab, d in RUNUP_RUNS}
-    bore_exp = bore_at_h2(wl_exp[:, 0], wl_exp[:, 2])
     w("| H2 > %g m at (s; the experiment's %.2f) | %s |" % (BORE_H, bore_exp, " | ".join(
         "not before 2 s" if bores[lab] is None else "%.2f" % bores[lab] for lab, _ in RUNUP_RUNS)))
     w()
@@ -892,13 +892,23 @@ if st_v == "done":
     w()
     w("![SPHERIC Test 2 without the wall viscosity](img/choices_spheric2_vb0.png)")
     w()
-    doc.target("SPHERIC Test 2, H2 and H4 RMS, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
-               "<= 0.02 m each", "H2 %.4f m, H4 %.4f m" % (r["H2_rms_m"], r["H4_rms_m"]),
-               "met" if max(r["H2_rms_m"], r["H4_rms_m"]) <= 0.02 else "NOT met")
-    doc.target("SPHERIC Test 2, first P1 peak, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
-               "within 0.02 s and 25 % of the experiment's",
-               "%+.3f s, %.3g kPa against %.3g" % (r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3, r["P1_peak_Pa_exp"] / 1e3),
-               "met" if abs(r["P1_peak_dt"]) <= 0.02 and abs(r["P1_peak_rel"]) <= 0.25 else "NOT met")
+    bore_v = bore_at_h2(probes(d_vb0)["t"], probes(d_vb0)["H2"])
+    w("Its run-up on the back wall reaches %.2f m (the table above, at dp = %s m: %s); H2 first reads more" % (
+        max(z for _, z in runup(d_vb0)), SPHERIC_DP,
+        ", ".join("%s %.2f m" % (SPHERIC_SETS[lab][1], max(z for _, z in ups[lab])) for lab, _ in RUNUP_RUNS)
+        if RUNUP_RUNS else "not run"))
+    w("than %g m after 1 s %s (the experiment's %.2f s)." % (
+        BORE_H, "not before 2 s" if bore_v is None else "at %.2f s" % bore_v, bore_exp))
+    w()
+    if float(VB0_FULL_DP) <= 0.02:  # issue 3's targets are at dp <= 0.02 m
+        doc.target("SPHERIC Test 2, H2 and H4 RMS, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
+                   "<= 0.02 m each", "H2 %.4f m, H4 %.4f m" % (r["H2_rms_m"], r["H4_rms_m"]),
+                   "met" if max(r["H2_rms_m"], r["H4_rms_m"]) <= 0.02 else "NOT met")
+        doc.target("SPHERIC Test 2, first P1 peak, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
+                   "within 0.02 s and 25 % of the experiment's",
+                   "%+.3f s, %.3g kPa against %.3g" % (r["P1_peak_dt"], r["P1_peak_Pa"] / 1e3,
+                                                       r["P1_peak_Pa_exp"] / 1e3),
+                   "met" if abs(r["P1_peak_dt"]) <= 0.02 and abs(r["P1_peak_rel"]) <= 0.25 else "NOT met")
 else:
     ck_v = checkpoint_state(d_vb0)
     w("Not done yet%s (the command at the end; REUSE=1 goes on from the checkpoint)." % (
