@@ -574,7 +574,8 @@ if floor_runs:
             "-" if t0 is None else "%.2f" % t0, 100 * stage_share(d, "boundary.mdbc"), wall))
     w()
     for lab, d in floor_runs:
-        if status(d)[0] == "unphysical" and (ck := os.path.join(d, "checkpoint.h5")) and os.path.exists(ck):
+        ck = os.path.join(d, "checkpoint.h5")  # the guard's last good state
+        if status(d)[0] == "unphysical" and os.path.exists(ck):
             import h5py
             with h5py.File(ck, "r") as f:
                 fl = f["fields/kind/c0"][:] == 0
@@ -794,7 +795,7 @@ else:
 w()
 
 BOX_X0 = json.load(open("cases/spheric2.json"))["particles"][1]["min"][0]  # the box's face towards the back wall
-BORE_H = 0.28  # m: H2 above it after t = 1 s is the bore reflected from the back wall (the data: 0.2 m before)
+BORE_H = 0.28  # m: H2 above it after t = 1 s is the bore reflected from the back wall (the data stay under 0.25 m over 0.6-1.5 s)
 wl_exp = np.loadtxt(os.path.join(DATA, "spheric-test2", "water_level.tsv"), comments="#")
 
 
