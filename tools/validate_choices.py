@@ -78,6 +78,11 @@ CANELAS_SETTINGS = {
     "clamp_a02_seep_h": ("the clamp, alpha 0.02, fsi.seepage, rim at h", CANELAS_CHOSEN + [
         "pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":%r}" % H_OVER_DP_3D]),
 }
+# and without the artificial viscosity on fluid-boundary pairs (walls and the cube), run past the data only
+CANELAS_SETTINGS["clamp_a02_seep_h_vb0"] = (
+    "the clamp, alpha 0.02, fsi.seepage, rim at h, no wall viscosity",
+    CANELAS_SETTINGS["clamp_a02_seep_h"][1] + ["pipeline.rates[3].visc_boundary=0"])
+CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", "time.end=1.6"]}  # settings -> extra arguments
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 
 w("## Stage choices: a thin front, speed against error")
@@ -226,8 +231,8 @@ w("and bodies hold the fluid about h off their particles (the front flies 2-3 dp
 w("so at dp/2 a DBC rim can read wet water as dry; dp/2 is where the fluid sits against mDBC ones.")
 w("h is the stage's default (it was dp/2 when the dp/2 rows were run: the same runs).")
 w()
-w("| settings | coupling | dp (m) | status | wall s | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
-w("|---|---|---|---|---|---|---|---|---|---|---|")
+w("| settings | coupling | dp (m) | status | wall s | threads | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
+w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
 def lifted(d):
@@ -249,7 +254,8 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
-    + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()]
+    + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep_h_vb0", "dbc", dp0)]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -258,8 +264,8 @@ for which, key, dp in rows:
     slabel, ssets = CANELAS_SETTINGS[which]
     name = "canelas1_%s_%s_dp%s" % (key, which, dp)
     long_run = float(dp) <= 0.02
-    d = run("canelas1", name, ["dp=%s" % dp] + ssets + sets, ["--checkpoint-every", "600"] if long_run else [],
-            partial_ok=long_run)
+    d = run("canelas1", name, ["dp=%s" % dp] + ssets + sets,
+            (["--checkpoint-every", "600"] if long_run else []) + CANELAS_STOP.get(which, []), partial_ok=long_run)
     st, wall, _ = status(d)
     rms = lag = rms_lag = ""
     t_reached = summary(d).get("t_end", 0)
@@ -275,8 +281,8 @@ for which, key, dp in rows:
     elif long_run and (ck := checkpoint_state(d)):  # an hour-long run not finished: how far it has come
         st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
         partial_at[(which, key)] = ck[0]
-    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s | %s |" % (
-        slabel, label, dp, st, wall, rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
+    w("| %s | %s | %s | %s | %.0f | %s | %s | %s | %s | %s | %s | %s |" % (
+        slabel, label, dp, st, wall, summary(d).get("threads", ""), rms, lag, rms_lag, "%.1f" % (1e3 * lifted(d)) if rms else "",
         "%.0f" % tipped(d) if rms else "", in_walls(d, summary(d).get("n_lost")) if rms else ""))
 w()
 
@@ -317,13 +323,18 @@ for (which, key), rms_at in chosen_by_coupling.items():
             CANELAS_COUPLINGS[key][0], "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (
                 dp, r, c, 100 * (r / c - 1)) for dp, r, c in both)))
         w()
-for which in ("clamp_a02_seep", "clamp_a02_seep_h"):
+# (settings, the same but for one thing, that thing, the settings compared with)
+for which, base, what, against in (
+        ("clamp_a02_seep", "clamp_a02", "fsi.seepage, rim at dp/2", "the same settings without it"),
+        ("clamp_a02_seep_h", "clamp_a02", "fsi.seepage, rim at h", "the same settings without it"),
+        ("clamp_a02_seep_h_vb0", "clamp_a02_seep_h", "no artificial viscosity with the walls and the cube",
+         "the same settings with it")):
     for key in CANELAS_COUPLINGS:
-        without = dict(chosen_by_coupling.get(("clamp_a02", key), []))
+        without = dict(chosen_by_coupling.get((base, key), []))
         both = [(dp, r, without[dp]) for dp, r in chosen_by_coupling.get((which, key), []) if dp in without]
         if both:
-            w("%s with %s, against the same settings without it: %s." % (
-                CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0].split(", ", 2)[2],
+            w("%s with %s, against %s: %s." % (
+                CANELAS_COUPLINGS[key][0], what, against,
                 "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1))
                           for dp, r, c in both)))
             w()
