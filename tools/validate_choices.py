@@ -255,7 +255,7 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
-    + [("clamp_a02_seep_h_vb0", "dbc", dp0)]
+    + [("clamp_a02_seep_h_vb0", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -1149,7 +1149,7 @@ if len(vb0_rows) > 1:
     w("with it: that is the next check before the case changes.")
     w()
 # the three resolutions: DBC with each setting, every coupling with the film's rim at h
-for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h")] \
+for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0")] \
         + [("clamp_a02_seep_h", c) for c in ("mdbc", "potential")]:
     chosen_rms = chosen_by_coupling.get((which, key), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
