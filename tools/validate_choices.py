@@ -231,6 +231,12 @@ w("and bodies hold the fluid about h off their particles (the front flies 2-3 dp
 w("so at dp/2 a DBC rim can read wet water as dry; dp/2 is where the fluid sits against mDBC ones.")
 w("h is the stage's default (it was dp/2 when the dp/2 rows were run: the same runs).")
 w()
+w("*No wall viscosity* (`%s`, the rows so named): sph.forces' artificial viscosity off on" % (
+    CANELAS_SETTINGS["clamp_a02_seep_h_vb0"][1][-1]))
+w("fluid-boundary pairs, the tank's and the cube's particles (on SPHERIC Test 2, below, that viscosity holds the")
+w("front's tip back and the run-up on the back wall down). These runs stop at t = %s s, past the data." % (
+    CANELAS_STOP["clamp_a02_seep_h_vb0"][-1].split("=")[1]))
+w()
 w("| settings | coupling | dp (m) | status | wall s | threads | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
