@@ -344,6 +344,18 @@ for which, base, what, against in (
                 "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1))
                           for dp, r, c in both)))
             w()
+# Where a straight line through each setting's three resolutions (least squares) reaches the target.
+line_at = []
+for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0"):
+    pts = chosen_by_coupling.get((which, "dbc"), [])
+    if len(pts) >= 3:
+        slope, icpt = np.polyfit([float(dp) for dp, _ in pts], [r for _, r in pts], 1)
+        if slope > 0 and icpt < CANELAS_RMS_TARGET:
+            line_at.append("%s: dp = %.4f m" % (CANELAS_SETTINGS[which][0], (CANELAS_RMS_TARGET - icpt) / slope))
+if line_at:
+    w("A straight line through each DBC setting's three resolutions (least squares; three points, so a")
+    w("guide, not a convergence study) reaches the target's %g m at %s." % (CANELAS_RMS_TARGET, "; ".join(line_at)))
+    w()
 # What holds the cube back once it slides: the flow in its lane against its own speed.
 CUBE_L, CUBE_M = 0.15, 800 * 0.15 ** 3  # m, kg (canelas1.json)
 MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the two materials')
