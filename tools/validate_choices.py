@@ -907,8 +907,10 @@ if st_v == "done":
                                                                             if lab in ("case", "vb0")]]).decode()
     r = json.loads(out.splitlines()[0])
     case_row = fluid_spheric_row(VB0_FULL_DP)
-    w("spheric2.json with `%s` at dp = %s m (%.0f s of wall time on %d threads), against the case at" % (
-        "`, `".join(SPHERIC_SETS["vb0"][2]), VB0_FULL_DP, wall_v, summary(d_vb0)["threads"]))
+    sv = summary(d_vb0)
+    w("spheric2.json with `%s` at dp = %s m (%.0f s of wall time on %d threads%s), against the case at" % (
+        "`, `".join(SPHERIC_SETS["vb0"][2]), VB0_FULL_DP, wall_v, sv["threads"],
+        ", over more than one call: continued from a checkpoint" if sv.get("t_start", 0) > 0 else ""))
     w("the same dp in the fluid section's table (figures copied from there by this tool; that run is the")
     w("fluid section's):")
     w()
