@@ -828,17 +828,21 @@ BORE_H = 0.28  # m: H2 above it after t = 1 s is the bore reflected from the bac
 wl_exp = np.loadtxt(os.path.join(DATA, "spheric-test2", "water_level.tsv"), comments="#")
 
 
+RUNUP_NTH = 5  # the run-up's top: the 5th highest particle, not moved by a stray droplet or two
+
+
 def runup(d, t_max=2.0):
-    """From a spheric2 run's snapshots: (t, the fluid's highest z behind the box, x < BOX_X0,
-    between it and the back wall at x = 0) while t <= t_max; 0 where no fluid is there yet."""
+    """From a spheric2 run's snapshots: (t, the z of the RUNUP_NTH-th highest fluid particle behind
+    the box, x < BOX_X0, between it and the back wall at x = 0) while t <= t_max; 0 where fewer
+    are there."""
     import h5py
     out = []
     with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
         for g in sorted((f[k] for k in f if k.startswith("step")), key=lambda g: g.attrs["time"]):
             if g.attrs["time"] <= t_max + 1e-9:
                 x = g["position"][:][g["kind"][:] == 0]
-                back = x[:, 0] < BOX_X0
-                out.append((float(g.attrs["time"]), float(x[back, 2].max()) if back.any() else 0.0))
+                z = np.sort(x[x[:, 0] < BOX_X0, 2])
+                out.append((float(g.attrs["time"]), float(z[-RUNUP_NTH]) if len(z) >= RUNUP_NTH else 0.0))
     return out
 
 
@@ -852,9 +856,10 @@ bore_exp = bore_at_h2(wl_exp[:, 0], wl_exp[:, 2])
 RUNUP_RUNS = [(lab, d) for lab, d in sph_done if lab in ("case", "vb0") and status(d)[0] == "done"]
 if RUNUP_RUNS:
     ups = {lab: runup(d) for lab, d in RUNUP_RUNS}
-    w("*The run-up on the back wall* (dp = %s m): the fluid's highest z between the box and the back" % SPHERIC_DP)
-    w("wall (x < %g m) at each snapshot, and when H2 first reads more than %g m after t = 1 s: the bore" % (
-        BOX_X0, BORE_H))
+    w("*The run-up on the back wall* (dp = %s m): the z of the %dth highest fluid particle between the" % (
+        SPHERIC_DP, RUNUP_NTH))
+    w("box and the back wall (x < %g m; the few highest can be droplets) at each snapshot, and when H2" % BOX_X0)
+    w("first reads more than %g m after t = 1 s: the bore" % BORE_H)
     w("reflected from that wall (the experiment's H2 stays below 0.25 m from 0.6 to 1.5 s).")
     w()
     w("| t (s) | %s |" % " | ".join(SPHERIC_SETS[lab][0] for lab, _ in RUNUP_RUNS))
