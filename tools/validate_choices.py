@@ -880,6 +880,17 @@ if RUNUP_RUNS:
         w("fluid section's mDBC runs at dp 0.04 and 0.02 miss it too); without it one does, %s." % (
             "%.2f s after the experiment's" % (bores["vb0"] - bore_exp) if bores["vb0"] else "not before 2 s either"))
         w()
+    late = []  # how much of H2's squared error falls after 1.5 s, where the bore comes
+    for lab, d in RUNUP_RUNS:
+        P = probes(d)
+        m = wl_exp[:, 0] <= min(2.0, P["t"][-1])
+        err = np.interp(wl_exp[m, 0], P["t"], P["H2"]) - wl_exp[m, 2]
+        after = wl_exp[m, 0] > 1.5
+        late.append("%s %.0f %% (RMS over 0-1.5 s %.4f m)" % (
+            SPHERIC_SETS[lab][1], 100 * np.sum(err[after] ** 2) / np.sum(err ** 2),
+            np.sqrt(np.mean(err[~after] ** 2))))
+    w("Of H2's squared error over 0-2 s, the share after t = 1.5 s: %s." % "; ".join(late))
+    w()
 
 
 def fluid_spheric_row(dp):
