@@ -294,11 +294,19 @@ w()
 
 
 def track_plot(png):
-    fig, ax = subplots(figsize=(7.5, 4))
+    """Every DBC track over the data's span: a colour per setting, a line style per dp
+    (solid the finest), so the settings stay apart where the tracks crowd."""
+    fig, ax = subplots(figsize=(8, 4.5))
     ax.plot([t for t, _ in CUBE_DATA], [x for _, x in CUBE_DATA], "ko", ms=3, label="experiment")
-    for _, label, d in tracks:
+    order = list(dict.fromkeys(which for which, _, _ in tracks))
+    dps = sorted({summary(d)["dp"] for _, _, d in tracks})
+    styles = {dp: st for dp, st in zip(dps, ["-", "--", ":", "-."])}
+    for which, label, d in tracks:
         t, x = body_track(d, "x")
-        ax.plot(t, x - 3.5, lw=1, label=label)
+        ax.plot(t, x - 3.5, styles.get(summary(d)["dp"], "-"), color="C%d" % order.index(which), lw=1.2,
+                label=label)
+    ax.set_xlim(0, DATA_END + 0.25)
+    ax.set_ylim(min(x for _, x in CUBE_DATA) - 0.1, max(x for _, x in CUBE_DATA) + 0.3)
     label_axes(ax, "t (s)", "x of the cube's centre from the gate (m)",
                "canelas1, DBC body particles: the fluid's settings and fsi.seepage", 6)
     doc.figure(fig, IMG, png, "canelas1 with the chosen settings")
