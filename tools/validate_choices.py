@@ -1189,8 +1189,8 @@ if len(vb0_rows) > 1:
     w("The case's artificial viscosity acts on fluid-wall pairs too (`visc_boundary` 1): over the 2h")
     w("next to the floor it is a friction on the tip, whose layer is only a few particles deep; the")
     w("real floor's boundary layer is millimetres thick. Over 0-2 s it is in the clamp section's table")
-    w("above at dp = %s m; the fluid section's runs at dp <= 0.02 m (H2 and H4 as well) are not rerun" % SPHERIC_DP)
-    w("with it: that is the next check before the case changes.")
+    w("above at dp = %s m, and at dp = %s m in its own section above (H2 and H4 as well)." % (
+        SPHERIC_DP, VB0_FULL_DP))
     w()
 # the three resolutions: DBC with each setting, every coupling with the film's rim at h
 for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0")] \
