@@ -955,6 +955,10 @@ if st_v == "done":
         if RUNUP_RUNS else "not run"))
     w("than %g m after 1 s %s (the experiment's %.2f s)." % (
         BORE_H, "not before 2 s" if bore_v is None else "at %.2f s" % bore_v, bore_exp))
+    if sv.get("n_lost"):
+        w("%d fluid particles left the domain, the first at t = %.2f s: water over the top of the tank's" % (
+            sv["n_lost"], first_loss(d_vb0)))
+        w("walls (1 m, open above in the case), where the run-up climbs.")
     w()
     if float(VB0_FULL_DP) <= 0.02:  # issue 3's targets are at dp <= 0.02 m
         doc.target("SPHERIC Test 2, H2 and H4 RMS, dp %s m, no artificial viscosity with the walls" % VB0_FULL_DP,
