@@ -82,8 +82,17 @@ CANELAS_SETTINGS = {
 CANELAS_SETTINGS["clamp_a02_seep_h_vb0"] = (
     "the clamp, alpha 0.02, fsi.seepage, rim at h, no wall viscosity",
     CANELAS_SETTINGS["clamp_a02_seep_h"][1] + ["pipeline.rates[3].visc_boundary=0"])
-CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", "time.end=1.6"]}  # settings -> extra arguments
+STOP_PAST_DATA = "time.end=%g" % (math.ceil(DATA_END * 10) / 10)  # a run stopped just past the data's span
+CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA]}  # settings -> extra arguments
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
+_tracks_done = {}  # run dir -> canelas1_track's three strings
+
+
+def cube_track(d):
+    """canelas1_track(d) against the data with the page's lag, made once per run."""
+    if d not in _tracks_done:
+        _tracks_done[d] = canelas1_track(d, DATA, CANELAS_LAG_D)
+    return _tracks_done[d]
 
 w("## Stage choices: a thin front, speed against error")
 w()
@@ -235,7 +244,7 @@ w("*No wall viscosity* (`%s`, the rows so named): sph.forces' artificial viscosi
     CANELAS_SETTINGS["clamp_a02_seep_h_vb0"][1][-1]))
 w("fluid-boundary pairs, the tank's and the cube's particles (on SPHERIC Test 2, below, that viscosity holds the")
 w("front's tip back and the run-up on the back wall down). These runs stop at t = %s s, past the data." % (
-    CANELAS_STOP["clamp_a02_seep_h_vb0"][-1].split("=")[1]))
+    STOP_PAST_DATA.split("=")[1]))
 w()
 w("| settings | coupling | dp (m) | status | wall s | threads | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
@@ -279,7 +288,7 @@ for which, key, dp in rows:
         # stopped at a checkpoint past the data's span: compared over all of it, and shown as stopped
         st = "stopped at t = %.2f s, past the data (%.2f s); checkpointed" % (t_reached, DATA_END)
     if st == "done" or st.startswith("stopped"):
-        rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
+        rms, lag, rms_lag = cube_track(d)
         if key == "dbc":
             tracks.append((which, "%s, dp %s" % (slabel, dp), d))
         if which.startswith("clamp_a02"):
@@ -452,7 +461,7 @@ MU0 = ["materials.cube.friction=0", "materials.floor.friction=0"]
 d_mu0 = run("canelas1", "canelas1_dbc_clamp_a02_seep_mu0_dp%s" % dp0,
             ["dp=%s" % dp0] + CANELAS_CHOSEN + ["pipeline.rates[5]=fsi.seepage"] + CANELAS_COUPLINGS["dbc"][1] + MU0)
 if status(d_mu0)[0] in ("done", "interrupted") and summary(d_mu0).get("t_end", 0) >= DATA_END:
-    rms0, lag0, _ = canelas1_track(d_mu0, DATA, CANELAS_LAG_D)
+    rms0, lag0, _ = cube_track(d_mu0)
     bt, bx = body_track(d_mu0, "x")
     late = (bt >= 1.07) & (bt <= 1.51)  # where the experiment's cube slides at about 2 m/s
     slope = float(np.polyfit(bt[late], bx[late], 1)[0])
@@ -569,8 +578,7 @@ for lab, d in cushion_runs:
 # An mDBC floor has no such cushion (the fluid sits dp/2 off it): boundary.mdbc moved from the
 # cube's particles to the walls' (the cube DBC), the tank given the layers mDBC needs, each run
 # stopped past the data. With the chosen settings, and unclamped (the mDBC walls of spheric2.json).
-MDBC_FLOOR = ["pipeline.rates[1].on=\"walls\"", "particles[0].layers=3",
-              "time.end=%g" % (math.ceil(DATA_END * 10) / 10)]
+MDBC_FLOOR = ["pipeline.rates[1].on=\"walls\"", "particles[0].layers=3", STOP_PAST_DATA]
 FLOOR_SETS = [("clamp_a02_seep_h", CANELAS_SETTINGS["clamp_a02_seep_h"]),
               ("a02_seep_h", ("unclamped, alpha 0.02, fsi.seepage, rim at h",
                               CANELAS_SETTINGS["clamp_a02_seep_h"][1][1:]))]
@@ -590,27 +598,27 @@ def stage_share(d, name):
     return sum(st["wall_s"] for st in s.get("stages", []) if st["stage"] == name) / s["wall_s"]
 
 
-floor_runs = [(lab, run("canelas1", "canelas1_dbc_mdbcw_%s_dp%s" % (which, dp0),
-                        ["dp=%s" % dp0] + sets + MDBC_FLOOR)) for which, (lab, sets) in FLOOR_SETS]
-floor_runs = [(lab, d) for lab, d in floor_runs if status(d)[0] != "missing"]
+floor_runs = [(which, lab, run("canelas1", "canelas1_dbc_mdbcw_%s_dp%s" % (which, dp0),
+                               ["dp=%s" % dp0] + sets + MDBC_FLOOR)) for which, (lab, sets) in FLOOR_SETS]
+floor_runs = [(which, lab, d) for which, lab, d in floor_runs if status(d)[0] != "missing"]
 if floor_runs:
-    dbc_floor = dict((lab, d) for which, lab, d in tracks if which == "clamp_a02_seep_h").get(
-        "%s, dp %s" % (CANELAS_SETTINGS["clamp_a02_seep_h"][0], dp0))
+    dbc_floor = next((d for which, _, d in tracks
+                      if which == "clamp_a02_seep_h" and summary(d)["dp"] == float(dp0)), None)
     w("*An mDBC floor* (no cushion: the fluid sits dp/2 off it): the cube's particles DBC, boundary.mdbc")
     w("on the walls' instead, `%s`, at dp = %s m. *First lost*: when fluid first" % ("`, `".join(MDBC_FLOOR), dp0))
     w("left the domain (through the floor: the domain ends 0.2 m below it).")
     w()
     w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | boundary.mdbc's share of the wall time | wall s |")
     w("|---|---|---|---|---|---|---|---|---|")
-    for lab, d in floor_runs:
+    for _, lab, d in floor_runs:
         st, wall, _ = status(d)
-        rms, lag, _ = canelas1_track(d, DATA, CANELAS_LAG_D)
+        rms, lag, _ = cube_track(d)
         t0 = first_loss(d)
         w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f %% | %.0f |" % (
             lab, st, summary(d)["t_end"], rms, lag, summary(d).get("n_lost", 0),
             "-" if t0 is None else "%.2f" % t0, 100 * stage_share(d, "boundary.mdbc"), wall))
     w()
-    for lab, d in floor_runs:
+    for _, lab, d in floor_runs:
         ck = os.path.join(d, "checkpoint.h5")  # the guard's last good state
         if status(d)[0] == "unphysical" and os.path.exists(ck):
             import h5py
@@ -628,9 +636,9 @@ if floor_runs:
             w("fall short at the free surface), so nothing pushes a tongue falling onto the floor back, where")
             w("a DBC floor's density rises by continuity as the fluid comes near.")
             w()
-    unclamped = [d for lab, d in floor_runs if lab == FLOOR_SETS[1][1][0] and status(d)[0] == "done"]
+    unclamped = [d for which, _, d in floor_runs if which == "a02_seep_h" and status(d)[0] == "done"]
     if unclamped and dbc_floor:
-        (rms_u, lag_u, _), (rms_d, lag_d, _) = (canelas1_track(d, DATA, CANELAS_LAG_D) for d in (unclamped[0], dbc_floor))
+        (rms_u, lag_u, _), (rms_d, lag_d, _) = (cube_track(d) for d in (unclamped[0], dbc_floor))
         w("Unclamped over the mDBC floor nothing is lost, but the cube is %s s late (RMS %s m) where over the" % (
             lag_u, rms_u))
         w("DBC floor with the clamp it is %s s late (RMS %s m): at this dp the mDBC floor does not bring the cube nearer the data." % (
@@ -864,6 +872,7 @@ bore_exp = bore_at_h2(wl_exp[:, 0], wl_exp[:, 2])
 RUNUP_RUNS = [(lab, d) for lab, d in sph_done if lab in ("case", "vb0") and status(d)[0] == "done"]
 if RUNUP_RUNS:
     ups = {lab: runup(d) for lab, d in RUNUP_RUNS}
+    runup_probes = {lab: probes(d) for lab, d in RUNUP_RUNS}
     w("*The run-up on the back wall* (dp = %s m): the z of the %dth highest fluid particle between the" % (
         SPHERIC_DP, RUNUP_NTH))
     w("box and the back wall (x < %g m; the few highest can be droplets) at each snapshot, and when H2" % BOX_X0)
@@ -875,7 +884,7 @@ if RUNUP_RUNS:
     for k, (t, _) in enumerate(ups[RUNUP_RUNS[0][0]]):
         if 0.5 <= t <= 1.45:
             w("| %.1f | %s |" % (t, " | ".join("%.2f" % ups[lab][k][1] for lab, _ in RUNUP_RUNS)))
-    bores = {lab: bore_at_h2(probes(d)["t"], probes(d)["H2"]) for lab, d in RUNUP_RUNS}
+    bores = {lab: bore_at_h2(P["t"], P["H2"]) for lab, P in runup_probes.items()}
     w("| H2 > %g m at (s; the experiment's %.2f) | %s |" % (BORE_H, bore_exp, " | ".join(
         "not before 2 s" if bores[lab] is None else "%.2f" % bores[lab] for lab, _ in RUNUP_RUNS)))
     w()
@@ -889,8 +898,7 @@ if RUNUP_RUNS:
             "%.2f s after the experiment's" % (bores["vb0"] - bore_exp) if bores["vb0"] else "not before 2 s either"))
         w()
     late = []  # how much of H2's squared error falls after 1.5 s, where the bore comes
-    for lab, d in RUNUP_RUNS:
-        P = probes(d)
+    for lab, P in runup_probes.items():
         m = wl_exp[:, 0] <= min(2.0, P["t"][-1])
         err = np.interp(wl_exp[m, 0], P["t"], P["H2"]) - wl_exp[m, 2]
         after = wl_exp[m, 0] > 1.5
@@ -948,7 +956,8 @@ if st_v == "done":
     w()
     w("![SPHERIC Test 2 without the wall viscosity](img/choices_spheric2_vb0.png)")
     w()
-    bore_v = bore_at_h2(probes(d_vb0)["t"], probes(d_vb0)["H2"])
+    P_v = probes(d_vb0)
+    bore_v = bore_at_h2(P_v["t"], P_v["H2"])
     w("Its run-up on the back wall reaches %.2f m (the table above, at dp = %s m: %s); H2 first reads more" % (
         max(z for _, z in runup(d_vb0)), SPHERIC_DP,
         ", ".join("%s %.2f m" % (SPHERIC_SETS[lab][1], max(z for _, z in ups[lab])) for lab, _ in RUNUP_RUNS)
