@@ -2,8 +2,9 @@
  * @file test_sph.c
  * @brief The SPH building blocks against NOTES.md sec. 1, 2 and 8.1:
  * kernel normalisation (quadrature and lattice sums), first moment,
- * gradient against a finite difference, EOS round trip and clamp, and
- * exact momentum conservation of the sph.forces pair terms.
+ * gradient against a finite difference, EOS round trip and clamp,
+ * exact momentum conservation of the sph.forces pair terms, and the
+ * density floor of sph.density_floor.
  */
 #include <cJSON.h>
 #include <math.h>
@@ -168,6 +169,41 @@ static void momentum_is_conserved(void **state) {
   sd_particles_free(&sim.P);
 }
 
+/* sph.density_floor: fluid densities below ratio rho0 are raised to it;
+ * denser fluid and every wall and body particle keep theirs. */
+static void density_floor_raises_only_stretched_fluid(void **state) {
+  (void)state;
+  sd_sim sim;
+  memset(&sim, 0, sizeof sim);
+  sim.rho0 = 1000;
+  sd_particles_init(&sim.P);
+  const double rho_in[6] = {400, 999.9, 1000, 1003, 400, 600};
+  const int8_t kind_in[6] = {SD_KIND_FLUID, SD_KIND_FLUID, SD_KIND_FLUID,
+                             SD_KIND_FLUID, SD_KIND_WALL,  SD_KIND_BODY};
+  sd_particles_resize(&sim.P, 6);
+  for (size_t i = 0; i < 6; i++) {
+    sd_f64(&sim.P, SD_RHO, 0)[i] = rho_in[i];
+    sd_i8(&sim.P, SD_KINDF)[i] = kind_in[i];
+  }
+  const sd_stage *st = sd_stage_find("sph.density_floor");
+  assert_non_null(st);
+  for (int pass = 0; pass < 2; pass++) {
+    void *priv = calloc(1, st->priv_size);
+    cJSON *o = cJSON_Parse(pass ? "{\"ratio\":0.99}" : "{}");
+    sd_error e = {0};
+    assert_int_equal(sd_options_apply(st->options, o, "t", NULL, priv, &e), 0);
+    cJSON_Delete(o);
+    assert_int_equal(st->run(&sim, priv), SD_OK);
+    free(priv);
+  }
+  /* Pass 0 (ratio 1) raised the stretched fluid to rho0; pass 1 (0.99)
+   * finds nothing below 990 and leaves all as it is. */
+  const double want[6] = {1000, 1000, 1000, 1003, 400, 600};
+  for (size_t i = 0; i < 6; i++)
+    assert_true(sd_f64(&sim.P, SD_RHO, 0)[i] == want[i]);
+  sd_particles_free(&sim.P);
+}
+
 int main(void) {
   sd_test_trap_fp();
   const struct CMUnitTest tests[] = {
@@ -176,6 +212,7 @@ int main(void) {
       cmocka_unit_test(gradient_is_derivative_of_w),
       cmocka_unit_test(eos_round_trip_and_clamp),
       cmocka_unit_test(momentum_is_conserved),
+      cmocka_unit_test(density_floor_raises_only_stretched_fluid),
   };
   return cmocka_run_group_tests_name("sph", tests, NULL, NULL);
 }
