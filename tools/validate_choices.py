@@ -58,6 +58,10 @@ FRONT_SETTINGS = {
     "clamp_a02_wendland": ("the paper's clamp, alpha 0.02, Wendland",
                            ["pipeline.rates[1].clamp=true", "pipeline.rates[2].alpha=0.02",
                             "pipeline.rates[2].kernel=wendland"]),
+    # sph.density_floor after each step: no density deficit stored under the clamp's p = 0
+    "clamp_a02_floor": ("the paper's clamp, alpha 0.02, sph.density_floor",
+                        ["pipeline.rates[1].clamp=true", "pipeline.rates[2].alpha=0.02",
+                         "pipeline.after_step=[\"sph.density_floor\"]"]),
 }
 REF_KEY = "clamp_a02"  # the setting the reference run (finest dp) is made with
 # canelas1.json with DBC body particles (boundary.mdbc at rates[1] removed last,
@@ -83,7 +87,13 @@ CANELAS_SETTINGS["clamp_a02_seep_h_vb0"] = (
     "the clamp, alpha 0.02, fsi.seepage, rim at h, no wall viscosity",
     CANELAS_SETTINGS["clamp_a02_seep_h"][1] + ["pipeline.rates[3].visc_boundary=0"])
 STOP_PAST_DATA = "time.end=%g" % (math.ceil(DATA_END * 10) / 10)  # a run stopped just past the data's span
-CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA]}  # settings -> extra arguments
+# and with sph.density_floor after dem.bodies (fluid rho >= rho0 after each step; set last)
+DENSITY_FLOOR = "pipeline.after_step[1]=sph.density_floor"
+CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"] = (
+    "the clamp, alpha 0.02, fsi.seepage, rim at h, no wall viscosity, sph.density_floor",
+    CANELAS_SETTINGS["clamp_a02_seep_h_vb0"][1])
+CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA],  # settings -> extra arguments
+                "clamp_a02_seep_h_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR]}
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 _tracks_done = {}  # run dir -> canelas1_track's three strings
 
@@ -246,6 +256,14 @@ w("fluid-boundary pairs, the tank's and the cube's particles (on SPHERIC Test 2,
 w("front's tip back and the run-up on the back wall down). These runs stop at t = %s s, past the data." % (
     STOP_PAST_DATA.split("=")[1]))
 w()
+w("*sph.density_floor* (`%s`, last; the rows so named): after each step every fluid density" % DENSITY_FLOOR)
+w("below rho0 is raised to rho0. Under the clamp p = 0 for every rho <= rho0, so the floor changes no")
+w("pressure when it acts; what it removes is the expansion continuity stores in a stretching tip and")
+w("in spray (their kernels half empty), which the clamp never pulls back. Without it such a particle")
+w("must be compressed by its whole deficit before it pushes on anything, a neighbour in the front or a")
+w("wall, and the tip spreads as a loose cloud rather than as water (the 2D front above, and SPHERIC")
+w("Test 2 and an mDBC floor below).")
+w()
 w("| settings | coupling | dp (m) | status | wall s | threads | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) | lifted (mm) | tipped (deg) | in walls / lost |")
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
@@ -270,7 +288,9 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02_seep_h", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
-    + [("clamp_a02_seep_h_vb0", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()]
+    + [("clamp_a02_seep_h_vb0", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep_h_vb0_floor", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
+    + [("clamp_a02_seep_h_vb0_floor", c, dp0) for c in ("mdbc", "potential")]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -351,7 +371,9 @@ for which, base, what, against in (
         ("clamp_a02_seep", "clamp_a02", "fsi.seepage, rim at dp/2", "the same settings without it"),
         ("clamp_a02_seep_h", "clamp_a02", "fsi.seepage, rim at h", "the same settings without it"),
         ("clamp_a02_seep_h_vb0", "clamp_a02_seep_h", "no artificial viscosity with the walls and the cube",
-         "the same settings with it")):
+         "the same settings with it"),
+        ("clamp_a02_seep_h_vb0_floor", "clamp_a02_seep_h_vb0", "sph.density_floor",
+         "the same settings without it")):
     for key in CANELAS_COUPLINGS:
         without = dict(chosen_by_coupling.get((base, key), []))
         both = [(dp, r, without[dp]) for dp, r in chosen_by_coupling.get((which, key), []) if dp in without]
@@ -361,9 +383,20 @@ for which, base, what, against in (
                 "; ".join("dp %s m: %.3f m against %.3f (%+.0f %%)" % (dp, r, c, 100 * (r / c - 1))
                           for dp, r, c in both)))
             w()
+# What the density floor does to the cube's motion besides x: its lift and turn, DBC runs by dp.
+by_dp = {(which, summary(d)["dp"]): d for which, _, d in tracks}
+lift_pairs = [(dp, by_dp[("clamp_a02_seep_h_vb0_floor", dp)], by_dp[("clamp_a02_seep_h_vb0", dp)])
+              for dp in sorted({dp for _, dp in by_dp}, reverse=True)
+              if ("clamp_a02_seep_h_vb0_floor", dp) in by_dp and ("clamp_a02_seep_h_vb0", dp) in by_dp]
+if lift_pairs:
+    w("The cube's largest lift and turn over the data's span, with sph.density_floor against without it")
+    w("(DBC, no wall viscosity): %s." % "; ".join(
+        "dp %g m: %.0f mm and %.0f deg against %.0f mm and %.0f deg" % (
+            dp, 1e3 * lifted(a), tipped(a), 1e3 * lifted(b), tipped(b)) for dp, a, b in lift_pairs))
+    w()
 # Where a straight line through each setting's three resolutions (least squares) reaches the target.
 line_at = []
-for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0"):
+for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0", "clamp_a02_seep_h_vb0_floor"):
     pts = chosen_by_coupling.get((which, "dbc"), [])
     if len(pts) >= 3:
         slope, icpt = np.polyfit([float(dp) for dp, _ in pts], [r for _, r in pts], 1)
@@ -579,9 +612,22 @@ for lab, d in cushion_runs:
 # cube's particles to the walls' (the cube DBC), the tank given the layers mDBC needs, each run
 # stopped past the data. With the chosen settings, and unclamped (the mDBC walls of spheric2.json).
 MDBC_FLOOR = ["pipeline.rates[1].on=\"walls\"", "particles[0].layers=3", STOP_PAST_DATA]
-FLOOR_SETS = [("clamp_a02_seep_h", CANELAS_SETTINGS["clamp_a02_seep_h"]),
+# key -> (label, --set before MDBC_FLOOR, --set after it)
+FLOOR_SETS = [("clamp_a02_seep_h", CANELAS_SETTINGS["clamp_a02_seep_h"] + ([],)),
               ("a02_seep_h", ("unclamped, alpha 0.02, fsi.seepage, rim at h",
-                              CANELAS_SETTINGS["clamp_a02_seep_h"][1][1:]))]
+                              CANELAS_SETTINGS["clamp_a02_seep_h"][1][1:], [])),
+              ("clamp_a02_seep_h_floor", ("the clamp, alpha 0.02, fsi.seepage, rim at h, sph.density_floor",
+                                          CANELAS_SETTINGS["clamp_a02_seep_h"][1], [DENSITY_FLOOR])),
+              ("clamp_a02_seep_h_vb0_floor", (CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"][0],
+                                              CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"][1], [DENSITY_FLOOR]))]
+
+
+def removals_under_floor(d):
+    """Of a run's 'left the domain' reports, how many name a first particle under z = 0,
+    and how many there are."""
+    zs = [float(m.group(1)) for m in (re.search(r"at x = \([^,]+, [^,]+, ([^)]+)\)", ln)
+                                      for ln in open(os.path.join(d, "log.txt")) if "left the domain" in ln) if m]
+    return sum(z < 0 for z in zs), len(zs)
 
 
 def first_loss(d):
@@ -592,6 +638,56 @@ def first_loss(d):
     return None
 
 
+def fluid_snapshot_stats(d, t_before):
+    """(t, smallest fluid density, fluid particles below z = 0) of a run's last
+    snapshot before t_before (its last snapshot when t_before is None)."""
+    import h5py
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        steps = [(float(f[k].attrs["time"]), k) for k in f if k.startswith("step_")]
+        t, k = max(tk for tk in steps if t_before is None or tk[0] < t_before)
+        fl = f[k]["kind"][:] == 0
+        return t, float(f[k]["density"][:][fl].min()), int((f[k]["position"][:, 2][fl] < 0).sum())
+
+
+def below_floor_motion(d):
+    """Median z velocity (m/s) of the fluid under z = 0 in a run's last snapshot,
+    and its median distance (m) behind the front (the largest fluid x)."""
+    import h5py
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        k = max((float(f[k].attrs["time"]), k) for k in f if k.startswith("step_"))[1]
+        fl = f[k]["kind"][:] == 0
+        pos, vel = f[k]["position"][:][fl], f[k]["velocity"][:][fl]
+    under = pos[:, 2] < 0
+    return float(np.median(vel[under, 2])), float(np.median(pos[:, 0].max() - pos[under, 0]))
+
+
+def seepers_back(d, t_late, t_early):
+    """The fluid particles more than 5 mm under z = 0 at snapshot t_late, as they were at
+    t_early: their count and median z, z velocity, fluid neighbours within 2h and pressure,
+    and the mean pressure of the wall particles within 2h of them; None if there are none."""
+    import h5py
+    s = summary(d)
+    r2h = 2 * s["h"]
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        snap = {round(float(f[k].attrs["time"]), 6): k for k in f if k.startswith("step_")}
+        late, early = f[snap[round(t_late, 6)]], f[snap[round(t_early, 6)]]
+        ids = late["id"][:][(late["kind"][:] == 0) & (late["position"][:, 2] < -0.005)]
+        if not len(ids):
+            return None
+        eid, kind, pos = early["id"][:], early["kind"][:], early["position"][:]
+        vel, prs = early["velocity"][:], early["pressure"][:]
+    rows = []
+    for i in np.flatnonzero(np.isin(eid, ids)):
+        near = np.linalg.norm(pos - pos[i], axis=1) < r2h
+        near[i] = False
+        wall = near & (kind == 1)
+        rows.append((pos[i, 2], vel[i, 2], (near & (kind == 0)).sum(), prs[i],
+                     prs[wall].mean() if wall.any() else 0.0))
+    a = np.array(rows)
+    return {"n": len(rows), "z": np.median(a[:, 0]), "vz": np.median(a[:, 1]), "nf": np.median(a[:, 2]),
+            "p": np.median(a[:, 3]), "pw": a[:, 4].mean()}
+
+
 def stage_share(d, name):
     """A stage's share of the run's wall time (from summary.json)."""
     s = summary(d)
@@ -599,7 +695,8 @@ def stage_share(d, name):
 
 
 floor_runs = [(which, lab, run("canelas1", "canelas1_dbc_mdbcw_%s_dp%s" % (which, dp0),
-                               ["dp=%s" % dp0] + sets + MDBC_FLOOR)) for which, (lab, sets) in FLOOR_SETS]
+                               ["dp=%s" % dp0] + sets + MDBC_FLOOR + after))
+              for which, (lab, sets, after) in FLOOR_SETS]
 floor_runs = [(which, lab, d) for which, lab, d in floor_runs if status(d)[0] != "missing"]
 if floor_runs:
     dbc_floor = next((d for which, _, d in tracks
@@ -608,15 +705,20 @@ if floor_runs:
     w("on the walls' instead, `%s`, at dp = %s m. *First lost*: when fluid first" % ("`, `".join(MDBC_FLOOR), dp0))
     w("left the domain (through the floor: the domain ends 0.2 m below it).")
     w()
-    w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | boundary.mdbc's share of the wall time | wall s |")
-    w("|---|---|---|---|---|---|---|---|---|")
+    w("*Fluid rho min*: the smallest fluid density in the snapshot before the first loss (the last")
+    w("snapshot when none is lost); *below the floor*: fluid under z = 0 in the last snapshot.")
+    w()
+    w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | fluid rho min (kg/m^3) | below the floor | boundary.mdbc's share of the wall time | wall s |")
+    w("|---|---|---|---|---|---|---|---|---|---|---|")
     for _, lab, d in floor_runs:
         st, wall, _ = status(d)
         rms, lag, _ = cube_track(d)
         t0 = first_loss(d)
-        w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f %% | %.0f |" % (
+        t_rho, rho_min, _ = fluid_snapshot_stats(d, t0)
+        below = fluid_snapshot_stats(d, None)[2]
+        w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f (t = %.2f s) | %d | %.0f %% | %.0f |" % (
             lab, st, summary(d)["t_end"], rms, lag, summary(d).get("n_lost", 0),
-            "-" if t0 is None else "%.2f" % t0, 100 * stage_share(d, "boundary.mdbc"), wall))
+            "-" if t0 is None else "%.2f" % t0, rho_min, t_rho, below, 100 * stage_share(d, "boundary.mdbc"), wall))
     w()
     for _, lab, d in floor_runs:
         ck = os.path.join(d, "checkpoint.h5")  # the guard's last good state
@@ -631,11 +733,35 @@ if floor_runs:
                 lab.split(",")[0], summary(d)["t_end"]))
             w("last good state (t = %.3f s) %d fluid particles are below the floor and the smallest fluid" % (
                 t_ck, below))
-            w("density is %.0f kg/m^3. A reading, not measured: the clamp gives a wall particle p = 0" % rho_min)
-            w("wherever the fluid at its ghost node is at or below rho0, as a thin tongue is (its kernel sums")
-            w("fall short at the free surface), so nothing pushes a tongue falling onto the floor back, where")
-            w("a DBC floor's density rises by continuity as the fluid comes near.")
+            w("density is %.0f kg/m^3. The clamp gives a wall particle p = 0 wherever the fluid at its ghost" % rho_min)
+            w("node is at or below rho0, and a stretched tongue is far below it (the table's smallest density")
+            w("before the first loss), so nothing pushes back a tongue falling onto the floor, where a DBC")
+            w("floor's density rises by continuity as the fluid comes near.")
             w()
+    floored = [(lab, d) for which, lab, d in floor_runs if which.endswith("_floor") and status(d)[0] == "done"]
+    if floored:
+        w("With sph.density_floor (the rows so named) the clamped runs reach t = %s s: the stored" % (
+            " and ".join("%.2f" % summary(d)["t_end"] for _, d in floored)))
+        w("deficit is what brought the run above to a halt. Fluid still goes through the floor (%s lost):" % (
+            " and ".join("%d" % summary(d).get("n_lost", 0) for _, d in floored)))
+        w("the deficit is not the whole of the leak. In the last snapshot the fluid under the floor")
+        for lab, d in floored:
+            vz, behind = below_floor_motion(d)
+            w("(%s) sinks at %.2f m/s (median) and lies %.2f m (median) behind the front," % (lab, vz, behind))
+        w("a slow seepage into the wall's lattice, not a tongue falling through it.")
+        lab0, d0 = floored[0]
+        tr = seepers_back(d0, 0.7, 0.45)
+        if tr:
+            w("Followed back (%s): the %d fluid particles more than 5 mm under the floor at t = 0.70 s" % (lab0, tr["n"]))
+            w("were, at 0.45 s, %.1f mm above it (median: the first layer is at dp/2 = %.0f mm), sinking" % (
+                1e3 * tr["z"], 500 * summary(d0)["dp"]))
+            w("at %.2f m/s, under water: %.0f fluid neighbours within 2h (median), pressure %.0f Pa, and the" % (
+                tr["vz"], tr["nf"], tr["p"]))
+            w("wall particles within 2h of them at %.0f Pa (mean), %s the fluid's own: the mDBC wall, whose" % (
+                tr["pw"], "below" if tr["pw"] < tr["p"] else "not far above"))
+            w("density is extrapolated from that water, does not rise to stop the lowest layer's fall (a DBC")
+            w("wall's would, by its own continuity).")
+        w()
     unclamped = [d for which, _, d in floor_runs if which == "a02_seep_h" and status(d)[0] == "done"]
     if unclamped and dbc_floor:
         (rms_u, lag_u, _), (rms_d, lag_d, _) = (cube_track(d) for d in (unclamped[0], dbc_floor))
@@ -765,8 +891,8 @@ SPHERIC_DP = SEL["CHOICE_SPHERIC_DP"]
 w("### SPHERIC Test 2 with the paper's clamp, or without the wall viscosity")
 w()
 w("spheric2.json (Wendland, alpha 0.02, mDBC walls, unclamped) at dp = %s m as shipped and with" % SPHERIC_DP)
-w("`pipeline.rates[2].clamp=true`, or with `pipeline.rates[3].visc_boundary=0` (below: what it does to the")
-w("front); figures as in the fluid section (compare_spheric2.py), over 0-2 s. A coarse")
+w("`pipeline.rates[2].clamp=true` (and with it `pipeline.after_step=[\"sph.density_floor\"]`), or with")
+w("`pipeline.rates[3].visc_boundary=0` (below: what it does to the front); figures as in the fluid section (compare_spheric2.py), over 0-2 s. A coarse")
 w("test: the targets are at dp <= 0.02 m. The peak is the largest P1 before 1 s (as in the fluid")
 w("section); *first above 3 kPa*: when the impact arrives, whatever spike follows.")
 w()
@@ -786,7 +912,9 @@ exp_rise = first_above(exp_t, exp_p1)
 SPHERIC_SETS = {"case": ("as the case", "case's", []),
                 "clamp": ("the paper's clamp", "clamped", ["pipeline.rates[2].clamp=true"]),
                 "vb0": ("no artificial viscosity with the walls", "no-wall-viscosity",
-                        ["pipeline.rates[3].visc_boundary=0"])}
+                        ["pipeline.rates[3].visc_boundary=0"]),
+                "clamp_floor": ("the paper's clamp, sph.density_floor", "clamped run with the density floor",
+                                ["pipeline.rates[2].clamp=true", "pipeline.after_step=[\"sph.density_floor\"]"])}
 sph = [(lab, run("spheric2", "spheric2_%s_dp%s" % (lab, SPHERIC_DP), ["dp=%s" % SPHERIC_DP] + sets))
        for lab, (_, _, sets) in SPHERIC_SETS.items()]
 sph_done = [(lab, d) for lab, d in sph if status(d)[0] != "missing"]  # a run the guard stopped: over its span
@@ -828,6 +956,17 @@ if sph_done:
             rms_by["vb0"][0], rms_by["case"][0], rms_by["vb0"][1], rms_by["case"][1]))
     if "case" in rise and "clamp" in rise:
         w("The clamp moves the impact's arrival by %+.3f s." % (rise["clamp"] - rise["case"]))
+    if "clamp_floor" in rms_by and "case" in rms_by:
+        d_cf = dict(sph_done)["clamp_floor"]
+        w("With sph.density_floor (see canelas1 above) the clamped run reaches t = %.2f s%s, with %d fluid" % (
+            summary(d_cf)["t_end"], " (without it: %.2f s)" % summary(dict(sph_done)["clamp"])["t_end"]
+            if "clamp" in rms_by else "", summary(d_cf).get("n_lost", 0)))
+        n_under, n_rep = removals_under_floor(d_cf)
+        w("particles lost (in %d of the log's %d removals under the floor: through the mDBC floor, as over" % (
+            n_under, n_rep))
+        w("canelas1's mDBC floor below): H2's RMS %.4f m" % rms_by["clamp_floor"][0])
+        w("against the case's %.4f, H4's %.4f against %.4f." % (
+            rms_by["case"][0], rms_by["clamp_floor"][1], rms_by["case"][1]))
     for lab, d in sph_done:
         if status(d)[0] not in ("done", "interrupted"):
             w("The %s run was stopped (%s) at t = %.2f s: its RMS figures are over that span only, and" % (
@@ -1206,7 +1345,8 @@ if len(vb0_rows) > 1:
         SPHERIC_DP, VB0_FULL_DP))
     w()
 # the three resolutions: DBC with each setting, every coupling with the film's rim at h
-for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0")] \
+for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0",
+                                         "clamp_a02_seep_h_vb0_floor")] \
         + [("clamp_a02_seep_h", c) for c in ("mdbc", "potential")]:
     chosen_rms = chosen_by_coupling.get((which, key), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
