@@ -92,8 +92,13 @@ DENSITY_FLOOR = "pipeline.after_step[1]=sph.density_floor"
 CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"] = (
     "the clamp, alpha 0.02, fsi.seepage, rim at h, no wall viscosity, sph.density_floor",
     CANELAS_SETTINGS["clamp_a02_seep_h_vb0"][1])
+# the same without fsi.seepage: whether the film lifts the cube the floored front strikes
+CANELAS_SETTINGS["clamp_a02_vb0_floor"] = (
+    "the clamp, alpha 0.02, no wall viscosity, sph.density_floor",
+    CANELAS_CHOSEN + ["pipeline.rates[3].visc_boundary=0"])
 CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA],  # settings -> extra arguments
-                "clamp_a02_seep_h_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR]}
+                "clamp_a02_seep_h_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR],
+                "clamp_a02_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR]}
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
 _tracks_done = {}  # run dir -> canelas1_track's three strings
 
@@ -290,7 +295,9 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep_h", c, dp) for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep_h_vb0", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep_h_vb0_floor", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
-    + [("clamp_a02_seep_h_vb0_floor", c, dp0) for c in ("mdbc", "potential")]
+    + [("clamp_a02_seep_h_vb0_floor", c, dp0) for c in ("mdbc", "potential")] \
+    + [("clamp_a02_seep_h_vb0_floor", "potential", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()[1:2]] \
+    + [("clamp_a02_vb0_floor", "dbc", dp0)]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -394,6 +401,22 @@ if lift_pairs:
         "dp %g m: %.0f mm and %.0f deg against %.0f mm and %.0f deg" % (
             dp, 1e3 * lifted(a), tipped(a), 1e3 * lifted(b), tipped(b)) for dp, a, b in lift_pairs))
     w()
+    no_film = by_dp.get(("clamp_a02_vb0_floor", float(dp0)))
+    if no_film and ("clamp_a02_seep_h_vb0_floor", float(dp0)) in by_dp:
+        rms_nf = cube_track(no_film)[0]
+        both = by_dp[("clamp_a02_seep_h_vb0_floor", float(dp0))]
+        film_only = by_dp.get(("clamp_a02_seep_h_vb0", float(dp0)))
+        w("Without fsi.seepage (the row '%s', dp %s m) the floored front lifts the cube %.0f mm at" % (
+            CANELAS_SETTINGS["clamp_a02_vb0_floor"][0], dp0, 1e3 * lifted(no_film)))
+        w("most (RMS %s m)%s, against %.0f mm with both. It is the film and the floor together that throw the" % (
+            rms_nf, ", the film without the floor %.0f mm" % (1e3 * lifted(film_only)) if film_only else "",
+            1e3 * lifted(both)))
+        w("cube up. A reading, not measured (the film's force is not recorded): the film's pressure is the")
+        w("steady solution for the rim's (Laplace's equation has no time in it), so the impact's pressure")
+        w("on the upstream rim acts under the whole base the moment it arrives, where a real film fills")
+        w("through a thin gap at a rate its viscosity sets; the floor's faster front strikes harder. The")
+        w("film would need a filling time before the floor's rows with it say anything about the floor.")
+        w()
 # Where a straight line through each setting's three resolutions (least squares) reaches the target.
 line_at = []
 for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0", "clamp_a02_seep_h_vb0_floor"):
