@@ -297,7 +297,7 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [("clamp_a02_seep_h_vb0_floor", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()] \
     + [("clamp_a02_seep_h_vb0_floor", c, dp0) for c in ("mdbc", "potential")] \
     + [("clamp_a02_seep_h_vb0_floor", "potential", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()[1:2]] \
-    + [("clamp_a02_vb0_floor", "dbc", dp0)]
+    + [("clamp_a02_vb0_floor", "dbc", dp) for dp in SEL["CHOICE_CANELAS_DPS"].split()[:2]]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -416,6 +416,13 @@ if lift_pairs:
         w("on the upstream rim acts under the whole base the moment it arrives, where a real film fills")
         w("through a thin gap at a rate its viscosity sets; the floor's faster front strikes harder. The")
         w("film would need a filling time before the floor's rows with it say anything about the floor.")
+        nf_pairs = [(dp, by_dp[("clamp_a02_vb0_floor", dp)], by_dp[("clamp_a02_seep_h_vb0", dp)])
+                    for dp in sorted({dp for _, dp in by_dp}, reverse=True)
+                    if ("clamp_a02_vb0_floor", dp) in by_dp and ("clamp_a02_seep_h_vb0", dp) in by_dp]
+        if nf_pairs:
+            w("The floor without the film against the film without the floor (both without the wall viscosity): %s." % (
+                "; ".join("dp %g m: %s m against %s m" % (dp, cube_track(a)[0], cube_track(b)[0])
+                          for dp, a, b in nf_pairs)))
         w()
 # Where a straight line through each setting's three resolutions (least squares) reaches the target.
 line_at = []
