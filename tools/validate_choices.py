@@ -96,7 +96,7 @@ CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"] = (
 CANELAS_SETTINGS["clamp_a02_vb0_floor"] = (
     "the clamp, alpha 0.02, no wall viscosity, sph.density_floor",
     CANELAS_CHOSEN + ["pipeline.rates[3].visc_boundary=0"])
-CANELAS_STOP = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA],  # settings -> extra arguments
+CANELAS_EXTRA = {"clamp_a02_seep_h_vb0": ["--set", STOP_PAST_DATA],  # settings -> extra arguments, after the coupling's
                 "clamp_a02_seep_h_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR],
                 "clamp_a02_vb0_floor": ["--set", STOP_PAST_DATA, "--set", DENSITY_FLOOR]}
 CANELAS_COUPLINGS = COUPLINGS  # tools/runs.py
@@ -307,7 +307,7 @@ for which, key, dp in rows:
     name = "canelas1_%s_%s_dp%s" % (key, which, dp)
     long_run = float(dp) <= 0.02
     d = run("canelas1", name, ["dp=%s" % dp] + ssets + sets,
-            (["--checkpoint-every", "600"] if long_run else []) + CANELAS_STOP.get(which, []), partial_ok=long_run)
+            (["--checkpoint-every", "600"] if long_run else []) + CANELAS_EXTRA.get(which, []), partial_ok=long_run)
     st, wall, _ = status(d)
     rms = lag = rms_lag = ""
     t_reached = summary(d).get("t_end", 0)
@@ -652,41 +652,45 @@ FLOOR_SETS = [("clamp_a02_seep_h", CANELAS_SETTINGS["clamp_a02_seep_h"] + ([],))
                                               CANELAS_SETTINGS["clamp_a02_seep_h_vb0_floor"][1], [DENSITY_FLOOR]))]
 
 
+def removals(d):
+    """Each 'left the domain' report in a run's log: (t, z of the first particle it names)."""
+    out = []
+    for ln in open(os.path.join(d, "log.txt")):
+        if "left the domain" in ln:
+            out.append((float(re.search(r"t = ([0-9.eE+-]+) s", ln).group(1)),
+                        float(re.search(r"at x = \([^,]+, [^,]+, ([^)]+)\)", ln).group(1))))
+    return out
+
+
 def removals_under_floor(d):
-    """Of a run's 'left the domain' reports, how many name a first particle under z = 0,
-    and how many there are."""
-    zs = [float(m.group(1)) for m in (re.search(r"at x = \([^,]+, [^,]+, ([^)]+)\)", ln)
-                                      for ln in open(os.path.join(d, "log.txt")) if "left the domain" in ln) if m]
+    """Of a run's removal reports, how many name a first particle under z = 0, and how many there are."""
+    zs = [z for _, z in removals(d)]
     return sum(z < 0 for z in zs), len(zs)
 
 
 def first_loss(d):
-    """The time (s) of the first 'left the domain' warning in a run's log, or None."""
-    for ln in open(os.path.join(d, "log.txt")):
-        if "left the domain" in ln:
-            return float(re.search(r"t = ([0-9.eE+-]+) s", ln).group(1))
-    return None
+    """The time (s) of the first removal report in a run's log, or None."""
+    r = removals(d)
+    return r[0][0] if r else None
 
 
-def fluid_snapshot_stats(d, t_before):
-    """(t, smallest fluid density, fluid particles below z = 0) of a run's last
-    snapshot before t_before (its last snapshot when t_before is None)."""
+def snapshot_times(d):
+    """The times (s) of a run's particles.h5 snapshots, in order."""
     import h5py
     with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        steps = [(float(f[k].attrs["time"]), k) for k in f if k.startswith("step_")]
-        t, k = max(tk for tk in steps if t_before is None or tk[0] < t_before)
-        fl = f[k]["kind"][:] == 0
-        return t, float(f[k]["density"][:][fl].min()), int((f[k]["position"][:, 2][fl] < 0).sum())
+        return sorted(float(f[k].attrs["time"]) for k in f if k.startswith("step"))
 
 
-def below_floor_motion(d):
-    """Median z velocity (m/s) of the fluid under z = 0 in a run's last snapshot,
+def fluid_at(d, t):
+    """Positions, velocities and densities of the fluid in the run's snapshot at t."""
+    kind, pos, vel, rho = snapshot(d, t, ("kind", "position", "velocity", "density"))
+    fl = kind == 0
+    return pos[fl], vel[fl], rho[fl]
+
+
+def below_floor_motion(pos, vel):
+    """Median z velocity (m/s) of the fluid under z = 0 among pos, vel (one snapshot's fluid),
     and its median distance (m) behind the front (the largest fluid x)."""
-    import h5py
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        k = max((float(f[k].attrs["time"]), k) for k in f if k.startswith("step_"))[1]
-        fl = f[k]["kind"][:] == 0
-        pos, vel = f[k]["position"][:][fl], f[k]["velocity"][:][fl]
     under = pos[:, 2] < 0
     return float(np.median(vel[under, 2])), float(np.median(pos[:, 0].max() - pos[under, 0]))
 
@@ -695,17 +699,12 @@ def seepers_back(d, t_late, t_early):
     """The fluid particles more than 5 mm under z = 0 at snapshot t_late, as they were at
     t_early: their count and median z, z velocity, fluid neighbours within 2h and pressure,
     and the mean pressure of the wall particles within 2h of them; None if there are none."""
-    import h5py
-    s = summary(d)
-    r2h = 2 * s["h"]
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        snap = {round(float(f[k].attrs["time"]), 6): k for k in f if k.startswith("step_")}
-        late, early = f[snap[round(t_late, 6)]], f[snap[round(t_early, 6)]]
-        ids = late["id"][:][(late["kind"][:] == 0) & (late["position"][:, 2] < -0.005)]
-        if not len(ids):
-            return None
-        eid, kind, pos = early["id"][:], early["kind"][:], early["position"][:]
-        vel, prs = early["velocity"][:], early["pressure"][:]
+    r2h = 2 * summary(d)["h"]
+    lid, lkind, lpos = snapshot(d, t_late, ("id", "kind", "position"))
+    ids = lid[(lkind == 0) & (lpos[:, 2] < -0.005)]
+    if not len(ids):
+        return None
+    eid, kind, pos, vel, prs = snapshot(d, t_early, ("id", "kind", "position", "velocity", "pressure"))
     rows = []
     for i in np.flatnonzero(np.isin(eid, ids)):
         near = np.linalg.norm(pos - pos[i], axis=1) < r2h
@@ -740,12 +739,16 @@ if floor_runs:
     w()
     w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | fluid rho min (kg/m^3) | below the floor | boundary.mdbc's share of the wall time | wall s |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
+    last_fluid = {}  # run dir -> its last snapshot's fluid (positions, velocities, densities)
     for _, lab, d in floor_runs:
         st, wall, _ = status(d)
         rms, lag, _ = cube_track(d)
         t0 = first_loss(d)
-        t_rho, rho_min, _ = fluid_snapshot_stats(d, t0)
-        below = fluid_snapshot_stats(d, None)[2]
+        times = snapshot_times(d)
+        t_rho = max(t for t in times if t0 is None or t < t0)
+        last_fluid[d] = fluid_at(d, times[-1])
+        rho_min = float((last_fluid[d] if t_rho == times[-1] else fluid_at(d, t_rho))[2].min())
+        below = int((last_fluid[d][0][:, 2] < 0).sum())
         w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f (t = %.2f s) | %d | %.0f %% | %.0f |" % (
             lab, st, summary(d)["t_end"], rms, lag, summary(d).get("n_lost", 0),
             "-" if t0 is None else "%.2f" % t0, rho_min, t_rho, below, 100 * stage_share(d, "boundary.mdbc"), wall))
@@ -776,7 +779,7 @@ if floor_runs:
             " and ".join("%d" % summary(d).get("n_lost", 0) for _, d in floored)))
         w("the deficit is not the whole of the leak. In the last snapshot the fluid under the floor")
         for lab, d in floored:
-            vz, behind = below_floor_motion(d)
+            vz, behind = below_floor_motion(*last_fluid[d][:2])
             w("(%s) sinks at %.2f m/s (median) and lies %.2f m (median) behind the front," % (lab, vz, behind))
         w("a slow seepage into the wall's lattice, not a tongue falling through it.")
         lab0, d0 = floored[0]
