@@ -95,7 +95,7 @@ static const sd_option output_table[] = {
 
 typedef struct guard_opts {
   int check_every, good_every;
-  double max_lost, max_mach;
+  double max_lost, max_mach, min_density;
 } guard_opts;
 /* clang-format off */
 static const sd_option guard_table[] = {
@@ -109,6 +109,9 @@ static const sd_option guard_table[] = {
     {"max_mach",
       "fluid speed, in units of the sound speed c0, above which a fluid particle is removed and counted as lost (0: no bound)",
       "1", SD_OPT_DOUBLE, offsetof(guard_opts, max_mach), 1, 0, 1e6, 0, NULL, {0}},
+    {"min_density_ratio",
+      "fluid density, in units of rho0, at or below which a fluid particle is removed and counted as lost (0: only a density <= 0, which no state may have)",
+      "1", SD_OPT_DOUBLE, offsetof(guard_opts, min_density), 0, 0, 0.999, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -503,6 +506,7 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
   sim->guard_good_every = gd.good_every;
   sim->guard_max_lost = gd.max_lost;
   sim->guard_max_mach = gd.max_mach;
+  sim->guard_min_density = gd.min_density;
 
   /* Geometry. */
   const cJSON *parts = cJSON_GetObjectItemCaseSensitive(json, "particles");

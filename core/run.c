@@ -248,20 +248,28 @@ static inline int in_domain(const sd_sim *sim, const double *const x[3],
   return inside;
 }
 
+/* What guard_check tests each fluid particle against. */
+typedef struct guard_bounds {
+  double v2max;   /* square of the largest speed (m^2/s^2) */
+  double rho_min; /* the density at or below which it goes (kg/m^3) */
+} guard_bounds;
+
 /* Why guard_check removes fluid particle i: 0 (it stays), 1 (outside
- * the domain), 2 (faster than v2max^(1/2)). */
+ * the domain), 2 (faster than v2max^(1/2)), 3 (at or below rho_min). */
 static int removal(const sd_sim *sim, const double *const x[3],
-                   const double *const v[3], double v2max, size_t i) {
+                   const double *const v[3], const double *rho,
+                   const guard_bounds *b, size_t i) {
   if (!in_domain(sim, x, i))
     return 1;
-  return v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i] > v2max ? 2
-                                                                           : 0;
+  if (v[0][i] * v[0][i] + v[1][i] * v[1][i] + v[2][i] * v[2][i] > b->v2max)
+    return 2;
+  return rho[i] <= b->rho_min ? 3 : 0;
 }
 
 static int guard_check(sd_sim *sim, size_t n_fluid0) {
   sd_particles *P = &sim->P;
   const int8_t *kind = sd_i8(P, SD_KINDF);
-  size_t bad_i = (size_t)-1, out = 0, fast = 0;
+  size_t bad_i = (size_t)-1, out = 0, fast = 0, thin = 0;
   const double *x[3], *v[3];
   for (int d = 0; d < 3; d++) {
     x[d] = sd_f64(P, SD_POS, d);
@@ -272,10 +280,14 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
    * flow's speeds, by the choice of c0): a fluid particle faster than
    * sound has no physical reading, only a local blow-up's (which would
    * otherwise drag the whole run down to ever smaller steps).  It is
-   * removed and counted as a lost one, as DualSPHysics excludes one. */
-  const double vmax = sim->guard_max_mach * sim->c0,
-               v2max = vmax > 0 ? vmax * vmax : INFINITY;
-#pragma omp parallel for reduction(min : bad_i) reduction(+ : out, fast)
+   * removed and counted as a lost one, as DualSPHysics excludes one.
+   * So is one whose density has fallen to nothing: its volume m/rho is
+   * then infinite or negative and turns the sign of every sum it enters
+   * (the clamped EOS leaves a stretched particle's density unchecked). */
+  const double vmax = sim->guard_max_mach * sim->c0;
+  const guard_bounds b = {.v2max = vmax > 0 ? vmax * vmax : INFINITY,
+                          .rho_min = sim->guard_min_density * sim->rho0};
+#pragma omp parallel for reduction(min : bad_i) reduction(+ : out, fast, thin)
   for (size_t i = 0; i < P->n; i++) {
     int finite = isfinite(rho[i]);
     for (int d = 0; d < 3; d++)
@@ -283,9 +295,10 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
     if (!finite && i < bad_i)
       bad_i = i;
     if (finite && kind[i] == SD_KIND_FLUID) {
-      const int why = removal(sim, x, v, v2max, i);
+      const int why = removal(sim, x, v, rho, &b, i);
       out += why == 1;
       fast += why == 2;
+      thin += why == 3;
     }
   }
   if (bad_i != (size_t)-1) {
@@ -298,36 +311,41 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
         kn[kind[i] % 3], (long long)sd_i64(P, SD_ID)[i], x[0][i], x[1][i],
         x[2][i], v[0][i], v[1][i], v[2][i], rho[i], sim->t, sim->step);
   }
-  if (!out && !fast)
+  if (!out && !fast && !thin)
     return SD_OK;
   unsigned char *keep = sd_malloc(P->n);
   /* the first removed for each reason, in store order: named */
-  size_t first[3] = {P->n, P->n, P->n};
+  size_t first[4] = {P->n, P->n, P->n, P->n};
   for (size_t i = 0; i < P->n; i++) {
-    const int why = kind[i] == SD_KIND_FLUID ? removal(sim, x, v, v2max, i) : 0;
+    const int why =
+        kind[i] == SD_KIND_FLUID ? removal(sim, x, v, rho, &b, i) : 0;
     keep[i] = !why;
     if (why && first[why] == P->n)
       first[why] = i;
   }
-  sim->n_lost += out + fast;
+  sim->n_lost += out + fast + thin;
   /* Where the fluid goes out says why (a splash over a wall, a leak
    * through one): named before the particles are gone. */
-  char how[2][160];
+  char how[3][160];
   snprintf(how[0], sizeof how[0], "left the domain");
   snprintf(how[1], sizeof how[1],
            "moved faster than guard.max_mach = %g times the sound speed c0 = "
            "%g m/s",
            sim->guard_max_mach, sim->c0);
-  const size_t count[3] = {0, out, fast};
-  for (int w = 1; w < 3; w++) {
+  snprintf(how[2], sizeof how[2],
+           "fell to a density at or below guard.min_density_ratio = %g times "
+           "rho0 = %g kg/m^3",
+           sim->guard_min_density, sim->rho0);
+  const size_t count[4] = {0, out, fast, thin};
+  for (int w = 1; w < 4; w++) {
     const size_t i = first[w];
     if (count[w])
       sd_warning("t = %.6g s: %zu fluid particle(s) %s and were removed (%zu "
                  "in all); the first, id %lld, at x = (%g, %g, %g) with v = "
-                 "(%g, %g, %g)",
+                 "(%g, %g, %g), rho = %g kg/m^3",
                  sim->t, count[w], how[w - 1], sim->n_lost,
                  (long long)sd_i64(P, SD_ID)[i], x[0][i], x[1][i], x[2][i],
-                 v[0][i], v[1][i], v[2][i]);
+                 v[0][i], v[1][i], v[2][i], rho[i]);
   }
   sd_particles_compact(P, keep);
   free(keep);
@@ -336,8 +354,9 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
     return sd_sim_fail(
         sim, SD_ERR_UNPHYSICAL,
         "%zu of %zu fluid particles have left the domain "
-        "[%g,%g]x[%g,%g]x[%g,%g] or moved faster than guard.max_mach c0 by "
-        "t = %.9g s (step %ld), more than guard.max_lost_fraction = %g",
+        "[%g,%g]x[%g,%g]x[%g,%g], moved faster than guard.max_mach c0 or "
+        "fell to guard.min_density_ratio rho0 by t = %.9g s (step %ld), more "
+        "than guard.max_lost_fraction = %g",
         sim->n_lost, n_fluid0, sim->domain_min[0], sim->domain_max[0],
         sim->domain_min[1], sim->domain_max[1], sim->domain_min[2],
         sim->domain_max[2], sim->t, sim->step, sim->guard_max_lost);

@@ -81,13 +81,15 @@ typedef struct sd_sim {
   size_t n_planned; /**< particles the geometry will make */
 
   /* Guard against unphysical states (exit status 3). */
-  int guard_check_every; /**< steps between checks */
-  int guard_good_every;  /**< steps between in-memory good copies */
-  double guard_max_lost; /**< fraction of fluid allowed to leave */
-  double guard_max_mach; /**< fluid faster than this times c0 is
-                              removed as lost (0: no bound) */
-  sd_particles good;     /**< last state that passed the check */
-  sd_body *good_bodies;  /**< the bodies of that state */
+  int guard_check_every;    /**< steps between checks */
+  int guard_good_every;     /**< steps between in-memory good copies */
+  double guard_max_lost;    /**< fraction of fluid allowed to leave */
+  double guard_max_mach;    /**< fluid faster than this times c0 is
+                                 removed as lost (0: no bound) */
+  double guard_min_density; /**< fluid at or below this times rho0 is
+                                 removed as lost */
+  sd_particles good;        /**< last state that passed the check */
+  sd_body *good_bodies;     /**< the bodies of that state */
   double good_t;
   long good_step;
 

@@ -161,10 +161,27 @@ rc=$?
 "$SD" run cases/ballistic.json --set physics.c0=2 --out "$TMP/mach" --quiet >"$TMP/mach.log" 2>&1
 rc=$?
 [ $rc -eq 3 ] && grep -q "moved faster than guard.max_mach = 1 times the sound speed c0 = 2 m/s and were removed" "$TMP/mach.log" &&
-  grep -q "or moved faster than guard.max_mach c0" "$TMP/mach.log" && ok "guard/faster than sound" ||
+  grep -q "moved faster than guard.max_mach c0" "$TMP/mach.log" && ok "guard/faster than sound" ||
   ko "guard/faster than sound" "exit $rc: $(cat "$TMP/mach.log")"
 run "guard/max_mach 0: no bound" "$SD" run cases/ballistic.json --set physics.c0=2 --set guard.max_mach=0 \
   --out "$TMP/mach0" --quiet
+# A fluid density at or below guard.min_density_ratio rho0 (0 unless set:
+# a density <= 0, which no state may have) removes the particle likewise.
+# test.thin sets the first stored particle's density from t = 0.1 s on:
+# one removed per step, past 1 % of the 1000 in 11 steps.
+THIN='pipeline.after_step=[{"stage":"test.thin","at":0.1,"rho":%s}]'
+"$SD" run tests/cases/repulsion.json --set "$(printf "$THIN" -1)" --out "$TMP/thin" --quiet >"$TMP/thin.log" 2>&1
+rc=$?
+[ $rc -eq 3 ] && grep -q "fell to a density at or below guard.min_density_ratio = 0 times rho0 = 1000 kg/m^3 and were removed.*rho = -1 kg/m^3" "$TMP/thin.log" &&
+  grep -q "11 of 1000 fluid particles .* fell to guard.min_density_ratio rho0" "$TMP/thin.log" && ok "guard/a density <= 0" ||
+  ko "guard/a density <= 0" "exit $rc: $(cat "$TMP/thin.log")"
+run "guard/a density of rho0/2 stays by default" "$SD" run tests/cases/repulsion.json --set "$(printf "$THIN" 500)" \
+  --out "$TMP/thin500" --quiet
+"$SD" run tests/cases/repulsion.json --set "$(printf "$THIN" 500)" --set guard.min_density_ratio=0.6 \
+  --out "$TMP/thin06" --quiet >"$TMP/thin06.log" 2>&1
+rc=$?
+[ $rc -eq 3 ] && grep -q "guard.min_density_ratio = 0.6 times rho0 = 1000 kg/m^3 and were removed.*rho = 500 kg/m^3" "$TMP/thin06.log" &&
+  ok "guard/min_density_ratio 0.6 removes rho0/2" || ko "guard/min_density_ratio 0.6 removes rho0/2" "exit $rc: $(cat "$TMP/thin06.log")"
 # Each removal names where the first particle went out: outside the domain.
 run "guard/removal names a particle outside the domain" "$PY" - "$TMP/lost.log" <<'PYEOF'
 import re, sys

@@ -1,9 +1,11 @@
 /**
  * @file test_plugin.c
  * @brief A user plugin, built outside the core as a shared object: it
- * exports `sd_plugin` with one stage, "test.repulsion", a soft pairwise
+ * exports `sd_plugin` with two stages: "test.repulsion", a soft pairwise
  * repulsion a_i += k m_j (1 - r/R)^2 r_ij/r between fluid particles closer
- * than R, and a NaN on demand (poison_at) to test the guard.  It is
+ * than R, and a NaN on demand (poison_at) to test the guard; "test.thin",
+ * which sets the density of the particle stored first to a given value
+ * from a given time on, to test the guard's density bound.  The first is
  * antisymmetric (momentum is conserved) and changes
  * neighbours as the block expands, which makes it a demanding check of the
  * cell grid, the dlopen path and restart equivalence.
@@ -99,5 +101,39 @@ static const sd_stage repulsion_stage = {
     .run = repulsion_run,
 };
 
-static const sd_stage *const stages[] = {&repulsion_stage, NULL};
+typedef struct thin {
+  double at;  /* from this time on ... */
+  double rho; /* ... particle 0's density is this */
+} thin;
+
+/* clang-format off */
+static const sd_option thin_options[] = {
+    {"at", "time from which the first stored particle's density is set", "s", SD_OPT_DOUBLE,
+      offsetof(thin, at), 0, 0, 1e9, 0, NULL, {0}},
+    {"rho", "the density it is set to", "kg/m^3", SD_OPT_DOUBLE, offsetof(thin, rho), -1, -1e9,
+      1e9, 0, NULL, {0}},
+    {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
+/* clang-format on */
+
+/* After a step, so that no integrator update overwrites it before the
+ * guard looks. */
+static int thin_run(sd_sim *sim, void *priv) {
+  const thin *th = priv;
+  if (sim->t >= th->at && sim->P.n)
+    sd_f64(&sim->P, SD_RHO, 0)[0] = th->rho;
+  return SD_OK;
+}
+
+static const sd_stage thin_stage = {
+    .version = SD_STAGE_V1,
+    .name = "test.thin",
+    .description = "test plugin: the first stored particle's density set to "
+                   "a value from a time on (guard tests)",
+    .options = thin_options,
+    .priv_size = sizeof(thin),
+    .phases = 1u << SD_PHASE_AFTER_STEP,
+    .run = thin_run,
+};
+
+static const sd_stage *const stages[] = {&repulsion_stage, &thin_stage, NULL};
 const sd_plugin_table sd_plugin = {.version = SD_STAGE_V1, .stages = stages};
