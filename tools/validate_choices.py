@@ -320,7 +320,9 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [(which, "dbc", dp) for which in FILLING if FILLING[which][0] == min(FILL_GAPS)
        for dp in SEL["CHOICE_CANELAS_DPS"].split()[1:2]] \
     + [("clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS), "dbc", dp)
-       for dp in SEL["CHOICE_CANELAS_DPS"].split()[2:]]
+       for dp in SEL["CHOICE_CANELAS_DPS"].split()[2:]] \
+    + [("clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS), c, dp)
+       for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()[:2]]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -828,6 +830,14 @@ floor_runs = [(which, lab, run("canelas1", "canelas1_dbc_mdbcw_%s_dp%s" % (which
                                ["dp=%s" % dp0] + sets + MDBC_FLOOR + after))
               for which, (lab, sets, after) in FLOOR_SETS]
 floor_runs = [(which, lab, d) for which, lab, d in floor_runs if status(d)[0] != "missing"]
+
+
+def under_floor(z):
+    """Fluid under the floor's surface z = 0, and past its first particle
+    layer (z = -dp/2: through the wall, not only pressed onto it)."""
+    return int((z < 0).sum()), int((z < -0.5 * float(dp0)).sum())
+
+
 if floor_runs:
     dbc_floor = next((d for which, _, d in tracks
                       if which == "clamp_a02_seep_h" and summary(d)["dp"] == float(dp0)), None)
@@ -836,9 +846,10 @@ if floor_runs:
     w("left the domain (through the floor: the domain ends 0.2 m below it).")
     w()
     w("*Fluid rho min*: the smallest fluid density in the snapshot before the first loss (the last")
-    w("snapshot when none is lost); *below the floor*: fluid under z = 0 in the last snapshot.")
+    w("snapshot when none is lost); *below the floor*: fluid under z = 0 in the last snapshot, and of it")
+    w("past the floor's first particle layer (z = -dp/2), through the wall rather than pressed onto it.")
     w()
-    w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | fluid rho min (kg/m^3) | below the floor | boundary.mdbc's share of the wall time | wall s |")
+    w("| settings | status | simulated to (s) | x(t) RMS vs data (m) | lag (s) | fluid lost | first lost (s) | fluid rho min (kg/m^3) | below the floor / past its first layer | boundary.mdbc's share of the wall time | wall s |")
     w("|---|---|---|---|---|---|---|---|---|---|---|")
     last_fluid = {}  # run dir -> its last snapshot's fluid (positions, velocities, densities)
     for _, lab, d in floor_runs:
@@ -849,8 +860,8 @@ if floor_runs:
         t_rho = max(t for t in times if t0 is None or t < t0)
         last_fluid[d] = fluid_at(d, times[-1])
         rho_min = float((last_fluid[d] if t_rho == times[-1] else fluid_at(d, t_rho))[2].min())
-        below = int((last_fluid[d][0][:, 2] < 0).sum())
-        w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f (t = %.2f s) | %d | %.0f %% | %.0f |" % (
+        below = "%d / %d" % under_floor(last_fluid[d][0][:, 2])
+        w("| %s | %s | %.2f | %s | %s | %d | %s | %.0f (t = %.2f s) | %s | %.0f %% | %.0f |" % (
             lab, st, summary(d)["t_end"], rms, lag, summary(d).get("n_lost", 0),
             "-" if t0 is None else "%.2f" % t0, rho_min, t_rho, below, 100 * stage_share(d, "boundary.mdbc"), wall))
     w()
@@ -919,10 +930,11 @@ if floor_runs:
     if hyd_pairs:
         w("*mDBC hydrostatic* (the rows so named, `%s`): each wall particle's density is the" % MDBC_HYDROSTATIC)
         w("ghost node's plus the hydrostatic difference rho0 g . n / c0^2, where the case's extrapolates along")
-        w("the fluid's density gradient. Fluid lost, and under the floor at the end, against the gradient's:")
-        w("%s." % "; ".join("%s: %d and %d against %d and %d (%s against %s)" % (
-            lab, summary(dh).get("n_lost", 0), int((last_fluid[dh][0][:, 2] < 0).sum()),
-            summary(dg).get("n_lost", 0), int((last_fluid[dg][0][:, 2] < 0).sum()),
+        w("the fluid's density gradient. Fluid lost, and under the floor at the end (of it past the first")
+        w("particle layer), against the gradient's:")
+        w("%s." % "; ".join("%s: %d and %d (%d) against %d and %d (%d) (%s against %s)" % (
+            lab, summary(dh).get("n_lost", 0), *under_floor(last_fluid[dh][0][:, 2]),
+            summary(dg).get("n_lost", 0), *under_floor(last_fluid[dg][0][:, 2]),
             how_far(dh), how_far(dg)) for lab, dh, dg in hyd_pairs))
         w()
 
@@ -1509,11 +1521,76 @@ if len(vb0_rows) > 1:
     w("above at dp = %s m, and at dp = %s m in its own section above (H2 and H4 as well)." % (
         SPHERIC_DP, VB0_FULL_DP))
     w()
+# Koshizuka & Oka's front (issue 3's 5 % target, missed in the fluid section):
+# where along the run the error is made. The case as shipped, at the fluid
+# section's three dp; the experiment's clock against the run's.
+KO_DATA = np.loadtxt(os.path.join(DATA, "dambreak-2d", "koshizuka_oka_1996_front.csv"), delimiter=",", skiprows=1)
+KO_LATE = 0.3  # s: the data from here on, past the start
+KO_SHIFTS = np.arange(-0.1, 0.2 + 1e-9, 0.001)  # s: the experiment's clock started this much later
+
+
+def ko_errors(d, shift=0.0):
+    """(x_sim - x_exp)/x_exp at the data's times, the run read `shift` s earlier."""
+    P = np.array([[float(r["t"]), float(r["front_x"])]
+                  for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+    te, xe = KO_DATA[:, 0], KO_DATA[:, 1]
+    return te, (np.interp(te - shift, P[:, 0], P[:, 1]) - xe) / xe, P
+
+
+def fit_speed(t, x):
+    """A line's slope through x(t) from KO_LATE to the data's end (m/s)."""
+    sel = (t >= KO_LATE) & (t <= KO_DATA[-1, 0])
+    return np.polyfit(t[sel], x[sel], 1)[0]
+
+
+ko_rows = []
+for dp in SEL["CHOICE_FRONT_DPS"].split():
+    d = run("dambreak2d_koshizuka", "koshizuka_dp%s" % dp, ["dp=%s" % dp])
+    if status(d)[0] == "done":
+        ko_rows.append((dp, d))
+if ko_rows:
+    w("### The Koshizuka & Oka front: where the error is made")
+    w()
+    w("dambreak2d_koshizuka.json as shipped (the fluid section's runs, rerun here). *RMS*: of")
+    w("(x_sim - x_exp)/x_exp over the data, the fluid section's figure; *from %g s*: over the data from" % KO_LATE)
+    w("then on. *Shift*: the experiment's clock read as started that much after the run's (the column")
+    w("released by a gate that takes time to clear it, which the run does not have), the one that fits best")
+    w("(1 ms steps), with the RMS then: a fit to the data, one free parameter, not a result. *Speed*: a")
+    w("line through the front from %g s to the data's end (the experiment: %.2f m/s)." % (
+        KO_LATE, fit_speed(KO_DATA[:, 0], KO_DATA[:, 1])))
+    w()
+    w("| dp (m) | RMS | from %g s | error at %.3f / %.3f s | best shift (s) | RMS with it | speed (m/s) | wall s |" % (
+        KO_LATE, KO_DATA[0, 0], KO_DATA[1, 0]))
+    w("|---|---|---|---|---|---|---|---|")
+    for dp, d in ko_rows:
+        te, err, P = ko_errors(d)
+        rms_at = [math.sqrt(np.mean(ko_errors(d, sh)[1] ** 2)) for sh in KO_SHIFTS]
+        k = int(np.argmin(rms_at))
+        w("| %s | %.1f %% | %.1f %% | %+.1f / %+.1f %% | %+.3f | %.1f %% | %.2f | %.0f |" % (
+            dp, 100 * math.sqrt(np.mean(err ** 2)), 100 * math.sqrt(np.mean(err[te >= KO_LATE] ** 2)),
+            100 * err[0], 100 * err[1], KO_SHIFTS[k], 100 * rms_at[k], fit_speed(P[:, 0], P[:, 1]), status(d)[1]))
+    w()
+    te, err, P = ko_errors(ko_rows[-1][1])
+    w("At dp = %s m the run is %+.1f %% off at the first point (%.3f s) and %+.1f %% at the second (%.3f s):" % (
+        ko_rows[-1][0], 100 * err[0], KO_DATA[0, 0], 100 * err[1], KO_DATA[1, 0]))
+    w("between them the experiment's front moves at %.2f m/s, the run's at %.2f; from %g s on the two" % (
+        (KO_DATA[1, 1] - KO_DATA[0, 1]) / (KO_DATA[1, 0] - KO_DATA[0, 0]),
+        (np.interp(KO_DATA[1, 0], P[:, 0], P[:, 1]) - np.interp(KO_DATA[0, 0], P[:, 0], P[:, 1]))
+        / (KO_DATA[1, 0] - KO_DATA[0, 0]), KO_LATE))
+    w("move at nearly one speed (the table) and the lead the run took in that first 0.1 s stays. A shift of")
+    w("the experiment's clock is what a gate's opening would make; its time is not in the data, so the")
+    w("shifted RMS is no figure for the target, only where the error sits: in the start, not in how the")
+    w("front runs once it is away. The fluid section sets the same runs against Martin & Moyce's front,")
+    w("which is the faster: the two experiments bracket the run.")
+    w()
+
+
 # the three resolutions: DBC with each setting, every coupling with the film's rim at h
 for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0",
                                          "clamp_a02_seep_h_vb0_floor",
                                          "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS))] \
-        + [("clamp_a02_seep_h", c) for c in ("mdbc", "potential")]:
+        + [(w_, c) for w_ in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS))
+           for c in ("mdbc", "potential")]:
     chosen_rms = chosen_by_coupling.get((which, key), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
     doc.target("canelas1 cube x(t), %s, %s" % (CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0]),
