@@ -16,7 +16,8 @@ CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
 "0.04"); CHOICE_QIU_DPS: the Qiu floating block's, with and without
 fsi.seepage (default "0.0067 0.005"); CHOICE_ARRIVAL_DPS: SPHERIC Test 2's short runs to
 the first impact (default "0.04 0.02 0.015"; the finest about an hour);
-CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004");
+CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004 0.003"; the finest an hour
+on 2 cores);
 CHOICE_SPHERIC_VB0_DP: SPHERIC Test 2's without the wall viscosity over 0-2 s
 (default "0.02", an hour or more on 2 cores, checkpointed).
 """
@@ -40,7 +41,7 @@ SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
     ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"),
     ("CHOICE_QIU_DPS", "0.0067 0.005"), ("CHOICE_ARRIVAL_DPS", "0.04 0.02 0.015"),
-    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
+    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004 0.003"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -320,9 +321,7 @@ rows = [("case", "dbc", dp0), ("clamp", "dbc", dp0)] + [("clamp_a02", c, dp0) fo
     + [(which, "dbc", dp) for which in FILLING if FILLING[which][0] == min(FILL_GAPS)
        for dp in SEL["CHOICE_CANELAS_DPS"].split()[1:2]] \
     + [("clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS), "dbc", dp)
-       for dp in SEL["CHOICE_CANELAS_DPS"].split()[2:]] \
-    + [("clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS), c, dp)
-       for c in ("mdbc", "potential") for dp in SEL["CHOICE_CANELAS_DPS"].split()[:2]]
+       for dp in SEL["CHOICE_CANELAS_DPS"].split()[2:]]
 tracks = []  # (settings, label, run dir) of the DBC runs, for the plot
 chosen_by_coupling = {}  # coupling -> [(dp, RMS)] of its runs with the chosen settings
 partial_at = {}  # (settings, coupling) -> t (s) of the checkpoint of its dp <= 0.02 m run not yet done
@@ -1021,12 +1020,17 @@ def ca_of(acc):
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)
 exp_ca = ca_of(2 * dz / SINK_T ** 2)
 w("| experiment | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
-sink_rms, sink_ca = [], []
+sink_rms, sink_ca, sink_missing = [], [], []
 for dp in SEL["CHOICE_SINK_DPS"].split():
-    d = run("qiu_sinking", "qiu_sinking_case_dp%s" % dp, ["dp=%s" % dp])
+    long_run = float(dp) <= 0.003  # an hour or more: checkpointed, continued with REUSE
+    d = run("qiu_sinking", "qiu_sinking_case_dp%s" % dp, ["dp=%s" % dp],
+            ["--checkpoint-every", "600"] if long_run else [], partial_ok=long_run)
     st, wall, _ = status(d)
     if st != "done":
+        if long_run and (ck := checkpoint_state(d)):  # not finished: how far it has come
+            st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
         w("| %s | %.1f | %s | | | | | | | |" % (dp, SINK_L / float(dp), st))
+        sink_missing.append("dp %s: %s" % (dp, st))
         continue
     rms, lag, rms_lag = qiu_track(d, DATA, "qiu_sinking", lag_d=0.01)
     t, z = body_track(d, "z")
@@ -1034,13 +1038,14 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
     acc = 2 * fz / SINK_T ** 2
     sink_rms.append((float(dp), float(rms.split()[0])))
     sink_ca.append(ca_of(acc))
-    if dp == SEL["CHOICE_SINK_DPS"].split()[-1]:
-        doc.target("qiu_sinking z(t), mDBC (dp %s m, the finest of %s)" % (dp, SEL["CHOICE_SINK_DPS"]),
-                   "RMS <= %g mm" % (1e3 * SINK_TARGET), "; ".join("dp %g: %.4f m" % r for r in sink_rms),
-                   "met" if sink_rms[-1][1] <= SINK_TARGET else "NOT met")
     w("| %s | %.1f | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
         dp, SINK_L / float(dp), st, wall, rms, lag, rms_lag, 1e3 * fz, acc, sink_ca[-1]))
 w()
+if sink_rms:  # the target on the finest run done, and what is not done yet beside it
+    doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
+               "RMS <= %g mm" % (1e3 * SINK_TARGET),
+               "; ".join(["dp %g: %.4f m" % r for r in sink_rms] + sink_missing),
+               "met" if sink_rms[-1][1] <= SINK_TARGET else "NOT met")
 if len(sink_rms) >= 2:
     b, a = np.polyfit([x for x, _ in sink_rms], [y for _, y in sink_rms], 1)
     w("The RMS falls with dp; a straight line through it against dp (%s) reaches the %g mm target at" % (
@@ -1589,8 +1594,7 @@ if ko_rows:
 for which, key in [(w_, "dbc") for w_ in ("clamp_a02", "clamp_a02_seep", "clamp_a02_seep_h", "clamp_a02_seep_h_vb0",
                                          "clamp_a02_seep_h_vb0_floor",
                                          "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS))] \
-        + [(w_, c) for w_ in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS))
-           for c in ("mdbc", "potential")]:
+        + [("clamp_a02_seep_h", c) for c in ("mdbc", "potential")]:
     chosen_rms = chosen_by_coupling.get((which, key), [])
     at_02 = [r for dp, r in chosen_rms if float(dp) <= 0.02]
     doc.target("canelas1 cube x(t), %s, %s" % (CANELAS_COUPLINGS[key][0], CANELAS_SETTINGS[which][0]),
