@@ -62,7 +62,8 @@ typedef struct sd_sim {
   int grid_fresh;     /**< 1 while no particle moved since the last sort */
   double sort_wall_s; /**< wall time in the cell sort during this run (s) */
   sd_bodies bodies;
-  size_t n_lost; /**< particles removed for leaving the domain */
+  size_t n_lost; /**< fluid removed by the guard: out of the domain,
+                       too fast or too thin (run.c guard_check) */
 
   /* Pipeline. */
   const sd_integrator *integrator;

@@ -523,16 +523,25 @@ if fill_pairs:
         w("cube rocks.")
     w()
 # Where a straight line through each setting's three resolutions (least squares) reaches the target.
-line_at = []
-for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0", "clamp_a02_seep_h_vb0_floor"):
+line_at, no_trend = [], []
+for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0", "clamp_a02_seep_h_vb0_floor",
+              "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS)):
     pts = chosen_by_coupling.get((which, "dbc"), [])
     if len(pts) >= 3:
         slope, icpt = np.polyfit([float(dp) for dp, _ in pts], [r for _, r in pts], 1)
         if slope > 0 and icpt < CANELAS_RMS_TARGET:
             line_at.append("%s: dp = %.4f m" % (CANELAS_SETTINGS[which][0], (CANELAS_RMS_TARGET - icpt) / slope))
+        else:  # the RMS does not fall with dp: no line to follow
+            no_trend.append("%s (%s m at dp %s)" % (CANELAS_SETTINGS[which][0], ", ".join(
+                "%.3f" % r for _, r in pts), ", ".join(dp for dp, _ in pts)))
 if line_at:
     w("A straight line through each DBC setting's three resolutions (least squares; three points, so a")
     w("guide, not a convergence study) reaches the target's %g m at %s." % (CANELAS_RMS_TARGET, "; ".join(line_at)))
+if no_trend:
+    w("With %s the RMS does not fall as dp does: no line through it reaches the target, and the" % "; ".join(no_trend))
+    w("figure at any one dp says little about a finer one (how high the impact lifts the cube, and so")
+    w("how far the stream carries it, changes from one resolution to the next: the table's *lifted*).")
+if line_at or no_trend:
     w()
 # What holds the cube back once it slides: the flow in its lane against its own speed.
 MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the two materials')
