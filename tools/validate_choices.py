@@ -16,8 +16,8 @@ CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
 "0.04"); CHOICE_QIU_DPS: the Qiu floating block's, with and without
 fsi.seepage (default "0.0067 0.005"); CHOICE_ARRIVAL_DPS: SPHERIC Test 2's short runs to
 the first impact (default "0.04 0.02 0.015"; the finest about an hour);
-CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004 0.003"; the finest an hour
-on 2 cores);
+CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004 0.0033 0.003"; the finest an
+hour on 2 cores);
 CHOICE_SPHERIC_VB0_DP: SPHERIC Test 2's without the wall viscosity over 0-2 s
 (default "0.02", an hour or more on 2 cores, checkpointed).
 """
@@ -41,7 +41,7 @@ SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
     ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"),
     ("CHOICE_QIU_DPS", "0.0067 0.005"), ("CHOICE_ARRIVAL_DPS", "0.04 0.02 0.015"),
-    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004 0.003"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
+    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004 0.0033 0.003"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -999,18 +999,30 @@ SINK_RHO = SINK["materials"][SINK["bodies"][0]["material"]]["density"] / SINK["p
 SINK_L = SINK["bodies"][0]["size"][0]
 SINK_T = 0.078  # s: the data's third point, early in the fall
 SINK_TARGET = 0.003  # m, issue 5's bound on the sinking cube's RMS
+LATTICE_TOL = 0.02  # body spacing within 2 % of dp: a lattice matched to the fluid's
+
+
+def body_lattice(dp):
+    """The sinking cube's particles along a side (clump.c rounds to the
+    nearest whole number) and their spacing over dp."""
+    n = max(1, round(SINK_L / dp))
+    return n, SINK_L / n / dp
+
+
 w("### The Qiu sinking cube against dp")
 w()
 w("qiu_sinking.json as shipped (mDBC body and wall particles, relative density %.2f, unconfirmed) at" % SINK_RHO)
-w("three dp: z(t) RMS against the data (compare_track.py, the fsi section's measure); *lag*: by how")
+w("several dp: z(t) RMS against the data (compare_track.py, the fsi section's measure); *lag*: by how")
 w("much the run is late (negative: early) in first falling 10 mm, and the RMS with the run moved by")
 w("it. *Fallen at %.3f s*: the fall by the data's third point, and the acceleration that would give" % SINK_T)
 w("it from rest, 2 dz / t^2; *Ca*: the added-mass coefficient that acceleration would imply, a = g (s - 1)")
 w("/ (s + Ca), s the relative density, were there no drag (0: a fluid with no inertia). The drag is not")
 w("small by then (the cube has about half its final speed), so Ca lumps the two: a figure to compare")
-w("the runs with the experiment by, not the cube's added mass.")
+w("the runs with the experiment by, not the cube's added mass. *Particles across*: the cube's side over")
+w("dp, and the body's own lattice: the clump fills the side with a whole number of particles (the")
+w("nearest), so where the side is no whole multiple of dp its spacing is not the fluid's.")
 w()
-w("| dp (m) | particles across | status | wall s | z(t) RMS (m) | lag (s) | RMS with the lag removed (m) "
+w("| dp (m) | particles across (body lattice: n, spacing / dp) | status | wall s | z(t) RMS (m) | lag (s) | RMS with the lag removed (m) "
   "| fallen at %.3f s (mm) | 2 dz / t^2 (m/s^2) | Ca |" % SINK_T)
 w("|---|---|---|---|---|---|---|---|---|---|")
 sink_d = np.array([[float(r["t_s"]), float(r["z_m"])] for r in csv.DictReader(open(qiu_data(DATA, "qiu_sinking")))])
@@ -1031,14 +1043,14 @@ exp_ca = ca_of(2 * dz / SINK_T ** 2)
 w("| experiment | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
 sink_rms, sink_ca, sink_missing = [], [], []
 for dp in SEL["CHOICE_SINK_DPS"].split():
-    long_run = float(dp) <= 0.003  # an hour or more: checkpointed, continued with REUSE
+    long_run = float(dp) < 0.004  # most of an hour or more: checkpointed, continued with REUSE
     d = run("qiu_sinking", "qiu_sinking_case_dp%s" % dp, ["dp=%s" % dp],
             ["--checkpoint-every", "600"] if long_run else [], partial_ok=long_run)
     st, wall, _ = status(d)
     if st != "done":
         if long_run and (ck := checkpoint_state(d)):  # not finished: how far it has come
             st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
-        w("| %s | %.1f | %s | | | | | | | |" % (dp, SINK_L / float(dp), st))
+        w("| %s | %.1f (%d, %.3f) | %s | | | | | | | |" % (dp, SINK_L / float(dp), *body_lattice(float(dp)), st))
         sink_missing.append("dp %s: %s" % (dp, st))
         continue
     rms, lag, rms_lag = qiu_track(d, DATA, "qiu_sinking", lag_d=0.01)
@@ -1047,8 +1059,9 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
     acc = 2 * fz / SINK_T ** 2
     sink_rms.append((float(dp), float(rms.split()[0])))
     sink_ca.append(ca_of(acc))
-    w("| %s | %.1f | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
-        dp, SINK_L / float(dp), st, wall, rms, lag, rms_lag, 1e3 * fz, acc, sink_ca[-1]))
+    w("| %s | %s | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
+        dp, "%.1f (%d, %.3f)" % (SINK_L / float(dp), *body_lattice(float(dp))), st, wall, rms, lag, rms_lag, 1e3 * fz,
+        acc, sink_ca[-1]))
 w()
 if sink_rms:  # the target on the finest run done, and what is not done yet beside it
     doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
@@ -1056,11 +1069,23 @@ if sink_rms:  # the target on the finest run done, and what is not done yet besi
                "; ".join(["dp %g: %.4f m" % r for r in sink_rms] + sink_missing),
                "met" if sink_rms[-1][1] <= SINK_TARGET else "NOT met")
 if len(sink_rms) >= 2:
-    b, a = np.polyfit([x for x, _ in sink_rms], [y for _, y in sink_rms], 1)
-    w("The RMS falls with dp; a straight line through it against dp (%s) reaches the %g mm target at" % (
-        "two points" if len(sink_rms) == 2 else "%d points, least squares" % len(sink_rms), 1e3 * SINK_TARGET))
-    w("%s." % ("dp = %.4f m, %.1f particles across the cube" % ((SINK_TARGET - a) / b, SINK_L * b / (SINK_TARGET - a))
-              if b > 0 and SINK_TARGET > a else "no dp"))
+    by_dp = sorted(sink_rms, reverse=True)  # coarsest first
+    if all(r2 < r1 for (_, r1), (_, r2) in zip(by_dp, by_dp[1:])):
+        w("The RMS falls with dp.")
+    else:
+        w("The RMS does not fall steadily with dp: %s." % ", ".join("%.1f mm at %g" % (1e3 * r, dp) for dp, r in by_dp))
+    # the line through the runs whose body lattice is the fluid's: the others differ in more than dp
+    matched = [(dp, r) for dp, r in by_dp if abs(body_lattice(dp)[1] - 1) <= LATTICE_TOL]
+    odd = [dp for dp, _ in by_dp if abs(body_lattice(dp)[1] - 1) > LATTICE_TOL]
+    if len(matched) >= 2:
+        b, a = np.polyfit([x for x, _ in matched], [y for _, y in matched], 1)
+        w("A straight line through the runs whose body lattice is the fluid's (spacing within %g %% of dp; %s)" % (
+            100 * LATTICE_TOL, "two points" if len(matched) == 2 else "%d points, least squares" % len(matched)))
+        w("reaches the %g mm target at %s.%s" % (
+            1e3 * SINK_TARGET, "dp = %.4f m, %.1f particles across the cube" % (
+                (SINK_TARGET - a) / b, SINK_L * b / (SINK_TARGET - a)) if b > 0 and SINK_TARGET > a else "no dp",
+            " Left out: %s." % ", ".join("dp %g (the body's spacing %.3f dp)" % (dp, body_lattice(dp)[1])
+                                        for dp in odd) if odd else ""))
     if all(c < exp_ca for c in sink_ca):
         w("Every run starts falling faster than the cube in the experiment (its Ca below the data's): the")
         w("fluid holds the cube back less, with a few particles across it, than water holds the real one.")
