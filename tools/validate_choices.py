@@ -773,6 +773,21 @@ def removals(d):
     return out
 
 
+REMOVAL_REASONS = (("left the domain", "out of the domain"), ("moved faster than", "faster than sound"),
+                   ("fell to a density", "at a density <= the guard's bound"))
+
+
+def removed_by_reason(d):
+    """The guard's removals in a run's log, summed by reason: [(reason, count)] of those with any."""
+    n = dict.fromkeys(REMOVAL_REASONS, 0)
+    for ln in open(os.path.join(d, "log.txt")):
+        m = re.search(r": (\d+) fluid particle\(s\) (.*) and were removed", ln)
+        for key in REMOVAL_REASONS:
+            if m and m.group(2).startswith(key[0]):
+                n[key] += int(m.group(1))
+    return [(label, c) for (_, label), c in n.items() if c]
+
+
 def removals_under_floor(d):
     """Of a run's removal reports, how many name a first particle under z = 0, and how many there are."""
     zs = [z for _, z in removals(d)]
@@ -883,7 +898,8 @@ if floor_runs:
                 below = int((f["fields/position/c2"][:][fl] < 0).sum())
                 t_ck = float(f.attrs["t"])
             msg = summary(d).get("message", "")
-            why = ("more fluid lost than guard.max_lost_fraction allows: out of the domain or faster than sound"
+            why = ("more fluid lost than guard.max_lost_fraction allows: %s" % ", ".join(
+                "%d %s" % (c, label) for label, c in removed_by_reason(d))
                    if "max_lost_fraction" in msg else
                    "fluid moved faster than sound, guard.max_mach" if "sound speed" in msg else
                    "the time step fell below its floor" if "time step" in msg else msg.split(";")[0])
