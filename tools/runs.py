@@ -113,12 +113,17 @@ def body_track(d, axis, body="0"):
     return np.array([float(r["t"]) for r in rows]), np.array([float(r[axis]) for r in rows])
 
 
+def front_track(d):
+    """A run's probe front_x against t, as an array of rows (t, x)."""
+    return np.array([[float(r["t"]), float(r["front_x"])]
+                     for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+
+
 def front(d):
     """A canelas2d_front run's front speed, a line fitted to front_x over
     0.4-1 s (m/s), and the time it reaches the cube's face ("> 1" if it
     does not)."""
-    P = np.array([[float(r["t"]), float(r["front_x"])]
-                  for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+    P = front_track(d)
     fit = (P[:, 0] >= 0.4) & (P[:, 0] <= 1.0)
     hit = P[P[:, 1] >= CUBE_FACE_X, 0]
     return np.polyfit(P[fit, 0], P[fit, 1], 1)[0], "%.2f" % hit[0] if len(hit) else "> 1"

@@ -34,7 +34,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, body_track, \
-    canelas1_track, checkpoint_state, front, in_walls, qiu_data, qiu_track, status, summary  # noqa: E402
+    canelas1_track, checkpoint_state, front, front_track, in_walls, qiu_data, qiu_track, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -763,29 +763,30 @@ FLOOR_SETS += [(which + "_hyd", (lab + ", mDBC hydrostatic", sets + [MDBC_HYDROS
                for which, (lab, sets, after) in FLOOR_SETS]
 
 
-def removals(d):
-    """Each 'left the domain' report in a run's log: (t, z of the first particle it names)."""
-    out = []
-    for ln in open(os.path.join(d, "log.txt")):
-        if "left the domain" in ln:
-            out.append((float(re.search(r"t = ([0-9.eE+-]+) s", ln).group(1)),
-                        float(re.search(r"at x = \([^,]+, [^,]+, ([^)]+)\)", ln).group(1))))
-    return out
-
-
+# The guard's removal warning (core/run.c guard_check): "t = T s: N fluid particle(s) HOW and were
+# removed (...); the first, id I, at x = (X, Y, Z) ...".
+REMOVAL_LINE = re.compile(r"t = ([0-9.eE+-]+) s: (\d+) fluid particle\(s\) (.*) and were removed"
+                          r".* at x = \([^,]+, [^,]+, ([^)]+)\)")
 REMOVAL_REASONS = (("left the domain", "out of the domain"), ("moved faster than", "faster than sound"),
                    ("fell to a density", "at a density <= the guard's bound"))
 
 
+def guard_reports(d):
+    """Each removal warning in a run's log: (t, count, how, z of the first particle it names)."""
+    return [(float(m.group(1)), int(m.group(2)), m.group(3), float(m.group(4)))
+            for m in map(REMOVAL_LINE.search, open(os.path.join(d, "log.txt"))) if m]
+
+
+def removals(d):
+    """Each 'left the domain' report in a run's log: (t, z of the first particle it names)."""
+    return [(t, z) for t, _, how, z in guard_reports(d) if how.startswith(REMOVAL_REASONS[0][0])]
+
+
 def removed_by_reason(d):
     """The guard's removals in a run's log, summed by reason: [(reason, count)] of those with any."""
-    n = dict.fromkeys(REMOVAL_REASONS, 0)
-    for ln in open(os.path.join(d, "log.txt")):
-        m = re.search(r": (\d+) fluid particle\(s\) (.*) and were removed", ln)
-        for key in REMOVAL_REASONS:
-            if m and m.group(2).startswith(key[0]):
-                n[key] += int(m.group(1))
-    return [(label, c) for (_, label), c in n.items() if c]
+    reports = guard_reports(d)
+    counts = [(label, sum(n for _, n, how, _ in reports if how.startswith(key))) for key, label in REMOVAL_REASONS]
+    return [(label, c) for label, c in counts if c]
 
 
 def removals_under_floor(d):
@@ -901,7 +902,6 @@ if floor_runs:
             why = ("more fluid lost than guard.max_lost_fraction allows: %s" % ", ".join(
                 "%d %s" % (c, label) for label, c in removed_by_reason(d))
                    if "max_lost_fraction" in msg else
-                   "fluid moved faster than sound, guard.max_mach" if "sound speed" in msg else
                    "the time step fell below its floor" if "time step" in msg else msg.split(";")[0])
             w("With %s the run was stopped at t = %.2f s (%s); in its" % (lab, summary(d)["t_end"], why))
             w("last good state (t = %.3f s) %d fluid particles are below the floor and the smallest fluid" % (
@@ -1021,7 +1021,7 @@ LATTICE_TOL = 0.02  # body spacing within 2 % of dp: a lattice matched to the fl
 def body_lattice(dp):
     """The sinking cube's particles along a side (clump.c rounds to the
     nearest whole number) and their spacing over dp."""
-    n = max(1, round(SINK_L / dp))
+    n = max(1, math.floor(SINK_L / dp + 0.5))  # as lround, which rounds halves up
     return n, SINK_L / n / dp
 
 
@@ -1584,12 +1584,10 @@ KO_LATE = 0.3  # s: the data from here on, past the start
 KO_SHIFTS = np.arange(-0.1, 0.2 + 1e-9, 0.001)  # s: the experiment's clock started this much later
 
 
-def ko_errors(d, shift=0.0):
-    """(x_sim - x_exp)/x_exp at the data's times, the run read `shift` s earlier."""
-    P = np.array([[float(r["t"]), float(r["front_x"])]
-                  for r in csv.DictReader(open(os.path.join(d, "probes.csv")))])
+def ko_errors(P, shift=0.0):
+    """(x_sim - x_exp)/x_exp at the data's times, the run's front P (rows t, x) read `shift` s earlier."""
     te, xe = KO_DATA[:, 0], KO_DATA[:, 1]
-    return te, (np.interp(te - shift, P[:, 0], P[:, 1]) - xe) / xe, P
+    return (np.interp(te - shift, P[:, 0], P[:, 1]) - xe) / xe
 
 
 def fit_speed(t, x):
@@ -1617,15 +1615,18 @@ if ko_rows:
     w("| dp (m) | RMS | from %g s | error at %.3f / %.3f s | best shift (s) | RMS with it | speed (m/s) | wall s |" % (
         KO_LATE, KO_DATA[0, 0], KO_DATA[1, 0]))
     w("|---|---|---|---|---|---|---|---|")
+    te = KO_DATA[:, 0]
     for dp, d in ko_rows:
-        te, err, P = ko_errors(d)
-        rms_at = [math.sqrt(np.mean(ko_errors(d, sh)[1] ** 2)) for sh in KO_SHIFTS]
+        P = front_track(d)
+        err = ko_errors(P)
+        rms_at = [math.sqrt(np.mean(ko_errors(P, sh) ** 2)) for sh in KO_SHIFTS]
         k = int(np.argmin(rms_at))
         w("| %s | %.1f %% | %.1f %% | %+.1f / %+.1f %% | %+.3f | %.1f %% | %.2f | %.0f |" % (
             dp, 100 * math.sqrt(np.mean(err ** 2)), 100 * math.sqrt(np.mean(err[te >= KO_LATE] ** 2)),
             100 * err[0], 100 * err[1], KO_SHIFTS[k], 100 * rms_at[k], fit_speed(P[:, 0], P[:, 1]), status(d)[1]))
     w()
-    te, err, P = ko_errors(ko_rows[-1][1])
+    P = front_track(ko_rows[-1][1])
+    err = ko_errors(P)
     w("At dp = %s m the run is %+.1f %% off at the first point (%.3f s) and %+.1f %% at the second (%.3f s):" % (
         ko_rows[-1][0], 100 * err[0], KO_DATA[0, 0], 100 * err[1], KO_DATA[1, 0]))
     w("between them the experiment's front moves at %.2f m/s, the run's at %.2f; from %g s on the two" % (
