@@ -107,15 +107,22 @@ static double shape_inradius(const dem_shape *s) {
   return m;
 }
 
-size_t dem_shape_lattice(const dem_shape *s, double dp, double depth,
-                         double **pts, double *cell_volume) {
-  double lo[3], hi[3], step[3];
-  int n[3];
+void dem_shape_lattice_step(const dem_shape *s, double dp, int n[3],
+                            double step[3]) {
+  double lo[3], hi[3];
   dem_shape_bbox(s, lo, hi);
   for (int d = 0; d < 3; d++) {
     n[d] = (int)fmax(1.0, (double)lround((hi[d] - lo[d]) / dp));
     step[d] = (hi[d] - lo[d]) / n[d];
   }
+}
+
+size_t dem_shape_lattice(const dem_shape *s, double dp, double depth,
+                         double **pts, double *cell_volume) {
+  double lo[3], hi[3], step[3];
+  int n[3];
+  dem_shape_bbox(s, lo, hi);
+  dem_shape_lattice_step(s, dp, n, step);
   *cell_volume = step[0] * step[1] * step[2];
   size_t m = 0, cap = 64;
   double *p = sd_malloc(3 * cap * sizeof *p);

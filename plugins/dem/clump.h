@@ -77,6 +77,11 @@ void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]);
 size_t dem_shape_lattice(const dem_shape *s, double dp, double depth,
                          double **pts, double *cell_volume);
 
+/** The lattice dem_shape_lattice lays: n[d] cells along each axis of the
+ *  bounding box, of length step[d] (the nearest whole number of dp). */
+void dem_shape_lattice_step(const dem_shape *s, double dp, int n[3],
+                            double step[3]);
+
 /** Build P(dim, R).  Errors (no sphere fits) name `path`. */
 int dem_clump_build(const dem_shape *s, int dim, double sparsity,
                     const char *path, dem_clump *c, sd_error *err);

@@ -307,6 +307,35 @@ static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
   }
 }
 
+/* How far a body's particle spacing may be from dp before the log says so.
+ * The Qiu sinking cube's fall followed dp while its lattice was within 1 %
+ * of dp and left that trend (7.5 mm RMS where 3.5 came before) at 4.8 %
+ * (docs/validation/choices.md, the Qiu sinking cube against dp). */
+static const double LATTICE_TOLERANCE = 0.02;
+
+/* The body's boundary particles fill its bounding box with a whole number
+ * of cells along each axis, so their spacing is dp only where a side is a
+ * whole number of dp.  Off by more than LATTICE_TOLERANCE the fluid meets a
+ * wall denser or sparser than its own lattice: warn, naming the axis that
+ * is furthest off and the dp that would match it. */
+static void warn_lattice(const dem_shape *shape, double dp, size_t i) {
+  int n[3], worst = 0;
+  double step[3];
+  dem_shape_lattice_step(shape, dp, n, step);
+  for (int d = 1; d < 3; d++)
+    if (fabs(step[d] / dp - 1) > fabs(step[worst] / dp - 1))
+      worst = d;
+  const double off = step[worst] / dp;
+  if (fabs(off - 1) <= LATTICE_TOLERANCE)
+    return;
+  sd_warning("bodies[%zu]: its boundary particles are %.3f dp apart along "
+             "%c (%d over its %g m; dp = %.4g m would make them dp apart): "
+             "the fluid meets a lattice unlike its own walls' "
+             "(docs/case-format.md, bodies)",
+             i, off, "xyz"[worst], n[worst], n[worst] * step[worst],
+             step[worst]);
+}
+
 /*
  * What a body means for the fluid: the fluid particles inside it (or
  * closer than dp/2 to its surface) are removed, as a generator of the
@@ -366,6 +395,7 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
   double *pts, cellv;
   const size_t n =
       dem_shape_lattice(shape, sim->dp, 2.0 * sim->h, &pts, &cellv);
+  warn_lattice(shape, sim->dp, i);
   D->bp = sd_realloc(D->bp, 3 * (D->nbp + n) * sizeof *D->bp);
   D->bg = sd_realloc(D->bg, 3 * (D->nbp + n) * sizeof *D->bg);
   D->bm = sd_realloc(D->bm, (D->nbp + n) * sizeof *D->bm);

@@ -203,6 +203,34 @@ static void stl_open_mesh_is_an_error(void **state) {
 }
 
 /* Principal axes of a rotated diagonal tensor come back, as a rotation. */
+/* The body's boundary particles for the fluid: a whole number of cells per
+ * axis, the nearest to dp (the 20 mm Qiu cube at dp 3 mm: 7 of 2.857 mm),
+ * half a cell in from every face, and only those within `depth` of the
+ * surface; the lattice and the points agree. */
+static void body_lattice_divides_the_box(void **state) {
+  (void)state;
+  const dem_shape s = {.type = DEM_SHAPE_BOX, .size = {0.02, 0.02, 0.03}};
+  int n[3];
+  double step[3], *p, cellv;
+  dem_shape_lattice_step(&s, 0.003, n, step);
+  assert_int_equal(n[0], 7);
+  assert_int_equal(n[2], 10);
+  assert_true(fabs(step[0] - 0.02 / 7) < 1e-15 &&
+              fabs(step[2] - 0.003) < 1e-15);
+  /* 2 cells deep: a 7 x 7 x 10 box less its 3 x 3 x 6 core */
+  const size_t m =
+      dem_shape_lattice(&s, 0.003, 2.0 * step[0] + 1e-9, &p, &cellv);
+  assert_int_equal(m, 7 * 7 * 10 - 3 * 3 * 6);
+  assert_true(fabs(cellv - step[0] * step[1] * step[2]) < 1e-20);
+  for (size_t k = 0; k < m; k++)
+    for (int d = 0; d < 3;
+         d++) { /* on the lattice (i + 1/2) step from -size/2 */
+      const double i = (p[3 * k + d] + 0.5 * s.size[d]) / step[d] - 0.5;
+      assert_true(fabs(i - round(i)) < 1e-9 && i > -0.5 && i < n[d] - 0.5);
+    }
+  free(p);
+}
+
 /* Ghost nodes (mDBC): the mirror of an interior point through the nearest
  * point of the surface, for each analytic shape. */
 static void mirror_through_nearest_surface(void **state) {
@@ -325,6 +353,7 @@ int main(void) {
       cmocka_unit_test(stl_box_moments_are_exact),
       cmocka_unit_test(stl_open_mesh_is_an_error),
       cmocka_unit_test(mirror_through_nearest_surface),
+      cmocka_unit_test(body_lattice_divides_the_box),
       cmocka_unit_test(principal_axes_of_a_rotated_tensor),
       cmocka_unit_test(free_rotation),
   };
