@@ -16,8 +16,8 @@ CHOICE_SPHERIC_DP: SPHERIC Test 2's, with and without the clamp (default
 "0.04"); CHOICE_QIU_DPS: the Qiu floating block's, with and without
 fsi.seepage (default "0.0067 0.005"); CHOICE_ARRIVAL_DPS: SPHERIC Test 2's short runs to
 the first impact (default "0.04 0.02 0.015"; the finest about an hour);
-CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.004 0.0033 0.003"; the finest an
-hour on 2 cores);
+CHOICE_SINK_DPS: the Qiu sinking cube's (default "0.0067 0.005 0.0045 0.0044 0.004 0.0033 0.003
+0.002857"; the target reads the last done; the finest 1.5 hours on 2 cores);
 CHOICE_SPHERIC_VB0_DP: SPHERIC Test 2's without the wall viscosity over 0-2 s
 (default "0.02", an hour or more on 2 cores, checkpointed).
 """
@@ -41,7 +41,7 @@ SEL = {k: os.environ.get(k, dflt) for k, dflt in (
     ("CHOICE_FRONT_DPS", "0.04 0.02 0.01"), ("CHOICE_FRONT_REF", "0.01"),
     ("CHOICE_CANELAS_DPS", "0.04 0.03 0.02"), ("CHOICE_SPHERIC_DP", "0.04"),
     ("CHOICE_QIU_DPS", "0.0067 0.005"), ("CHOICE_ARRIVAL_DPS", "0.04 0.02 0.015"),
-    ("CHOICE_SINK_DPS", "0.0067 0.005 0.004 0.0033 0.003"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
+    ("CHOICE_SINK_DPS", "0.0067 0.005 0.0045 0.0044 0.004 0.0033 0.003 0.002857"), ("CHOICE_SPHERIC_VB0_DP", "0.02"))}
 ref_dp = SEL["CHOICE_FRONT_REF"]  # the 2D front's reference run
 dp0 = SEL["CHOICE_CANELAS_DPS"].split()[0]  # canelas1's coarsest: where the settings are compared
 doc = Fragment()
@@ -1015,7 +1015,19 @@ SINK_RHO = SINK["materials"][SINK["bodies"][0]["material"]]["density"] / SINK["p
 SINK_L = SINK["bodies"][0]["size"][0]
 SINK_T = 0.078  # s: the data's third point, early in the fall
 SINK_TARGET = 0.003  # m, issue 5's bound on the sinking cube's RMS
-LATTICE_TOL = 0.02  # body spacing within 2 % of dp: a lattice matched to the fluid's
+LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE, the warning)
+
+
+GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
+
+
+def start_gap(d):
+    """How far from the body its nearest fluid starts, in dp (the log's mean over the first shell):
+    like the body's lattice, set by where the fluid's lattice planes fall against its faces."""
+    for m in map(GAP_LINE.search, open(os.path.join(d, "log.txt"))):
+        if m:
+            return float(m.group(1))
+    return float("nan")
 
 
 def body_lattice(dp):
@@ -1036,11 +1048,15 @@ w("/ (s + Ca), s the relative density, were there no drag (0: a fluid with no in
 w("small by then (the cube has about half its final speed), so Ca lumps the two: a figure to compare")
 w("the runs with the experiment by, not the cube's added mass. *Particles across*: the cube's side over")
 w("dp, and the body's own lattice: the clump fills the side with a whole number of particles (the")
-w("nearest), so where the side is no whole multiple of dp its spacing is not the fluid's.")
+w("nearest), so where the side is no whole multiple of dp its spacing is not the fluid's (a run warns")
+w("where it is more than %g %% off: docs/case-format.md, bodies). *Fluid starts*: the mean distance" % (100 * LATTICE_TOL))
+w("from the cube's faces of the first fluid particles outside it at t = 0 (the log's; 0.5 dp when its faces")
+w("lie half-way between the fluid's lattice planes): the gap the removal of the fluid inside leaves,")
+w("which also changes with dp and which the fluid closes as the cube starts to fall.")
 w()
-w("| dp (m) | particles across (body lattice: n, spacing / dp) | status | wall s | z(t) RMS (m) | lag (s) | RMS with the lag removed (m) "
-  "| fallen at %.3f s (mm) | 2 dz / t^2 (m/s^2) | Ca |" % SINK_T)
-w("|---|---|---|---|---|---|---|---|---|---|")
+w("| dp (m) | particles across (body lattice: n, spacing / dp) | fluid starts (dp, mm) | status | wall s | z(t) RMS (m) | lag (s) "
+  "| RMS with the lag removed (m) | fallen at %.3f s (mm) | 2 dz / t^2 (m/s^2) | Ca |" % SINK_T)
+w("|---|---|---|---|---|---|---|---|---|---|---|")
 sink_d = np.array([[float(r["t_s"]), float(r["z_m"])] for r in csv.DictReader(open(qiu_data(DATA, "qiu_sinking")))])
 
 
@@ -1056,7 +1072,7 @@ def ca_of(acc):
 
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)
 exp_ca = ca_of(2 * dz / SINK_T ** 2)
-w("| experiment | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
+w("| experiment | | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
 sink_rms, sink_ca, sink_missing = [], [], []
 for dp in SEL["CHOICE_SINK_DPS"].split():
     long_run = float(dp) < 0.004  # most of an hour or more: checkpointed, continued with REUSE
@@ -1066,7 +1082,7 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
     if st != "done":
         if long_run and (ck := checkpoint_state(d)):  # not finished: how far it has come
             st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
-        w("| %s | %.1f (%d, %.3f) | %s | | | | | | | |" % (dp, SINK_L / float(dp), *body_lattice(float(dp)), st))
+        w("| %s | %.1f (%d, %.3f) | | %s | | | | | | | |" % (dp, SINK_L / float(dp), *body_lattice(float(dp)), st))
         sink_missing.append("dp %s: %s" % (dp, st))
         continue
     rms, lag, rms_lag = qiu_track(d, DATA, "qiu_sinking", lag_d=0.01)
@@ -1075,9 +1091,10 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
     acc = 2 * fz / SINK_T ** 2
     sink_rms.append((float(dp), float(rms.split()[0])))
     sink_ca.append(ca_of(acc))
-    w("| %s | %s | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
-        dp, "%.1f (%d, %.3f)" % (SINK_L / float(dp), *body_lattice(float(dp))), st, wall, rms, lag, rms_lag, 1e3 * fz,
-        acc, sink_ca[-1]))
+    gap = start_gap(d)
+    w("| %s | %s | %.2f, %.1f | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
+        dp, "%.1f (%d, %.3f)" % (SINK_L / float(dp), *body_lattice(float(dp))), gap, 1e3 * gap * float(dp), st, wall,
+        rms, lag, rms_lag, 1e3 * fz, acc, sink_ca[-1]))
 w()
 if sink_rms:  # the target on the finest run done, and what is not done yet beside it
     doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
@@ -1102,6 +1119,18 @@ if len(sink_rms) >= 2:
                 (SINK_TARGET - a) / b, SINK_L * b / (SINK_TARGET - a)) if b > 0 and SINK_TARGET > a else "no dp",
             " Left out: %s." % ", ".join("dp %g (the body's spacing %.3f dp)" % (dp, body_lattice(dp)[1])
                                         for dp in odd) if odd else ""))
+        # How far a run whose lattice is off lies from the matched runs either side of it, against
+        # how far the matched runs themselves lie from their line (the start gap differs too)
+        resid = [abs(r - (a + b * dp)) for dp, r in matched]
+        up = sorted(matched)  # finest first, for np.interp
+        inside = [(dp, r) for dp, r in by_dp if dp in odd and up[0][0] < dp < up[-1][0]]
+        if inside:
+            w("The matched runs lie within %.1f mm of that line. Against the matched runs either side (interpolated" % (
+                1e3 * max(resid)))
+            w("linearly in dp): %s." % "; ".join(
+                "dp %g, the body's spacing %.3f dp: %.1f mm where they give %.1f (%+.1f)" % (
+                    dp, body_lattice(dp)[1], 1e3 * r, 1e3 * np.interp(dp, *zip(*up)),
+                    1e3 * (r - np.interp(dp, *zip(*up)))) for dp, r in inside))
     if all(c < exp_ca for c in sink_ca):
         w("Every run starts falling faster than the cube in the experiment (its Ca below the data's): the")
         w("fluid holds the cube back less, with a few particles across it, than water holds the real one.")
