@@ -1015,6 +1015,7 @@ SINK_RHO = SINK["materials"][SINK["bodies"][0]["material"]]["density"] / SINK["p
 SINK_L = SINK["bodies"][0]["size"][0]
 SINK_T = 0.078  # s: the data's third point, early in the fall
 SINK_TARGET = 0.003  # m, issue 5's bound on the sinking cube's RMS
+SINK_SHIFT_DP = "0.004"  # the dp of the moved-cube run (the case's own; its lattice matched)
 LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE, the warning)
 
 
@@ -1073,29 +1074,55 @@ def ca_of(acc):
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)
 exp_ca = ca_of(2 * dz / SINK_T ** 2)
 w("| experiment | | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
-sink_rms, sink_ca, sink_missing = [], [], []
-for dp in SEL["CHOICE_SINK_DPS"].split():
-    long_run = float(dp) < 0.004  # most of an hour or more: checkpointed, continued with REUSE
-    d = run("qiu_sinking", "qiu_sinking_case_dp%s" % dp, ["dp=%s" % dp],
+SINK_SHIFT = 0.001  # m: the cube moved along x and y at one dp, the fluid's lattice against it moved
+
+
+def sink_run(label, name, dp, sets, long_run):
+    """One sinking-cube run's row; its (RMS, Ca) when done, else its status."""
+    d = run("qiu_sinking", name, ["dp=%s" % dp] + sets,
             ["--checkpoint-every", "600"] if long_run else [], partial_ok=long_run)
     st, wall, _ = status(d)
+    lattice = "%.1f (%d, %.3f)" % (SINK_L / float(dp), *body_lattice(float(dp)))
     if st != "done":
         if long_run and (ck := checkpoint_state(d)):  # not finished: how far it has come
             st = "%s (checkpoint at t = %.2f s)" % ("running or stopped" if st == "missing" else st, ck[0])
-        w("| %s | %.1f (%d, %.3f) | | %s | | | | | | | |" % (dp, SINK_L / float(dp), *body_lattice(float(dp)), st))
-        sink_missing.append("dp %s: %s" % (dp, st))
-        continue
+        w("| %s | %s | | %s | | | | | | | |" % (label, lattice, st))
+        return st
     rms, lag, rms_lag = qiu_track(d, DATA, "qiu_sinking", lag_d=0.01)
     t, z = body_track(d, "z")
     fz = fall_at(t, z, SINK_T)
     acc = 2 * fz / SINK_T ** 2
-    sink_rms.append((float(dp), float(rms.split()[0])))
-    sink_ca.append(ca_of(acc))
     gap = start_gap(d)
     w("| %s | %s | %.2f, %.1f | %s | %.0f | %s | %s | %s | %.1f | %.2f | %.2f |" % (
-        dp, "%.1f (%d, %.3f)" % (SINK_L / float(dp), *body_lattice(float(dp))), gap, 1e3 * gap * float(dp), st, wall,
-        rms, lag, rms_lag, 1e3 * fz, acc, sink_ca[-1]))
+        label, lattice, gap, 1e3 * gap * float(dp), st, wall, rms, lag, rms_lag, 1e3 * fz, acc, ca_of(acc)))
+    return float(rms.split()[0]), ca_of(acc)
+
+
+sink_rms, sink_ca, sink_missing = [], [], []
+for dp in SEL["CHOICE_SINK_DPS"].split():
+    # most of an hour or more below 0.004: checkpointed, continued with REUSE
+    r = sink_run(dp, "qiu_sinking_case_dp%s" % dp, dp, [], float(dp) < 0.004)
+    if isinstance(r, str):
+        sink_missing.append("dp %s: %s" % (dp, r))
+    else:
+        sink_rms.append((float(dp), r[0]))
+        sink_ca.append(r[1])
+# The same dp with the cube moved a quarter dp sideways: the body's lattice is unchanged, the fluid's
+# planes fall elsewhere against its faces (the start gap changes): how much that alone moves the RMS
+sink_pos = json.load(open("cases/qiu_sinking.json"))["bodies"][0]["position"]
+shifted = sink_run("%s, the cube moved %g mm in x and y" % (SINK_SHIFT_DP, 1e3 * SINK_SHIFT),
+                   "qiu_sinking_shift%gmm_dp%s" % (1e3 * SINK_SHIFT, SINK_SHIFT_DP), SINK_SHIFT_DP,
+                   ["bodies[0].position=[%g,%g,%g]" % (sink_pos[0] + SINK_SHIFT, sink_pos[1] + SINK_SHIFT,
+                                                       sink_pos[2])], False)
 w()
+if not isinstance(shifted, str) and SINK_SHIFT_DP in SEL["CHOICE_SINK_DPS"].split():
+    base = dict(sink_rms).get(float(SINK_SHIFT_DP))
+    if base is not None:
+        w("Moving the cube %g mm along x and y at dp %s (its lattice the same, the fluid's planes elsewhere" % (
+            1e3 * SINK_SHIFT, SINK_SHIFT_DP))
+        w("against its faces) moves the RMS from %.1f to %.1f mm (%+.1f)." % (1e3 * base, 1e3 * shifted[0],
+                                                                           1e3 * (shifted[0] - base)))
+        w()
 if sink_rms:  # the target on the finest run done, and what is not done yet beside it
     doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
                "RMS <= %g mm" % (1e3 * SINK_TARGET),
