@@ -328,11 +328,12 @@ FM=tests/cases/fsi_momentum.json
 run "fsi/momentum: boundary particles run" "$SD" run $FM --out "$TMP/fmb" --quiet
 run "fsi/momentum: boundary particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmb" 1e-12
 # The box is 0.1 m: 4 dp at the case's dp, 3.33 at 0.03 m (3 cells of 1.111 dp).
-grep -q "boundary particles are" "$TMP/fmb/log.txt" && ko "fsi/body lattice at dp: no warning" "$(grep warning "$TMP/fmb/log.txt")" ||
-  ok "fsi/body lattice at dp: no warning"
-err=$("$SD" run $FM --out "$TMP/fml" --quiet --set dp=0.03 --set time.end=0.001 2>&1); rc=$?
-[ $rc -eq 0 ] && printf '%s' "$err" | grep -qF "bodies[0]: its boundary particles are 1.111 dp apart along x (3 over its 0.1 m; dp = 0.03333 m" &&
-  grep -qF "1.111 dp apart" "$TMP/fml/log.txt" && ok "fsi/body lattice off dp warns" || ko "fsi/body lattice off dp warns" "exit $rc: $err"
+grep -qF "bodies[0]: boundary particles on 4 x 4 x 4 cells of 1.000 x 1.000 x 1.000 dp" "$TMP/fmb/log.txt" &&
+  ! grep -q "would make them" "$TMP/fmb/log.txt" && ok "fsi/body lattice at dp logged" ||
+  ko "fsi/body lattice at dp logged" "$(grep "cells of" "$TMP/fmb/log.txt")"
+"$SD" run $FM --out "$TMP/fml" --quiet --set dp=0.03 --set time.end=0.001 >/dev/null 2>&1
+grep -qF "3 x 3 x 3 cells of 1.111 x 1.111 x 1.111 dp; dp = 0.03333 m would make them dp apart along x" "$TMP/fml/log.txt" &&
+  ok "fsi/body lattice off dp logged" || ko "fsi/body lattice off dp logged" "$(grep "cells of" "$TMP/fml/log.txt")"
 run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
 run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
 FMD='pipeline.rates=[{"stage":"boundary.mdbc","kernel":"wendland"},{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","kernel":"wendland","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'

@@ -307,33 +307,34 @@ static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
   }
 }
 
-/* How far a body's particle spacing may be from dp before the log says so.
- * The Qiu sinking cube's fall followed dp while its lattice was within 1 %
- * of dp and left that trend (7.5 mm RMS where 3.5 came before) at 4.8 %
- * (docs/validation/choices.md, the Qiu sinking cube against dp). */
+/* Off dp by more than this, the log names the dp that would match the
+ * body's lattice (the validation pages call a lattice within it matched). */
 static const double LATTICE_TOLERANCE = 0.02;
 
 /* The body's boundary particles fill its bounding box with a whole number
  * of cells along each axis, so their spacing is dp only where a side is a
- * whole number of dp.  Off by more than LATTICE_TOLERANCE the fluid meets a
- * wall denser or sparser than its own lattice: warn, naming the axis that
- * is furthest off and the dp that would match it. */
-static void warn_lattice(const dem_shape *shape, double dp, size_t i) {
+ * whole number of dp; elsewhere the fluid meets a wall denser or sparser
+ * than its own.  The log gives the cells and their spacing.  Whether that
+ * matters was not found separable from where the fluid's lattice planes
+ * fall against the faces: on the Qiu sinking cube, moving it 1 mm sideways
+ * at a matched dp moved the RMS as much as the runs whose lattice was off
+ * dp lay off the matched runs' trend (docs/validation/choices.md). */
+static void log_lattice(const dem_shape *shape, double dp, size_t i) {
   int n[3], worst = 0;
   double step[3];
   dem_shape_lattice_step(shape, dp, n, step);
   for (int d = 1; d < 3; d++)
     if (fabs(step[d] / dp - 1) > fabs(step[worst] / dp - 1))
       worst = d;
-  const double off = step[worst] / dp;
-  if (fabs(off - 1) <= LATTICE_TOLERANCE)
-    return;
-  sd_warning("bodies[%zu]: its boundary particles are %.3f dp apart along "
-             "%c (%d over its %g m; dp = %.4g m would make them dp apart): "
-             "the fluid meets a lattice unlike its own walls' "
-             "(docs/case-format.md, bodies)",
-             i, off, "xyz"[worst], n[worst], n[worst] * step[worst],
-             step[worst]);
+  char match[96] = "";
+  if (fabs(step[worst] / dp - 1) > LATTICE_TOLERANCE)
+    snprintf(match, sizeof match,
+             "; dp = %.4g m would make them dp apart along %c", step[worst],
+             "xyz"[worst]);
+  sd_log_detail("bodies[%zu]: boundary particles on %d x %d x %d cells of "
+                "%.3f x %.3f x %.3f dp%s",
+                i, n[0], n[1], n[2], step[0] / dp, step[1] / dp, step[2] / dp,
+                match);
 }
 
 /*
@@ -395,7 +396,7 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
   double *pts, cellv;
   const size_t n =
       dem_shape_lattice(shape, sim->dp, 2.0 * sim->h, &pts, &cellv);
-  warn_lattice(shape, sim->dp, i);
+  log_lattice(shape, sim->dp, i);
   D->bp = sd_realloc(D->bp, 3 * (D->nbp + n) * sizeof *D->bp);
   D->bg = sd_realloc(D->bg, 3 * (D->nbp + n) * sizeof *D->bg);
   D->bm = sd_realloc(D->bm, (D->nbp + n) * sizeof *D->bm);
