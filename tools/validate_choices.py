@@ -1015,7 +1015,8 @@ SINK_RHO = SINK["materials"][SINK["bodies"][0]["material"]]["density"] / SINK["p
 SINK_L = SINK["bodies"][0]["size"][0]
 SINK_T = 0.078  # s: the data's third point, early in the fall
 SINK_TARGET = 0.003  # m, issue 5's bound on the sinking cube's RMS
-SINK_SHIFT_DP = "0.004"  # the dp of the moved-cube run (the case's own; its lattice matched)
+SINK_MOVE_DP = "0.004"  # the dp of the moved-cube runs (the case's own; its lattice matched)
+SINK_MOVES = [(1, 1), (-1, 0)]  # mm along x and y
 LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE, the warning)
 
 
@@ -1074,9 +1075,6 @@ def ca_of(acc):
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)
 exp_ca = ca_of(2 * dz / SINK_T ** 2)
 w("| experiment | | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
-SINK_SHIFT = 0.001  # m: the cube moved along x and y at one dp, the fluid's lattice against it moved
-
-
 def sink_run(label, name, dp, sets, long_run):
     """One sinking-cube run's row; its (RMS, Ca) when done, else its status."""
     d = run("qiu_sinking", name, ["dp=%s" % dp] + sets,
@@ -1107,22 +1105,29 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
     else:
         sink_rms.append((float(dp), r[0]))
         sink_ca.append(r[1])
-# The same dp with the cube moved a quarter dp sideways: the body's lattice is unchanged, the fluid's
-# planes fall elsewhere against its faces (the start gap changes): how much that alone moves the RMS
+# The same dp with the cube moved sideways by a fraction of dp: the body's lattice is unchanged, the
+# fluid's planes fall elsewhere against its faces (the start gap changes): how much that alone moves
+# the RMS. (1, 1) mm puts its x and y faces on the fluid's planes, (-1, 0) half-way between them.
 sink_pos = json.load(open("cases/qiu_sinking.json"))["bodies"][0]["position"]
-shifted = sink_run("%s, the cube moved %g mm in x and y" % (SINK_SHIFT_DP, 1e3 * SINK_SHIFT),
-                   "qiu_sinking_shift%gmm_dp%s" % (1e3 * SINK_SHIFT, SINK_SHIFT_DP), SINK_SHIFT_DP,
-                   ["bodies[0].position=[%g,%g,%g]" % (sink_pos[0] + SINK_SHIFT, sink_pos[1] + SINK_SHIFT,
-                                                       sink_pos[2])], False)
+moved = []
+for mx, my in SINK_MOVES:
+    r = sink_run("%s, the cube moved (%g, %g) mm in (x, y)" % (SINK_MOVE_DP, mx, my),
+                 "qiu_sinking_dx%gdy%gmm_dp%s" % (mx, my, SINK_MOVE_DP), SINK_MOVE_DP,
+                 ["bodies[0].position=[%g,%g,%g]" % (sink_pos[0] + 1e-3 * mx, sink_pos[1] + 1e-3 * my, sink_pos[2])],
+                 False)
+    if not isinstance(r, str):
+        moved.append(((mx, my), r[0]))
 w()
-if not isinstance(shifted, str) and SINK_SHIFT_DP in SEL["CHOICE_SINK_DPS"].split():
-    base = dict(sink_rms).get(float(SINK_SHIFT_DP))
-    if base is not None:
-        w("Moving the cube %g mm along x and y at dp %s (its lattice the same, the fluid's planes elsewhere" % (
-            1e3 * SINK_SHIFT, SINK_SHIFT_DP))
-        w("against its faces) moves the RMS from %.1f to %.1f mm (%+.1f)." % (1e3 * base, 1e3 * shifted[0],
-                                                                           1e3 * (shifted[0] - base)))
-        w()
+base = dict(sink_rms).get(float(SINK_MOVE_DP))
+if moved and base is not None:
+    w("Moving the cube sideways at dp %s, its lattice the same and the fluid's planes elsewhere against its" % (
+        SINK_MOVE_DP))
+    ms = sorted((d, r) for d, r in sink_rms if abs(body_lattice(d)[1] - 1) <= LATTICE_TOL)
+    steps = [1e3 * abs(r2 - r1) for (_, r1), (_, r2) in zip(ms, ms[1:])]
+    w("faces, moves the RMS from %.1f mm to %s%s." % (1e3 * base, ", ".join(
+        "%.1f (%g, %g mm; %+.1f)" % (1e3 * r, mx, my, 1e3 * (r - base)) for (mx, my), r in moved),
+        "; from one matched dp to the next it changes by %.1f-%.1f mm" % (min(steps), max(steps)) if steps else ""))
+    w()
 if sink_rms:  # the target on the finest run done, and what is not done yet beside it
     doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
                "RMS <= %g mm" % (1e3 * SINK_TARGET),
@@ -1158,6 +1163,12 @@ if len(sink_rms) >= 2:
                 "dp %g, the body's spacing %.3f dp: %.1f mm where they give %.1f (%+.1f)" % (
                     dp, body_lattice(dp)[1], 1e3 * r, 1e3 * np.interp(dp, *zip(*up)),
                     1e3 * (r - np.interp(dp, *zip(*up)))) for dp, r in inside))
+    by_n = {}
+    for dp, r in by_dp:
+        by_n.setdefault(body_lattice(dp)[0], []).append("%.1f mm at dp %g" % (1e3 * r, dp))
+    if any(len(v) > 1 for v in by_n.values()):
+        w("By the body's particles across (the lattice's n): %s." % "; ".join(
+            "%d: %s" % (n, ", ".join(v)) for n, v in sorted(by_n.items())))
     if all(c < exp_ca for c in sink_ca):
         w("Every run starts falling faster than the cube in the experiment (its Ca below the data's): the")
         w("fluid holds the cube back less, with a few particles across it, than water holds the real one.")
