@@ -1127,6 +1127,11 @@ if moved and base is not None:
     w("faces, moves the RMS from %.1f mm to %s%s." % (1e3 * base, ", ".join(
         "%.1f (%g, %g mm; %+.1f)" % (1e3 * r, mx, my, 1e3 * (r - base)) for (mx, my), r in moved),
         "; from one matched dp to the next it changes by %.1f-%.1f mm" % (min(steps), max(steps)) if steps else ""))
+    fine = [r for d, r in sink_rms if d <= float(SINK_MOVE_DP)] + [r for _, r in moved]
+    w("From dp %s down the %d runs, placements included, lie between %.1f and %.1f mm: at these dp where the" % (
+        SINK_MOVE_DP, len(fine), 1e3 * min(fine), 1e3 * max(fine)))
+    w("cube's faces fall against the fluid's lattice sets the RMS as much as dp does, and one run's figure")
+    w("does not tell whether the %g mm target is met." % (1e3 * SINK_TARGET))
     w()
 if sink_rms:  # the target on the finest run done, and what is not done yet beside it
     doc.target("qiu_sinking z(t), mDBC (dp %g m, the finest done of %s)" % (sink_rms[-1][0], SEL["CHOICE_SINK_DPS"]),
@@ -1170,7 +1175,8 @@ if len(sink_rms) >= 2:
         w("By the body's particles across (the lattice's n): %s." % "; ".join(
             "%d: %s" % (n, ", ".join(v)) for n, v in sorted(by_n.items())))
     if all(c < exp_ca for c in sink_ca):
-        w("Every run starts falling faster than the cube in the experiment (its Ca below the data's): the")
+        w("Every run with the cube where the case puts it starts falling faster than the cube in the")
+        w("experiment (its Ca below the data's): the")
         w("fluid holds the cube back less, with a few particles across it, than water holds the real one.")
     w()
 
