@@ -1017,7 +1017,7 @@ SINK_T = 0.078  # s: the data's third point, early in the fall
 SINK_TARGET = 0.003  # m, issue 5's bound on the sinking cube's RMS
 SINK_MOVE_DP = "0.004"  # the dp of the moved-cube runs (the case's own; its lattice matched)
 SINK_MOVES = [(1, 1), (-1, 0)]  # mm along x and y
-LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE, the warning)
+LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE)
 
 
 GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
@@ -1039,6 +1039,11 @@ def body_lattice(dp):
     return n, SINK_L / n / dp
 
 
+def lattice_matched(dp):
+    """Whether the sinking cube's lattice at dp is the fluid's, within LATTICE_TOL."""
+    return abs(body_lattice(dp)[1] - 1) <= LATTICE_TOL
+
+
 w("### The Qiu sinking cube against dp")
 w()
 w("qiu_sinking.json as shipped (mDBC body and wall particles, relative density %.2f, unconfirmed) at" % SINK_RHO)
@@ -1050,8 +1055,10 @@ w("/ (s + Ca), s the relative density, were there no drag (0: a fluid with no in
 w("small by then (the cube has about half its final speed), so Ca lumps the two: a figure to compare")
 w("the runs with the experiment by, not the cube's added mass. *Particles across*: the cube's side over")
 w("dp, and the body's own lattice: the clump fills the side with a whole number of particles (the")
-w("nearest), so where the side is no whole multiple of dp its spacing is not the fluid's (a run warns")
-w("where it is more than %g %% off: docs/case-format.md, bodies). *Fluid starts*: the mean distance" % (100 * LATTICE_TOL))
+w("nearest), so where the side is no whole multiple of dp its spacing is not the fluid's (the run's log")
+w("gives it, and the dp that would match where it is more than %g %% off: docs/case-format.md, bodies)." % (
+    100 * LATTICE_TOL))
+w("*Fluid starts*: the mean distance")
 w("from the cube's faces of the first fluid particles outside it at t = 0 (the log's; 0.5 dp when its faces")
 w("lie half-way between the fluid's lattice planes): the gap the removal of the fluid inside leaves,")
 w("which also changes with dp and which the fluid closes as the cube starts to fall.")
@@ -1075,6 +1082,8 @@ def ca_of(acc):
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)
 exp_ca = ca_of(2 * dz / SINK_T ** 2)
 w("| experiment | | | | | | | | %.1f | %.2f | %.2f |" % (1e3 * dz, 2 * dz / SINK_T ** 2, exp_ca))
+
+
 def sink_run(label, name, dp, sets, long_run):
     """One sinking-cube run's row; its (RMS, Ca) when done, else its status."""
     d = run("qiu_sinking", name, ["dp=%s" % dp] + sets,
@@ -1122,7 +1131,7 @@ base = dict(sink_rms).get(float(SINK_MOVE_DP))
 if moved and base is not None:
     w("Moving the cube sideways at dp %s, its lattice the same and the fluid's planes elsewhere against its" % (
         SINK_MOVE_DP))
-    ms = sorted((d, r) for d, r in sink_rms if abs(body_lattice(d)[1] - 1) <= LATTICE_TOL)
+    ms = sorted((d, r) for d, r in sink_rms if lattice_matched(d))
     steps = [1e3 * abs(r2 - r1) for (_, r1), (_, r2) in zip(ms, ms[1:])]
     w("faces, moves the RMS from %.1f mm to %s%s." % (1e3 * base, ", ".join(
         "%.1f (%g, %g mm; %+.1f)" % (1e3 * r, mx, my, 1e3 * (r - base)) for (mx, my), r in moved),
@@ -1145,8 +1154,8 @@ if len(sink_rms) >= 2:
     else:
         w("The RMS does not fall steadily with dp: %s." % ", ".join("%.1f mm at %g" % (1e3 * r, dp) for dp, r in by_dp))
     # the line through the runs whose body lattice is the fluid's: the others differ in more than dp
-    matched = [(dp, r) for dp, r in by_dp if abs(body_lattice(dp)[1] - 1) <= LATTICE_TOL]
-    odd = [dp for dp, _ in by_dp if abs(body_lattice(dp)[1] - 1) > LATTICE_TOL]
+    matched = [(dp, r) for dp, r in by_dp if lattice_matched(dp)]
+    odd = [dp for dp, _ in by_dp if not lattice_matched(dp)]
     if len(matched) >= 2:
         b, a = np.polyfit([x for x, _ in matched], [y for _, y in matched], 1)
         w("A straight line through the runs whose body lattice is the fluid's (spacing within %g %% of dp; %s)" % (
@@ -1176,8 +1185,8 @@ if len(sink_rms) >= 2:
             "%d: %s" % (n, ", ".join(v)) for n, v in sorted(by_n.items())))
     if all(c < exp_ca for c in sink_ca):
         w("Every run with the cube where the case puts it starts falling faster than the cube in the")
-        w("experiment (its Ca below the data's): the")
-        w("fluid holds the cube back less, with a few particles across it, than water holds the real one.")
+        w("experiment (its Ca below the data's): the fluid holds the cube back less, with a few particles")
+        w("across it, than water holds the real one.")
     w()
 
 # SPHERIC Test 2's front is late too (the fluid section: P1 peaks late); it already runs

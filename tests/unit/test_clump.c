@@ -202,7 +202,6 @@ static void stl_open_mesh_is_an_error(void **state) {
                    SD_ERR_INPUT);
 }
 
-/* Principal axes of a rotated diagonal tensor come back, as a rotation. */
 /* The body's boundary particles for the fluid: a whole number of cells per
  * axis, the nearest to dp (the 20 mm Qiu cube at dp 3 mm: 7 of 2.857 mm),
  * half a cell in from every face, and only those within `depth` of the
@@ -222,9 +221,9 @@ static void body_lattice_divides_the_box(void **state) {
       dem_shape_lattice(&s, 0.003, 2.0 * step[0] + 1e-9, &p, &cellv);
   assert_int_equal(m, 7 * 7 * 10 - 3 * 3 * 6);
   assert_true(fabs(cellv - step[0] * step[1] * step[2]) < 1e-20);
+  /* every point on the lattice, (i + 1/2) step from -size/2 */
   for (size_t k = 0; k < m; k++)
-    for (int d = 0; d < 3;
-         d++) { /* on the lattice (i + 1/2) step from -size/2 */
+    for (int d = 0; d < 3; d++) {
       const double i = (p[3 * k + d] + 0.5 * s.size[d]) / step[d] - 0.5;
       assert_true(fabs(i - round(i)) < 1e-9 && i > -0.5 && i < n[d] - 0.5);
     }
@@ -283,6 +282,7 @@ static void mirror_through_nearest_surface(void **state) {
   }
 }
 
+/* Principal axes of a rotated diagonal tensor come back, as a rotation. */
 static void principal_axes_of_a_rotated_tensor(void **state) {
   (void)state;
   const double q[4] = {0.9, 0.3, -0.2, 0.1};
