@@ -334,6 +334,14 @@ grep -qF "bodies[0]: boundary particles on 4 x 4 x 4 cells of 1.000 x 1.000 x 1.
 "$SD" run $FM --out "$TMP/fml" --quiet --set dp=0.03 --set time.end=0.001 >/dev/null 2>&1
 grep -qF "3 x 3 x 3 cells of 1.111 x 1.111 x 1.111 dp; dp = 0.03333 m would make them dp apart along x" "$TMP/fml/log.txt" &&
   ok "fsi/body lattice off dp logged" || ko "fsi/body lattice off dp logged" "$(grep "cells of" "$TMP/fml/log.txt")"
+# Where the fluid starts at each face of a box: the Qiu cube, its centre put at z = 0.131 (faces
+# x 0.065, 0.085; y 0.06, 0.08; z 0.121, 0.141) against the fluid's planes at 0.002 + 0.004 i
+# (dp 0.004), fluid closer than dp/2 removed: x 0.062 (0.75 dp out) and 0.090 (1.25); y 0.058 and
+# 0.082 (0.5 each, kept: exactly dp/2); z 0.118 (0.75) below, no water above (its surface 0.14).
+"$SD" run cases/qiu_sinking.json --out "$TMP/qg" --quiet --set dp=0.004 --set time.end=0.0001 \
+  --set 'bodies[0].position=[0.075,0.07,0.131]' >/dev/null 2>&1
+grep -qF "at its faces the fluid starts 0.75 | 1.25 (x), 0.50 | 0.50 (y), 0.75 | - (z) dp out" "$TMP/qg/log.txt" &&
+  ok "fsi/start gap per face logged" || ko "fsi/start gap per face logged" "$(grep "at its faces" "$TMP/qg/log.txt")"
 run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
 run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
 FMD='pipeline.rates=[{"stage":"boundary.mdbc","kernel":"wendland"},{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","kernel":"wendland","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'
@@ -375,6 +383,12 @@ film, none = rise(sys.argv[1]), rise(sys.argv[2])
 assert film > 0.02, film
 assert abs(none) < 1e-3, none
 PYEOF
+
+echo "== the validation tools"
+# A page's finished runs are archived (small files and the case's hash) and
+# read back from the archive by a fresh checkout, whose out/ is empty.
+mkdir -p "$TMP/archive"
+run "tools/runs archive" "$PY" tests/check_runs_archive.py "$SD" "$TMP/archive"
 
 echo
 echo "$pass passed, $failn failed"

@@ -3,8 +3,11 @@ one there), reading its summary and checkpoint, and the two measurements
 more than one page takes from a dam-break run (the 2D front's speed, the
 canelas1 cube's track against the data)."""
 import csv
+import hashlib
 import json
 import os
+import re
+import shutil
 import subprocess
 import sys
 
@@ -14,14 +17,23 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+ARCHIVED = ("summary.json", "bodies.csv", "probes.csv", "log.txt")  # what a page reads of a run
+
+
 class Runs:
     """Runs of one page into OUT/name. REUSE=1 in the environment: a run
     done and newer than its case file is not run again; REUSE=only:
     nothing is run and the page shows what is there (a missing run says
-    so). Every command is recorded on the page's fragment."""
+    so). Every command is recorded on the page's fragment.
 
-    def __init__(self, sd, out, doc):
-        self.sd, self.out, self.doc = sd, out, doc
+    With an archive folder (committed, e.g. docs/runs/PAGE), each finished
+    run's small outputs (ARCHIVED: no snapshots) are copied there with the
+    hash of the case file it ran, and a run missing from OUT is read from
+    there while that hash still matches: a fresh checkout, whose out/ is
+    empty, regenerates the page without running hours again."""
+
+    def __init__(self, sd, out, doc, archive=None):
+        self.sd, self.out, self.doc, self.archive = sd, out, doc, archive
         self.reuse = os.environ.get("REUSE") in ("1", "only")
         self.reuse_only = os.environ.get("REUSE") == "only"
         os.makedirs(out, exist_ok=True)
@@ -30,24 +42,53 @@ class Runs:
         """Run a case into OUT/name (unless REUSE keeps what is there); with
         partial_ok, REUSE goes on from the checkpoint of a run not yet done
         (a run of hours spread over several calls), and REUSE=only shows it
-        as it stands."""
+        as it stands. Returns the folder to read the run from."""
+        case_file = "cases/%s.json" % case
         out = os.path.join(self.out, name)
         summ = os.path.join(out, "summary.json")
         ck = os.path.join(out, "checkpoint.h5")
-        cmd = [self.sd, "run", "cases/%s.json" % case, "--out", out, "--quiet"] \
+        cmd = [self.sd, "run", case_file, "--out", out, "--quiet"] \
             + sum((["--set", s] for s in sets), []) + list(extra)
         self.doc.command(cmd)
-        if self.reuse and os.path.exists(summ) and \
-                os.path.getmtime(summ) > os.path.getmtime("cases/%s.json" % case):
+        if self.reuse and os.path.exists(summ) and os.path.getmtime(summ) > os.path.getmtime(case_file):
             if json.load(open(summ)).get("status") == "done":
-                return out
+                return self._archived(out, name, case_file)
+        kept = self._from_archive(name, case_file) if self.reuse and not os.path.exists(summ) else None
+        if kept:
+            return kept
         if self.reuse_only:
             return out
         if self.reuse and partial_ok and os.path.exists(ck):
             cmd = [self.sd, "run", "--restart", ck, "--out", out, "--quiet"] + list(extra)
             self.doc.command(cmd)
         subprocess.run(cmd)
+        return self._archived(out, name, case_file) if status(out)[0] == "done" else out
+
+    def _archived(self, out, name, case_file):
+        """Copy a finished run's small outputs into the archive (when there is one)."""
+        if self.archive:
+            dst = os.path.join(self.archive, name)
+            os.makedirs(dst, exist_ok=True)
+            for f in ARCHIVED:
+                if os.path.exists(os.path.join(out, f)):
+                    shutil.copyfile(os.path.join(out, f), os.path.join(dst, f))
+            open(os.path.join(dst, "case.sha256"), "w").write(file_hash(case_file) + "\n")
         return out
+
+    def _from_archive(self, name, case_file):
+        """The archived copy of a finished run of this very case file, or None."""
+        if not self.archive:
+            return None
+        d = os.path.join(self.archive, name)
+        try:
+            same = open(os.path.join(d, "case.sha256")).read().strip() == file_hash(case_file)
+        except OSError:
+            return None
+        return d if same and status(d)[0] == "done" else None
+
+
+def file_hash(path):
+    return hashlib.sha256(open(path, "rb").read()).hexdigest()
 
 
 def summary(d):
@@ -155,3 +196,40 @@ def canelas1_track(d, data_dir, lag_d):
         [sys.executable, os.path.join(HERE, "compare_track.py"), d,
          os.path.join(data_dir, "canelas-single-cube", "cube_x.csv"), "x", "3.5",
          "--lag", str(lag_d)]).decode().strip().split("\t")
+
+
+GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
+
+
+def start_gap(d):
+    """How far from the body its nearest fluid starts, in dp (the log's mean over the first shell):
+    set by where the fluid's lattice planes fall against the body's faces."""
+    for m in map(GAP_LINE.search, open(os.path.join(d, "log.txt"))):
+        if m:
+            return float(m.group(1))
+    return float("nan")
+
+
+FACE_LINE = re.compile(r"bodies\[0\]: at its faces the fluid starts (\S+) \| (\S+) \(x\), (\S+) \| (\S+) \(y\), "
+                       r"(\S+) \| (\S+) \(z\)")
+
+
+def face_gaps(d):
+    """Where the fluid starts at each face of a box body, in dp, as the log
+    gives it: - x, + x, - y, + y, - z, + z ("-" where no fluid is), or None
+    for a log without the line (not a box, or an older build)."""
+    for m in map(FACE_LINE.search, open(os.path.join(d, "log.txt"))):
+        if m:
+            return list(m.groups())
+    return None
+
+
+def fall_at(t, z, t0):
+    """The fall from z's first value by t0, interpolated."""
+    return z[0] - np.interp(t0, t, z)
+
+
+def added_mass(acc, s):
+    """The added-mass coefficient Ca that a fall from rest at acc implies for a
+    body of relative density s, drag aside: acc = g (s - 1) / (s + Ca)."""
+    return 9.81 * (s - 1) / acc - s

@@ -33,8 +33,9 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, body_track, \
-    canelas1_track, checkpoint_state, front, front_track, in_walls, qiu_data, qiu_track, status, summary  # noqa: E402
+from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, added_mass, \
+    body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, in_walls, qiu_data, qiu_track, \
+    start_gap, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -1020,18 +1021,6 @@ SINK_MOVES = [(1, 1), (-1, 0)]  # mm along x and y
 LATTICE_TOL = 0.02  # body spacing within 2 % of dp: matched to the fluid's (dem_case.c LATTICE_TOLERANCE)
 
 
-GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
-
-
-def start_gap(d):
-    """How far from the body its nearest fluid starts, in dp (the log's mean over the first shell):
-    like the body's lattice, set by where the fluid's lattice planes fall against its faces."""
-    for m in map(GAP_LINE.search, open(os.path.join(d, "log.txt"))):
-        if m:
-            return float(m.group(1))
-    return float("nan")
-
-
 def body_lattice(dp):
     """The sinking cube's particles along a side (clump.c rounds to the
     nearest whole number) and their spacing over dp."""
@@ -1069,14 +1058,8 @@ w("|---|---|---|---|---|---|---|---|---|---|---|")
 sink_d = np.array([[float(r["t_s"]), float(r["z_m"])] for r in csv.DictReader(open(qiu_data(DATA, "qiu_sinking")))])
 
 
-def fall_at(t, z, t0):
-    """The fall from z's first value by t0, interpolated."""
-    return z[0] - np.interp(t0, t, z)
-
-
 def ca_of(acc):
-    """The added-mass coefficient a fall at acc from rest implies, drag aside."""
-    return 9.81 * (SINK_RHO - 1) / acc - SINK_RHO
+    return added_mass(acc, SINK_RHO)
 
 
 dz = fall_at(sink_d[:, 0], sink_d[:, 1], SINK_T)

@@ -337,6 +337,38 @@ static void log_lattice(const dem_shape *shape, double dp, size_t i) {
                 match);
 }
 
+/* The fluid's start gap on each face of a box (in its own frame ps): the
+ * nearest fluid kept beyond the face, inside the face's footprint. Opposite
+ * faces differ when the box is moved by a fraction of dp (one gains what
+ * the other loses), which the mean over the shell hides; the z(t) of the
+ * Qiu sinking cube follows them (docs/validation/placement.md). */
+static void box_face_gap(const dem_shape *shape, const double ps[3],
+                         double gap[6]) {
+  for (int a = 0; a < 3; a++) {
+    const int b = (a + 1) % 3, c = (a + 2) % 3;
+    if (fabs(ps[b]) >= 0.5 * shape->size[b] ||
+        fabs(ps[c]) >= 0.5 * shape->size[c])
+      continue;
+    const double g = fabs(ps[a]) - 0.5 * shape->size[a];
+    double *side = &gap[2 * a + (ps[a] > 0)];
+    if (g >= 0 && g < *side)
+      *side = g;
+  }
+}
+
+static void log_face_gaps(const double gap[6], double dp, size_t i) {
+  char f[6][8];
+  for (int k = 0; k < 6; k++)
+    if (isfinite(gap[k]))
+      snprintf(f[k], sizeof f[k], "%.2f", gap[k] / dp);
+    else
+      snprintf(f[k], sizeof f[k], "-");
+  sd_log_detail("bodies[%zu]: at its faces the fluid starts %s | %s (x), "
+                "%s | %s (y), %s | %s (z) dp out (- | + side; 0.50: the "
+                "lattices join, 1.50: a dp empty; -: no fluid)",
+                i, f[0], f[1], f[2], f[3], f[4], f[5]);
+}
+
 /*
  * What a body means for the fluid: the fluid particles inside it (or
  * closer than dp/2 to its surface) are removed, as a generator of the
@@ -356,7 +388,9 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
   const int8_t *kind = sd_i8(P, SD_KINDF);
   unsigned char *keep = sd_malloc(P->n ? P->n : 1);
   size_t removed = 0, shell = 0;
-  double gap = 0;
+  double gap = 0, face_gap[6];
+  for (int k = 0; k < 6; k++)
+    face_gap[k] = INFINITY;
   for (size_t k = 0; k < P->n; k++) {
     keep[k] = 1;
     if (kind[k] != SD_KIND_FLUID)
@@ -374,6 +408,8 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
     } else if (depth > -(1.5 - 1e-6) * sim->dp) {
       gap -= depth; /* the first shell of fluid left outside */
       shell++;
+      if (shape->type == DEM_SHAPE_BOX)
+        box_face_gap(shape, ps, face_gap);
     }
   }
   /* Where the body's faces are off the fluid's lattice the fluid starts up
@@ -384,6 +420,8 @@ static void fluid_and_particles(dem_state *D, sd_sim *sim,
                   "surface (mean of %zu particles; faces half-way between "
                   "lattice planes give 0.50)",
                   i, gap / (double)shell / sim->dp, shell);
+  if (shell && shape->type == DEM_SHAPE_BOX)
+    log_face_gaps(face_gap, sim->dp, i);
   if (removed) {
     sd_particles_compact(P, keep);
     sd_log_detail("bodies[%zu]: %zu fluid particles inside it removed", i,

@@ -1,0 +1,46 @@
+#!/usr/bin/env python3
+"""tools/runs.py's archive: a finished run is copied (small files, the case's
+hash) into the archive; a fresh out folder then reads it from there under
+REUSE, a changed case's hash makes it run again, and without REUSE it always
+runs.  check_runs_archive.py SPHDEM TMP (from the repository root)."""
+import os
+import sys
+
+sys.path.insert(0, "tools")
+import runs  # noqa: E402
+from fragment import Fragment  # noqa: E402
+
+sd, tmp = sys.argv[1:3]
+archive = os.path.join(tmp, "archive")
+sets = ["time.end=0.01"]
+
+
+def make(out, reuse):
+    os.environ["REUSE"] = reuse
+    return runs.Runs(sd, os.path.join(tmp, out), Fragment(), archive=archive)
+
+
+d = make("out1", "0").run("ballistic", "b", sets)
+assert runs.status(d)[0] == "done", d
+kept = os.path.join(archive, "b")
+assert sorted(os.listdir(kept)) == sorted(["case.sha256", "log.txt", "summary.json"] + [
+    f for f in ("bodies.csv", "probes.csv") if os.path.exists(os.path.join(d, f))]), os.listdir(kept)
+assert "particles.h5" not in os.listdir(kept)
+
+# A fresh out folder (a new checkout): REUSE reads the archived copy, runs nothing.
+d2 = make("out2", "only").run("ballistic", "b", sets)
+assert d2 == kept, d2
+assert not os.path.exists(os.path.join(tmp, "out2", "b")), "ran although archived"
+d2 = make("out2", "1").run("ballistic", "b", sets)
+assert d2 == kept, d2
+
+# Another case file's hash: the archived run is not this case's, so it runs.
+open(os.path.join(kept, "case.sha256"), "w").write("0" * 64 + "\n")
+d3 = make("out3", "1").run("ballistic", "b", sets)
+assert d3 == os.path.join(tmp, "out3", "b") and runs.status(d3)[0] == "done", d3
+assert open(os.path.join(kept, "case.sha256")).read().strip() == runs.file_hash("cases/ballistic.json")
+
+# Without REUSE a run is always made, archive or not.
+d4 = make("out4", "0").run("ballistic", "b", sets)
+assert d4 == os.path.join(tmp, "out4", "b") and runs.status(d4)[0] == "done", d4
+print("archive ok")
