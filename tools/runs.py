@@ -178,13 +178,15 @@ def qiu_data(data_dir, case):
     return os.path.join(data_dir, "qiu-2017", QIU_DATA[case])
 
 
-def qiu_track(d, data_dir, case, lag_d=None):
+def qiu_track(d, data_dir, case, lag_d=None, until=None):
     """compare_track.py on a Qiu run: RMS of z(t) against the data (the string
     the tool prints); with lag_d, also its lag by a fall of lag_d metres and the
-    RMS without it (three strings, as canelas1_track)."""
+    RMS without it (three strings, as canelas1_track); with until, over the data
+    points up to that time only."""
     out = subprocess.check_output([sys.executable, os.path.join(HERE, "compare_track.py"), d,
                                    qiu_data(data_dir, case), "z"]
-                                  + ([] if lag_d is None else ["--lag", str(lag_d)])).decode().strip()
+                                  + ([] if lag_d is None else ["--lag", str(lag_d)])
+                                  + ([] if until is None else ["--until", str(until)])).decode().strip()
     return out if lag_d is None else out.split("\t")
 
 

@@ -5,13 +5,13 @@
 # REUSE=1 keeps runs newer than their case file whose summary.json says done,
 # or interrupted (a long run stopped with SIGINT: compared over its span).
 # It is for iterating on the comparison tools; a release runs without it.
-# REUSE=only (the fsi and choices sections) runs nothing and shows what is
+# REUSE=only (the fsi, choices and placement sections) runs nothing and shows what is
 # there; with REUSE=1 the long runs of those sections go on from their
 # checkpoints.
 # Takes hours on 2 cores: the wall times of every run are on the pages
 # (SPHERIC Test 2 at dp = 0.02 m and each canelas run at 0.02 m to 2.5 s
 # take one to two hours each).
-# SECTIONS="fluid dem fsi choices" (default: all) picks what to rerun; each section
+# SECTIONS="fluid dem fsi choices placement" (default: all) picks what to rerun; each section
 # writes its own fragment in docs/validation/ and docs/validation.md is
 # put together from all fragments.
 set -eu
@@ -23,7 +23,7 @@ DATA=../shared/data
 OUT=out/validate
 REUSE=${REUSE:-0}
 mkdir -p "$OUT" docs/img
-SECTIONS=${SECTIONS:-fluid dem fsi choices}
+SECTIONS=${SECTIONS:-fluid dem fsi choices placement}
 mkdir -p docs/validation
 doc=docs/validation/fluid.md
 want() { case " $SECTIONS " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -301,6 +301,11 @@ if want choices; then
     status=1
 fi
 
+if want placement; then
+  REUSE=$REUSE $PY tools/validate_placement.py "$SD" "$OUT/placement" "$DATA" docs/validation/placement.md \
+    docs/img || status=1
+fi
+
 {
   echo "# Validation"
   echo
@@ -314,13 +319,13 @@ fi
   echo
   echo "| section | what | target | figure | status |"
   echo "|---|---|---|---|---|"
-  for f in fluid dem fsi choices; do
+  for f in fluid dem fsi choices placement; do
     [ -f "docs/validation/$f.targets.tsv" ] || continue
-    case $f in fluid) sec="fluid (issue 3)" ;; dem) sec="DEM (issue 4)" ;; choices) sec="stage choices (issues 3, 5)" ;; *) sec="coupling (issue 5)" ;; esac
+    case $f in fluid) sec="fluid (issue 3)" ;; dem) sec="DEM (issue 4)" ;; choices) sec="stage choices (issues 3, 5)" ;; placement) sec="placement (issue 5)" ;; *) sec="coupling (issue 5)" ;; esac
     awk -F'\t' -v s="$sec" '{st = ($4 == "met" || $4 == "stated") ? $4 : "**" $4 "**"
       printf "| %s | %s | %s | %s | %s |\n", s, $1, $2, $3, st}' "docs/validation/$f.targets.tsv"
   done
-  for f in fluid dem fsi choices; do
+  for f in fluid dem fsi choices placement; do
     [ -f "docs/validation/$f.md" ] && { echo; cat "docs/validation/$f.md"; }
   done
 } >docs/validation.md
