@@ -48,6 +48,23 @@ def shift(dp, k):
     return k * float(dp) / 4
 
 
+def empty_layers(g):
+    """The empty layer along x and along y (dp) from a run's face gaps, or None."""
+    if not g or "-" in g[:4]:
+        return None
+    return tuple(float(g[i]) + float(g[i + 1]) - 1.0 for i in (0, 2))
+
+
+def span_of(v):
+    """'a - b' for the smallest and largest of v (mm), or the one value."""
+    return "%.1f" % v[0] if min(v) == max(v) else "%.1f - %.1f" % (min(v), max(v))
+
+
+def aligned_axes(dp, k):
+    """How many of the side axes (x, y) have their faces aligned (no empty layer)."""
+    return sum(e < 0.01 for e in empties[(dp, k)])
+
+
 def placement_run(dp, k, name=None):
     """Placement k of the cube at dp: the folder it is read from."""
     s = shift(dp, k)
@@ -58,6 +75,7 @@ def placement_run(dp, k, name=None):
 
 data = np.loadtxt(qiu_data(DATA, "qiu_sinking"), delimiter=",", skiprows=1)
 exp_fall = fall_at(data[:, 0], data[:, 1], T_EARLY)
+exp_ca = added_mass(2 * exp_fall / T_EARLY ** 2, S_REL)
 # Where the data's cube comes to rest, and the last point before: the case's
 # floor is at z = 0, so a 20 mm cube resting on it has its centre at SIDE / 2.
 at_rest = np.abs(data[:, 1] - data[-1, 1]) < 1e-4
@@ -92,28 +110,31 @@ w("fluid's and only the placement changes. *RMS*: of z(t) against the data (comp
 w("section's measure); *fallen at %.3f s*: the fall by the data's third point (the experiment's %.1f mm)" % (
     T_EARLY, 1e3 * exp_fall))
 w("and the added-mass coefficient a fall from rest at that rate implies, drag aside (the experiment's")
-w("%.2f): a figure to compare the runs' start with the experiment's by." % added_mass(2 * exp_fall / T_EARLY ** 2,
-                                                                                   S_REL))
+w("%.2f): a figure to compare the runs' start with the experiment's by." % exp_ca)
 w()
 w("*Fluid starts*: at the faces, - | + side along x, y and z (the log's; \"-\": no fluid), and the mean over")
-w("the first shell of fluid round the cube. *During the fall*: the RMS over the data points before")
+w("the first shell of fluid round the cube. *Empty layer*: along an axis, the two faces' start gaps less")
+w("the dp the two lattices would leave between them joined (0.5 dp at each face): the fluid missing round")
+w("the cube. For a side of a whole number of dp the two gaps add up to 2 dp (1 dp empty: moving the")
+w("cube shifts it from one face to the other) except where the faces lie exactly half-way between the")
+w("fluid's planes (*aligned*), whose fluid at dp / 2 is kept on both sides: 1 dp, none empty. *During the fall*: the RMS over the data points before")
 w("%.3f s, where the data's cube comes to rest at z = %.1f mm: a %g mm cube on the case's floor rests at" % (
     T_REST, 1e3 * data[-1, 1], 1e3 * SIDE))
 w("%.1f mm, so a run that has landed by then is %.1f mm off there, however it fell (the data or the case" % (
     1e3 * SIDE / 2, 1e3 * (data[-1, 1] - SIDE / 2)))
 w("has its floor elsewhere; not resolved here). *Sideways*: how far the cube's centre has moved in x and y")
-w("by the end (the experiment's cube falls straight, as far as the data say).")
+w("by the end (the data give z only).")
 w()
-w("| dp (m) | k | moved (mm) | fluid starts, x; y; z faces (dp) | mean (dp) | status | wall s | z(t) RMS (m) "
-  "| during the fall (m) | fallen at %.3f s (mm) | Ca | sideways (mm) |" % T_EARLY)
-w("|---|---|---|---|---|---|---|---|---|---|---|---|")
-rms_at, tracks, gap_rms, missing = {}, {}, {}, []
+w("| dp (m) | k | moved (mm) | fluid starts, x; y; z faces (dp) | empty layer, x; y (dp) | mean start (dp) | status "
+  "| wall s | z(t) RMS (m) | during the fall (m) | fallen at %.3f s (mm) | Ca | sideways (mm) |" % T_EARLY)
+w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
+rms_at, tracks, empty_rms, empties, ca_at, drift, missing = {}, {}, {}, {}, {}, {}, []
 for dp in DPS:
     for k in range(QUARTERS):
         d = placement_run(dp, k)
         st, wall, _ = status(d)
         if st != "done":
-            w("| %s | %d | %.2f | | | %s | | | | | | |" % (dp, k, 1e3 * shift(dp, k), st))
+            w("| %s | %d | %.2f | | | | %s | | | | | | |" % (dp, k, 1e3 * shift(dp, k), st))
             missing.append("dp %s k %d" % (dp, k))
             continue
         rms = qiu_track(d, DATA, "qiu_sinking")
@@ -121,13 +142,19 @@ for dp in DPS:
         fz = fall_at(t, z, T_EARLY)
         g = face_gaps(d)
         faces = "; ".join("%s \\| %s" % tuple(g[i:i + 2]) for i in (0, 2, 4)) if g else "not in the log"
+        empty = empty_layers(g)
         side = np.hypot(*(body_track(d, a)[1][-1] - body_track(d, a)[1][0] for a in "xy"))
-        w("| %s | %d | %.2f | %s | %.2f | %s | %.0f | %s | %s | %.1f | %.2f | %.1f |" % (
-            dp, k, 1e3 * shift(dp, k), faces, start_gap(d), st, wall, rms,
+        w("| %s | %d | %.2f | %s | %s | %.2f | %s | %.0f | %s | %s | %.1f | %.2f | %.1f |" % (
+            dp, k, 1e3 * shift(dp, k), faces, "%.2f; %.2f" % empty if empty else "", start_gap(d), st, wall, rms,
             qiu_track(d, DATA, "qiu_sinking", until=T_FALL), 1e3 * fz, added_mass(2 * fz / T_EARLY ** 2, S_REL),
             1e3 * side))
+        ca_at[(dp, k)] = added_mass(2 * fz / T_EARLY ** 2, S_REL)
+        if g and "-" not in g[:4]:  # uneven: a side axis whose two faces' gaps differ
+            drift[(dp, k)] = (max(abs(float(g[i]) - float(g[i + 1])) for i in (0, 2)) > 0.1, side)
         rms_at.setdefault(dp, []).append(float(rms.split()[0]))
-        gap_rms[(dp, k)] = (start_gap(d), rms_at[dp][-1])
+        if empty:
+            empty_rms[(dp, k)] = (sum(empty), rms_at[dp][-1])
+            empties[(dp, k)] = empty
         tracks[(dp, k)] = (t, z)
 w()
 
@@ -149,25 +176,41 @@ else:
 
 full = [dp for dp in DPS if len(rms_at.get(dp, [])) == QUARTERS]
 if full:
-    w("Over the %d placements at each dp (mean; sample standard deviation; the range):" % QUARTERS)
+    w("Over the %d placements at each dp (mean; sample standard deviation; the range), and by how many of" % QUARTERS)
+    w("the side axes (x, y) have their faces aligned:")
     w()
-    w("| dp (m) | particles across | mean RMS (mm) | standard deviation (mm) | from - to (mm) | k = 0 (the case) (mm) |")
-    w("|---|---|---|---|---|---|")
+    w("| dp (m) | particles across | mean RMS (mm) | standard deviation (mm) | from - to (mm) | k = 0 (the case) (mm) "
+      "| both aligned (mm) | one (mm) | none (mm) |")
+    w("|---|---|---|---|---|---|---|---|---|")
+    by_aligned = {}
     for dp in full:
         r = 1e3 * np.array(rms_at[dp])
-        w("| %s | %.1f | %.1f | %.1f | %.1f - %.1f | %.1f |" % (dp, SIDE / float(dp), r.mean(), r.std(ddof=1), r.min(),
-                                                               r.max(), r[0]))
+        cells = []
+        for n in (2, 1, 0):
+            got = [1e3 * rms_at[dp][k] for k in range(QUARTERS) if (dp, k) in empties and aligned_axes(dp, k) == n]
+            by_aligned.setdefault(n, []).extend(got)
+            cells.append(", ".join("%.1f" % v for v in got) or "-")
+        w("| %s | %.1f | %.1f | %.1f | %.1f - %.1f | %.1f | %s |" % (
+            dp, SIDE / float(dp), r.mean(), r.std(ddof=1), r.min(), r.max(), r[0], " | ".join(cells)))
     w()
-    # Does the RMS follow the empty space round the cube? At each dp the
-    # runs ordered by their mean start gap (0.5 dp: no empty space).
-    for dp in full:
-        pts = sorted(gap_rms[(dp, k)] for k in range(QUARTERS))
-        order = [r for _, r in pts]
-        trend = "falls" if all(b < a for a, b in zip(order, order[1:])) else \
-            "rises" if all(b > a for a, b in zip(order, order[1:])) else "neither falls nor rises steadily"
-        w("At dp %s, by the mean start gap: %s mm: the RMS %s as the gap grows." % (
-            dp, ", ".join("%.2f dp %.1f" % (g, 1e3 * r) for g, r in pts), trend))
-    w()
+    some = by_aligned.get(1, []) + by_aligned.get(2, [])
+    if by_aligned.get(0) and some:
+        none_ca = np.mean([ca_at[key] for key in empties if aligned_axes(*key) == 0 and key[0] in full])
+        some_ca = np.mean([ca_at[key] for key in empties if aligned_axes(*key) > 0 and key[0] in full])
+        w("Over these dp, the runs with no side axis aligned (1 dp empty along each) give %s mm, Ca %.2f on" % (
+            span_of(by_aligned[0]), none_ca))
+        w("average; with one or both aligned, %s mm, Ca %.2f (the experiment's %.2f).%s" % (
+            span_of(some), some_ca, exp_ca, " Every aligned run lies above every other: whether a face"
+            " pair is aligned sets the RMS more than where the empty dp lies." if min(some) > max(by_aligned[0]) else ""))
+        uneven = [1e3 * v for key, (u, v) in drift.items() if u and key[0] in full]
+        even = [1e3 * v for key, (u, v) in drift.items() if not u and key[0] in full]
+        if uneven and even:
+            w("Sideways, the runs whose gaps differ between opposite faces (on x or y) drift %s mm by the end," % (
+                span_of(uneven)))
+            w("the others %s mm." % span_of(even))
+        w("The empty layer is 1 dp thick, so it vanishes with dp and the two kinds of placement have to meet as")
+        w("dp falls; until they do neither is the converged answer, and the target is read on every placement.")
+        w()
     means = [np.mean(rms_at[dp]) for dp in full]
     spreads = [np.ptp(rms_at[dp]) for dp in full]
     if len(full) >= 2:
@@ -180,11 +223,11 @@ if full:
                                                                            for dp, m in zip(full, means))))
         w()
     finest = full[-1]
-    doc.target("Qiu sinking z(t), mean RMS over %d placements (dp %s, the finest with all)" % (QUARTERS, finest),
-               "RMS <= %g mm" % (1e3 * TARGET),
-               "; ".join("dp %s: %.1f mm (%.1f - %.1f)" % (dp, 1e3 * np.mean(rms_at[dp]), 1e3 * min(rms_at[dp]),
-                                                         1e3 * max(rms_at[dp])) for dp in full),
-               "met" if np.mean(rms_at[finest]) <= TARGET else "NOT met")
+    doc.target("Qiu sinking z(t) over %d placements (dp %s, the finest with all)" % (QUARTERS, finest),
+               "RMS <= %g mm at every placement" % (1e3 * TARGET),
+               "; ".join("dp %s: mean %.1f mm, %.1f - %.1f" % (dp, 1e3 * np.mean(rms_at[dp]), 1e3 * min(rms_at[dp]),
+                                                             1e3 * max(rms_at[dp])) for dp in full),
+               "met" if max(rms_at[finest]) <= TARGET else "NOT met")
 
 if rms_at:
     fig, (ax, gx, bx) = subplots(1, 3, figsize=(15, 4))
@@ -196,11 +239,12 @@ if rms_at:
     ax.axhline(1e3 * TARGET, color="r", ls="--", lw=1, label="target")
     label_axes(ax, "dp (mm)", "z(t) RMS (mm)", "Qiu sinking cube: RMS by placement")
     for i, dp in enumerate(DPS):
-        pts = sorted(gap_rms[(dp, k)] for k in range(QUARTERS) if (dp, k) in gap_rms)
+        pts = [empty_rms[(dp, k)] for k in range(QUARTERS) if (dp, k) in empty_rms]
         if pts:
-            gx.plot([g for g, _ in pts], [1e3 * r for _, r in pts], "o-", color="C%d" % i, label="dp %s" % dp)
+            gx.plot([g for g, _ in pts], [1e3 * r for _, r in pts], "o", color="C%d" % i, alpha=0.7,
+                    label="dp %s" % dp)
     gx.axhline(1e3 * TARGET, color="r", ls="--", lw=1, label="target")
-    label_axes(gx, "fluid starts (dp from the faces, mean)", "z(t) RMS (mm)", "RMS against the start gap")
+    label_axes(gx, "empty layer, x + y (dp)", "z(t) RMS (mm)", "RMS against the fluid missing round the cube")
     bx.plot(data[:, 0], data[:, 1], "ko", label="Qiu et al. 2017")
     fine = full[-1] if full else DPS[0]
     for k in range(QUARTERS):
