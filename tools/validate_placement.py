@@ -182,26 +182,34 @@ if full:
     w("| dp (m) | particles across | mean RMS (mm) | standard deviation (mm) | from - to (mm) | k = 0 (the case) (mm) "
       "| both aligned (mm) | one (mm) | none (mm) |")
     w("|---|---|---|---|---|---|---|---|---|")
-    by_aligned = {}
     for dp in full:
         r = 1e3 * np.array(rms_at[dp])
         cells = []
         for n in (2, 1, 0):
             got = [1e3 * rms_at[dp][k] for k in range(QUARTERS) if (dp, k) in empties and aligned_axes(dp, k) == n]
-            by_aligned.setdefault(n, []).extend(got)
             cells.append(", ".join("%.1f" % v for v in got) or "-")
         w("| %s | %.1f | %.1f | %.1f | %.1f - %.1f | %.1f | %s |" % (
             dp, SIDE / float(dp), r.mean(), r.std(ddof=1), r.min(), r.max(), r[0], " | ".join(cells)))
     w()
-    some = by_aligned.get(1, []) + by_aligned.get(2, [])
-    if by_aligned.get(0) and some:
-        none_ca = np.mean([ca_at[key] for key in empties if aligned_axes(*key) == 0 and key[0] in full])
-        some_ca = np.mean([ca_at[key] for key in empties if aligned_axes(*key) > 0 and key[0] in full])
-        w("Over these dp, the runs with no side axis aligned (1 dp empty along each) give %s mm, Ca %.2f on" % (
-            span_of(by_aligned[0]), none_ca))
-        w("average; with one or both aligned, %s mm, Ca %.2f (the experiment's %.2f).%s" % (
-            span_of(some), some_ca, exp_ca, " Every aligned run lies above every other: whether a face"
-            " pair is aligned sets the RMS more than where the empty dp lies." if min(some) > max(by_aligned[0]) else ""))
+    # At each dp, the runs with an aligned face pair against the others (the
+    # grouping means something where the side is a whole number of dp).
+    contrasts = []
+    for dp in full:
+        keys = [(dp, k) for k in range(QUARTERS) if (dp, k) in empties]
+        none = [key for key in keys if aligned_axes(*key) == 0]
+        some = [key for key in keys if aligned_axes(*key) > 0]
+        if none and some:
+            r_none = [1e3 * rms_at[dp][k] for _, k in none]
+            r_some = [1e3 * rms_at[dp][k] for _, k in some]
+            contrasts.append((dp, r_none, r_some, min(r_some) > max(r_none)))
+            w("At dp %s the runs with no side axis aligned (1 dp empty along each) give %s mm, Ca %.2f on average;" % (
+                dp, span_of(r_none), np.mean([ca_at[key] for key in none])))
+            w("with one or both aligned, %s mm, Ca %.2f (the experiment's %.2f)." % (
+                span_of(r_some), np.mean([ca_at[key] for key in some]), exp_ca))
+    if contrasts:
+        if all(c[3] for c in contrasts):
+            w("At each of these dp every run with an aligned face pair lies above every other: whether a pair is")
+            w("aligned sets the RMS more than where the empty dp lies.")
         uneven = [1e3 * v for key, (u, v) in drift.items() if u and key[0] in full]
         even = [1e3 * v for key, (u, v) in drift.items() if not u and key[0] in full]
         if uneven and even:
