@@ -1100,7 +1100,7 @@ for dp in SEL["CHOICE_SINK_DPS"].split():
 # The same dp with the cube moved sideways by a fraction of dp: the body's lattice is unchanged, the
 # fluid's planes fall elsewhere against its faces (the start gap changes): how much that alone moves
 # the RMS. (1, 1) mm puts its x and y faces on the fluid's planes, (-1, 0) half-way between them.
-sink_pos = json.load(open("cases/qiu_sinking.json"))["bodies"][0]["position"]
+sink_pos = SINK["bodies"][0]["position"]
 moved = []
 for mx, my in SINK_MOVES:
     r = sink_run("%s, the cube moved (%g, %g) mm in (x, y)" % (SINK_MOVE_DP, mx, my),

@@ -117,7 +117,8 @@ w("the first shell of fluid round the cube. *Empty layer*: along an axis, the tw
 w("the dp the two lattices would leave between them joined (0.5 dp at each face): the fluid missing round")
 w("the cube. For a side of a whole number of dp the two gaps add up to 2 dp (1 dp empty: moving the")
 w("cube shifts it from one face to the other) except where the faces lie exactly half-way between the")
-w("fluid's planes (*aligned*), whose fluid at dp / 2 is kept on both sides: 1 dp, none empty. *During the fall*: the RMS over the data points before")
+w("fluid's planes (*aligned*), whose fluid at dp / 2 is kept on both sides: 1 dp, none empty.")
+w("*During the fall*: the RMS over the data points before")
 w("%.3f s, where the data's cube comes to rest at z = %.1f mm: a %g mm cube on the case's floor rests at" % (
     T_REST, 1e3 * data[-1, 1], 1e3 * SIDE))
 w("%.1f mm, so a run that has landed by then is %.1f mm off there, however it fell (the data or the case" % (
@@ -128,7 +129,7 @@ w()
 w("| dp (m) | k | moved (mm) | fluid starts, x; y; z faces (dp) | empty layer, x; y (dp) | mean start (dp) | status "
   "| wall s | z(t) RMS (m) | during the fall (m) | fallen at %.3f s (mm) | Ca | sideways (mm) |" % T_EARLY)
 w("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
-rms_at, tracks, empty_rms, empties, ca_at, drift, missing = {}, {}, {}, {}, {}, {}, []
+rms_at, rms_k, tracks, empties, ca_at, drift, missing = {}, {}, {}, {}, {}, {}, []
 for dp in DPS:
     for k in range(QUARTERS):
         d = placement_run(dp, k)
@@ -140,21 +141,21 @@ for dp in DPS:
         rms = qiu_track(d, DATA, "qiu_sinking")
         t, z = body_track(d, "z")
         fz = fall_at(t, z, T_EARLY)
+        ca_at[(dp, k)] = added_mass(2 * fz / T_EARLY ** 2, S_REL)
         g = face_gaps(d)
         faces = "; ".join("%s \\| %s" % tuple(g[i:i + 2]) for i in (0, 2, 4)) if g else "not in the log"
         empty = empty_layers(g)
-        side = np.hypot(*(body_track(d, a)[1][-1] - body_track(d, a)[1][0] for a in "xy"))
+        xy = [body_track(d, a)[1] for a in "xy"]
+        side = np.hypot(*(c[-1] - c[0] for c in xy))
         w("| %s | %d | %.2f | %s | %s | %.2f | %s | %.0f | %s | %s | %.1f | %.2f | %.1f |" % (
             dp, k, 1e3 * shift(dp, k), faces, "%.2f; %.2f" % empty if empty else "", start_gap(d), st, wall, rms,
-            qiu_track(d, DATA, "qiu_sinking", until=T_FALL), 1e3 * fz, added_mass(2 * fz / T_EARLY ** 2, S_REL),
-            1e3 * side))
-        ca_at[(dp, k)] = added_mass(2 * fz / T_EARLY ** 2, S_REL)
-        if g and "-" not in g[:4]:  # uneven: a side axis whose two faces' gaps differ
-            drift[(dp, k)] = (max(abs(float(g[i]) - float(g[i + 1])) for i in (0, 2)) > 0.1, side)
-        rms_at.setdefault(dp, []).append(float(rms.split()[0]))
+            qiu_track(d, DATA, "qiu_sinking", until=T_FALL), 1e3 * fz, ca_at[(dp, k)], 1e3 * side))
+        rms_k[(dp, k)] = float(rms.split()[0])
+        rms_at.setdefault(dp, []).append(rms_k[(dp, k)])
         if empty:
-            empty_rms[(dp, k)] = (sum(empty), rms_at[dp][-1])
             empties[(dp, k)] = empty
+            # uneven: a side axis whose two faces' gaps differ
+            drift[(dp, k)] = (max(abs(float(g[i]) - float(g[i + 1])) for i in (0, 2)) > 0.1, side)
         tracks[(dp, k)] = (t, z)
 w()
 
@@ -186,7 +187,7 @@ if full:
         r = 1e3 * np.array(rms_at[dp])
         cells = []
         for n in (2, 1, 0):
-            got = [1e3 * rms_at[dp][k] for k in range(QUARTERS) if (dp, k) in empties and aligned_axes(dp, k) == n]
+            got = [1e3 * rms_k[(dp, k)] for k in range(QUARTERS) if (dp, k) in empties and aligned_axes(dp, k) == n]
             cells.append(", ".join("%.1f" % v for v in got) or "-")
         w("| %s | %.1f | %.1f | %.1f | %.1f - %.1f | %.1f | %s |" % (
             dp, SIDE / float(dp), r.mean(), r.std(ddof=1), r.min(), r.max(), r[0], " | ".join(cells)))
@@ -199,8 +200,8 @@ if full:
         none = [key for key in keys if aligned_axes(*key) == 0]
         some = [key for key in keys if aligned_axes(*key) > 0]
         if none and some:
-            r_none = [1e3 * rms_at[dp][k] for _, k in none]
-            r_some = [1e3 * rms_at[dp][k] for _, k in some]
+            r_none = [1e3 * rms_k[(dp, k)] for _, k in none]
+            r_some = [1e3 * rms_k[(dp, k)] for _, k in some]
             contrasts.append((dp, r_none, r_some, min(r_some) > max(r_none)))
             w("At dp %s the runs with no side axis aligned (1 dp empty along each) give %s mm, Ca %.2f on average;" % (
                 dp, span_of(r_none), np.mean([ca_at[key] for key in none])))
@@ -247,7 +248,7 @@ if rms_at:
     ax.axhline(1e3 * TARGET, color="r", ls="--", lw=1, label="target")
     label_axes(ax, "dp (mm)", "z(t) RMS (mm)", "Qiu sinking cube: RMS by placement")
     for i, dp in enumerate(DPS):
-        pts = [empty_rms[(dp, k)] for k in range(QUARTERS) if (dp, k) in empty_rms]
+        pts = [(sum(empties[(dp, k)]), rms_k[(dp, k)]) for k in range(QUARTERS) if (dp, k) in empties]
         if pts:
             gx.plot([g for g, _ in pts], [1e3 * r for _, r in pts], "o", color="C%d" % i, alpha=0.7,
                     label="dp %s" % dp)
