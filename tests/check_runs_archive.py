@@ -4,8 +4,10 @@ hash) into the archive; a fresh out folder then reads it from there under
 REUSE, a changed case's hash makes it run again, and without REUSE it always
 runs.  `runs.py archive` does the same for a run made by hand (a run not done
 is refused), and bench_long.py --archive reads a run out/ lacks from there,
-saying so and whether its case file changed.
+saying so and whether its case file changed; a leak count read from a run's
+snapshots is kept beside its archived copy (runs.outside_once).
 check_runs_archive.py SPHDEM TMP (from the repository root)."""
+import json
 import os
 import subprocess
 import sys
@@ -56,6 +58,17 @@ assert sorted(os.listdir(hand)) == sorted(os.listdir(kept)), os.listdir(hand)
 assert runs.archived_case_changed(hand) is False
 assert subprocess.run(cli + [os.path.join(tmp, "none")], stderr=subprocess.DEVNULL).returncode == 1
 assert not os.path.exists(os.path.join(tmp, "hand", "none"))
+
+# A leak count is measured once: from the run's last snapshot, kept beside
+# its archived copy (and only this very run's), read back from there.
+box = ("0,0,0", "1,1,1")
+assert os.path.exists(os.path.join(d4, "particles.h5"))
+n = runs.outside_once(d4, *box, archive=os.path.join(tmp, "hand"))
+assert n[0] is not None and json.load(open(os.path.join(hand, runs.KEPT_OUTSIDE)))["outside"] == n[0], n
+assert runs.outside_once(hand, *box) == n
+runs.outside_once(d, *box, archive=archive)  # out1/b: the archive holds another run (out3's)
+assert not os.path.exists(os.path.join(kept, runs.KEPT_OUTSIDE)), "kept another run's count"
+assert runs.outside_once(kept, *box) == (None, None)
 
 # bench_long.py reads the archived copy of a run out/ no longer holds.
 bench = [sys.executable, "tools/bench_long.py", "--archive", os.path.join(tmp, "hand"), os.path.join(tmp, "gone", "b")]

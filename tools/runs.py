@@ -146,12 +146,45 @@ def fsi_check(*args):
     return json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py")] + list(args)))
 
 
-def in_walls(d, lost, with_t=False):
+KEPT_OUTSIDE = "outside.json"  # an archived run's leak count, taken before its snapshots went
+
+
+def outside_once(d, lo, hi, archive=None):
+    """Fluid past the first wall layer of the tank [lo, hi] in run D's last
+    snapshot, and that snapshot's time (fsi_check.py outside), measured
+    once: a run that has its snapshots is measured, and when ARCHIVE holds
+    this very run (the same summary.json) the figure is kept beside it
+    (KEPT_OUTSIDE); an archived run, which has no snapshots, reads the
+    figure kept.  (None, None) when there is neither."""
+    if os.path.exists(os.path.join(d, "particles.h5")):
+        o = fsi_check("outside", d, lo, hi)
+        kept = os.path.join(archive, os.path.basename(os.path.normpath(d))) if archive else None
+        if kept and os.path.realpath(kept) != os.path.realpath(d) and o["outside"] is not None \
+                and same_bytes(os.path.join(d, "summary.json"), os.path.join(kept, "summary.json")):
+            with open(os.path.join(kept, KEPT_OUTSIDE), "w") as f:
+                json.dump(o, f)
+                f.write("\n")
+        return o["outside"], o["t"]
+    try:
+        o = json.load(open(os.path.join(d, KEPT_OUTSIDE)))
+        return o["outside"], o["t"]
+    except (OSError, ValueError, KeyError):
+        return None, None
+
+
+def same_bytes(a, b):
+    try:
+        return open(a, "rb").read() == open(b, "rb").read()
+    except OSError:
+        return False
+
+
+def in_walls(d, lost, with_t=False, archive=None):
     """'in walls / lost' for a Canelas run: fluid past the first wall layer in
-    its last snapshot (and that snapshot's time), and the fluid the domain
-    removed."""
-    o = fsi_check("outside", d, *CANELAS_TANK)
-    n = "-" if o["outside"] is None else "%d (t = %g s)" % (o["outside"], o["t"]) if with_t else o["outside"]
+    its last snapshot (and that snapshot's time; outside_once, kept in
+    ARCHIVE), and the fluid the domain removed."""
+    n, t = outside_once(d, *CANELAS_TANK, archive=archive)
+    n = "-" if n is None else "%d (t = %g s)" % (n, t) if with_t else n
     return "%s / %s" % (n, "-" if lost is None else lost)
 
 
@@ -264,14 +297,21 @@ if __name__ == "__main__":
     # a page written in shell, as a page of this module would; a run not done
     # is refused.  runs.py find ARCHIVE_DIR NAME CASE_FILE: print the archived
     # run NAME if it is a finished run of CASE_FILE as it is now (exit 1 if not).
+    # runs.py outside RUN_DIR LO HI [ARCHIVE_DIR]: print outside_once's count
+    # ("-" when there is none), for a page written in shell.
     cmd = sys.argv[1] if len(sys.argv) > 1 else ""
+    if cmd == "outside" and len(sys.argv) in (5, 6):
+        n, _ = outside_once(*sys.argv[2:5], archive=sys.argv[5] if len(sys.argv) == 6 else None)
+        print("-" if n is None else n)
+        sys.exit(0)
     if cmd == "find" and len(sys.argv) == 5:
         kept = from_archive(os.path.join(sys.argv[2], sys.argv[3]), sys.argv[4])
         if kept:
             print(kept)
         sys.exit(0 if kept else 1)
     if cmd != "archive" or len(sys.argv) < 4:
-        sys.exit("usage: runs.py archive ARCHIVE_DIR RUN_DIR... | runs.py find ARCHIVE_DIR NAME CASE_FILE")
+        sys.exit("usage: runs.py archive ARCHIVE_DIR RUN_DIR... | runs.py find ARCHIVE_DIR NAME CASE_FILE"
+                 " | runs.py outside RUN_DIR LO HI [ARCHIVE_DIR]")
     bad = 0
     for d in sys.argv[3:]:
         st = status(d)[0]

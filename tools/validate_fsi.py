@@ -63,7 +63,7 @@ w = doc.w
 run = Runs(SD, OUT, doc).run  # REUSE in the environment: see tools/runs.py
 # The long runs (hours) keep their summary, log and bodies.csv in the archive, so that
 # benchmarks.md and this page still have them when out/ is gone (no snapshots there:
-# the in-walls check of an archived run reads "-").
+# the in-walls count is taken once from the run's last snapshot and kept beside it).
 LONG_ARCHIVE = os.path.join("docs", "runs", "fsi")
 run_long = Runs(SD, OUT, doc, archive=LONG_ARCHIVE).run
 
@@ -458,7 +458,7 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
                     "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
                    stdout=subprocess.DEVNULL)
     w("| %s | %s | %d | %s | %.3f | %s | %s | %s | %s | [runs/%s](runs/%s) |" % (
-        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True), dtmin, margins(d), travel(d),
+        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True, archive=LONG_ARCHIVE), dtmin, margins(d), travel(d),
         os.path.basename(csv_doc), os.path.basename(csv_doc)))
     plots.append(name)
 w()

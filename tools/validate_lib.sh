@@ -47,20 +47,9 @@ front_rows() {
     done
 }
 # fluid particles past the first wall layer of the tank [0, MAX], last snapshot;
-# kept beside an archived run (outside.txt), which has no snapshots
-outside() {
-  kept="$FLUID_ARCHIVE/$(basename "$1")"
-  if [ -f "$1/particles.h5" ]; then
-    n=$($PY tools/fsi_check.py outside "$1" 0,0,0 "$2" | sed 's/.*"outside": \([0-9a-z]*\).*/\1/')
-    # only into the archived copy of this very run
-    if [ "$1" != "$kept" ] && cmp -s "$1/summary.json" "$kept/summary.json"; then echo "$n" >"$kept/outside.txt"; fi
-    echo "$n"
-  elif [ -f "$1/outside.txt" ]; then
-    cat "$1/outside.txt"
-  else
-    echo "-"
-  fi
-}
+# measured once and kept beside the archived run, which has no snapshots
+# (tools/runs.py outside_once, as the fsi page's long runs)
+outside() { $PY tools/runs.py outside "$1" 0,0,0 "$2" "$FLUID_ARCHIVE"; }
 wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json" | awk '{printf "%.0f", $1}'; }
 # target WHAT GOAL FIGURE STATUS: one acceptance target of the fluid section
 # (the other sections write theirs through tools/fragment.py), for the table
