@@ -402,6 +402,8 @@ run "tools/runs archive" "$PY" tests/check_runs_archive.py "$SD" "$TMP/archive"
 # The same for the fluid section (shell): its long runs and their leak count.
 mkdir -p "$TMP/fluid_archive"
 run "tools/validate_lib fluid archive" env PY="$PY" sh tests/check_fluid_archive.sh "$SD" "$TMP/fluid_archive"
+# The steady-drag fall model the data section fits to the Qiu cube.
+run "tools/fall_model closed form and fits" "$PY" tests/check_fall_model.py
 
 echo
 echo "$pass passed, $failn failed"

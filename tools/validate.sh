@@ -16,7 +16,7 @@
 # Takes hours on 2 cores: the wall times of every run are on the pages
 # (SPHERIC Test 2 at dp = 0.02 m and each canelas run at 0.02 m to 2.5 s
 # take one to two hours each).
-# SECTIONS="fluid dem fsi choices placement" (default: all) picks what to rerun; each section
+# SECTIONS="fluid dem fsi choices placement data" (default: all) picks what to rerun; each section
 # writes its own fragment in docs/validation/ and docs/validation.md is
 # put together from all fragments.
 set -eu
@@ -28,7 +28,7 @@ DATA=../shared/data
 OUT=out/validate
 REUSE=${REUSE:-0}
 mkdir -p "$OUT" docs/img
-SECTIONS=${SECTIONS:-fluid dem fsi choices placement}
+SECTIONS=${SECTIONS:-fluid dem fsi choices placement data}
 mkdir -p docs/validation
 doc=docs/validation/fluid.md
 want() { case " $SECTIONS " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -274,6 +274,10 @@ if want placement; then
     docs/img || status=1
 fi
 
+if want data; then  # the data on their own: no run, seconds
+  $PY tools/validate_data.py "$DATA" docs/validation/data.md docs/img || status=1
+fi
+
 {
   echo "# Validation"
   echo
@@ -293,7 +297,7 @@ fi
     awk -F'\t' -v s="$sec" '{st = ($4 == "met" || $4 == "stated") ? $4 : "**" $4 "**"
       printf "| %s | %s | %s | %s | %s |\n", s, $1, $2, $3, st}' "docs/validation/$f.targets.tsv"
   done
-  for f in fluid dem fsi choices placement; do
+  for f in fluid dem fsi choices placement data; do
     [ -f "docs/validation/$f.md" ] && { echo; cat "docs/validation/$f.md"; }
   done
 } >docs/validation.md

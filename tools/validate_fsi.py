@@ -625,5 +625,8 @@ w("once. Started one dp above the floor, with a layer of water under it, it sett
 w("the floor within about 0.25 s: the layer is squeezed out from under it. A body resting on a")
 w("wall and lifted off it by the water is beyond these wall treatments at these resolutions.")
 w()
+w("What the sinking cube's own fall says about its density (2120 is the nearer of the two):")
+w("the section on the data on their own, below.")
+w()
 doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
