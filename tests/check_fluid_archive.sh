@@ -24,7 +24,7 @@ for f in summary.json log.txt case.sha256; do [ -f "$kept/$f" ] || fail "archive
 [ ! -f "$kept/particles.h5" ] || fail "snapshots archived"
 n=$(outside "$d" 0.4,0,0.6)
 case $n in "" | -) fail "no leak count from the run ($n)" ;; esac
-[ "$($PY -c "import json,sys; print(json.load(open(sys.argv[1]))[\"outside\"])" "$kept/outside.json")" = "$n" ] ||
+{ [ -f "$kept/measured.json" ] && [ "$(outside "$kept" 0.4,0,0.6)" = "$n" ]; } ||
   fail "leak count not kept beside the archived run"
 
 # A fresh out folder: REUSE=1 reads the archive and runs nothing.

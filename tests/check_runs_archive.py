@@ -5,9 +5,8 @@ REUSE, a changed case's hash makes it run again, and without REUSE it always
 runs.  `runs.py archive` does the same for a run made by hand (a run not done
 is refused), and bench_long.py --archive reads a run out/ lacks from there,
 saying so and whether its case file changed; a leak count read from a run's
-snapshots is kept beside its archived copy (runs.outside_once).
+snapshots is kept beside its archived copy (runs.measured_once).
 check_runs_archive.py SPHDEM TMP (from the repository root)."""
-import json
 import os
 import subprocess
 import sys
@@ -60,14 +59,17 @@ assert subprocess.run(cli + [os.path.join(tmp, "none")], stderr=subprocess.DEVNU
 assert not os.path.exists(os.path.join(tmp, "hand", "none"))
 
 # A leak count is measured once: from the run's last snapshot, kept beside
-# its archived copy (and only this very run's), read back from there.
+# its archived copy (and only this very run's), read back from there; another
+# figure is kept beside it.
 box = ("0,0,0", "1,1,1")
 assert os.path.exists(os.path.join(d4, "particles.h5"))
 n = runs.outside_once(d4, *box, archive=os.path.join(tmp, "hand"))
-assert n[0] is not None and json.load(open(os.path.join(hand, runs.KEPT_OUTSIDE)))["outside"] == n[0], n
-assert runs.outside_once(hand, *box) == n
+assert n[0] is not None and runs.outside_once(hand, *box) == n, n
+assert runs.measured_once(d4, os.path.join(tmp, "hand"), "other", lambda _: 7) == 7
+assert runs.measured_once(hand, None, "other", lambda _: 1 / 0) == 7  # read, not computed
+assert runs.outside_once(hand, *box) == n, "the second figure lost the first"
 runs.outside_once(d, *box, archive=archive)  # out1/b: the archive holds another run (out3's)
-assert not os.path.exists(os.path.join(kept, runs.KEPT_OUTSIDE)), "kept another run's count"
+assert not os.path.exists(os.path.join(kept, runs.MEASURED)), "kept another run's count"
 assert runs.outside_once(kept, *box) == (None, None)
 
 # bench_long.py reads the archived copy of a run out/ no longer holds.

@@ -146,30 +146,34 @@ def fsi_check(*args):
     return json.loads(subprocess.check_output([sys.executable, os.path.join(HERE, "fsi_check.py")] + list(args)))
 
 
-KEPT_OUTSIDE = "outside.json"  # an archived run's leak count, taken before its snapshots went
+MEASURED = "measured.json"  # figures taken once from an archived run's snapshots, before they went
 
 
-def outside_once(d, lo, hi, archive=None):
-    """Fluid past the first wall layer of the tank [lo, hi] in run D's last
-    snapshot, and that snapshot's time (fsi_check.py outside), measured
-    once: a run that has its snapshots is measured, and when ARCHIVE holds
-    this very run (the same summary.json) the figure is kept beside it
-    (KEPT_OUTSIDE); an archived run, which has no snapshots, reads the
-    figure kept.  (None, None) when there is neither."""
+def measured_once(d, archive, key, compute):
+    """compute(d), a figure read from run D's snapshots, taken once: a run
+    that has its snapshots is measured, and when ARCHIVE holds this very run
+    (the same summary.json) the figure is kept beside it under KEY (in
+    MEASURED); an archived run, which has no snapshots, reads the figure
+    kept.  None when there is neither (or compute gives None)."""
     if os.path.exists(os.path.join(d, "particles.h5")):
-        o = fsi_check("outside", d, lo, hi)
+        v = compute(d)
         kept = os.path.join(archive, os.path.basename(os.path.normpath(d))) if archive else None
-        if kept and os.path.realpath(kept) != os.path.realpath(d) and o["outside"] is not None \
+        if v is not None and kept and os.path.realpath(kept) != os.path.realpath(d) \
                 and same_bytes(os.path.join(d, "summary.json"), os.path.join(kept, "summary.json")):
-            with open(os.path.join(kept, KEPT_OUTSIDE), "w") as f:
-                json.dump(o, f)
+            m = read_measured(kept)
+            m[key] = v
+            with open(os.path.join(kept, MEASURED), "w") as f:
+                json.dump(m, f, indent=1, sort_keys=True)
                 f.write("\n")
-        return o["outside"], o["t"]
+        return v
+    return read_measured(d).get(key)
+
+
+def read_measured(d):
     try:
-        o = json.load(open(os.path.join(d, KEPT_OUTSIDE)))
-        return o["outside"], o["t"]
-    except (OSError, ValueError, KeyError):
-        return None, None
+        return json.load(open(os.path.join(d, MEASURED)))
+    except (OSError, ValueError):
+        return {}
 
 
 def same_bytes(a, b):
@@ -177,6 +181,17 @@ def same_bytes(a, b):
         return open(a, "rb").read() == open(b, "rb").read()
     except OSError:
         return False
+
+
+def outside_once(d, lo, hi, archive=None):
+    """Fluid past the first wall layer of the tank [lo, hi] in run D's last
+    snapshot, and that snapshot's time (fsi_check.py outside), measured once
+    (measured_once, kept in ARCHIVE); (None, None) when there is neither."""
+    def count(d_):
+        o = fsi_check("outside", d_, lo, hi)
+        return None if o["outside"] is None else [o["outside"], o["t"]]
+    v = measured_once(d, archive, "outside %s %s" % (lo, hi), count)
+    return tuple(v) if v else (None, None)
 
 
 def in_walls(d, lost, with_t=False, archive=None):

@@ -8,9 +8,10 @@
 # REUSE=only (the fsi, choices and placement sections) runs nothing and shows what is
 # there; with REUSE=1 the long runs of those sections go on from their
 # checkpoints. The placement section archives its finished runs (no
-# snapshots) in docs/runs/placement/, the fsi section its long canelas runs
-# in docs/runs/fsi/, the fluid section its dam breaks and SPHERIC runs in
-# docs/runs/fluid/ (with their leak count: tools/validate_lib.sh), and REUSE
+# snapshots) in docs/runs/placement/, the fsi section its runs in
+# docs/runs/fsi/, the fluid section its dam breaks and SPHERIC runs in
+# docs/runs/fluid/ (with what a page reads of their snapshots, taken once:
+# tools/runs.py measured_once), and REUSE
 # reads them back from there where out/ lacks them (a fresh checkout) while
 # their case file is unchanged.
 # Takes hours on 2 cores: the wall times of every run are on the pages

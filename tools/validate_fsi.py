@@ -7,7 +7,8 @@ Markdown fragment docs/validation/fsi.md and plots in docs/img/.
 
 A run whose summary.json says done and is newer than its case file is
 reused (REUSE=1 in the environment; REUSE=only runs nothing and shows what
-is there); FSI_DPS, CANELAS_DPS, QIU_DPS choose
+is there); a finished run is archived in docs/runs/fsi/ (no snapshots) and
+read from there, under REUSE, where OUT_DIR lacks it; FSI_DPS, CANELAS_DPS, QIU_DPS choose
 the resolutions (defaults "0.03 0.02 0.015 0.01", "0.04", "0.0067 0.005"),
 FSI_DPS_OTHERS those of the floating box with DBC (default "0.03 0.02"),
 FSI_DPS_POTENTIAL those with the potential (default "0.03 0.02 0.015
@@ -37,7 +38,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, CANELAS_TANK, COUPLINGS, HERE, QIU_DATA, Runs, \
-    body_track, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, qiu_data, qiu_track, \
+    body_track, canelas1_track as track, checkpoint_state, front, fsi_check, in_walls, measured_once, qiu_data, qiu_track, \
     status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
@@ -60,12 +61,39 @@ CANELAS_VARIANTS = ("mdbc", "dbc", "potential")
 VERLET_SET = ['integrator={"type":"verlet","corrective_every":40}']  # the canelas cases' integrator
 doc = Fragment()
 w = doc.w
-run = Runs(SD, OUT, doc).run  # REUSE in the environment: see tools/runs.py
-# The long runs (hours) keep their summary, log and bodies.csv in the archive, so that
-# benchmarks.md and this page still have them when out/ is gone (no snapshots there:
-# the in-walls count is taken once from the run's last snapshot and kept beside it).
-LONG_ARCHIVE = os.path.join("docs", "runs", "fsi")
-run_long = Runs(SD, OUT, doc, archive=LONG_ARCHIVE).run
+# Every finished run keeps its summary, log, bodies.csv and probes in the archive, so that
+# benchmarks.md and this page still have them when out/ is gone (a fresh checkout, under
+# REUSE): no snapshots there, so what the page reads of those (the leak count, the box's
+# stand-off) is taken once from the run's last snapshot and kept beside it (measured_once).
+ARCHIVE = os.path.join("docs", "runs", "fsi")
+RUNS = Runs(SD, OUT, doc, archive=ARCHIVE)  # REUSE in the environment: see tools/runs.py
+run_dirs = {}  # run name -> the folder it was read from (out/ or the archive)
+
+
+def run(case, name, sets, extra=(), partial_ok=False):
+    run_dirs[name] = RUNS.run(case, name, sets, extra, partial_ok)
+    return run_dirs[name]
+
+
+def ran(name):
+    """The folder of a run the page made further up."""
+    return run_dirs.get(name, os.path.join(OUT, name))
+
+
+def draft(d):
+    """fsi_check.py draft of a floating-box run; its stand-off and face pressure,
+    which need the last snapshot, taken once and kept with the archived run."""
+    r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
+    keys = ("standoff_dp", "p_face", "p_face_ratio")
+    kept = measured_once(d, ARCHIVE, "standoff",
+                         lambda _: [r[k] for k in keys] if r["standoff_dp"] is not None else None)
+    r.update(zip(keys, kept or (None,) * 3))
+    return r
+
+
+def fmt(spec, v):
+    """v formatted, or "-" where there is no figure (None)."""
+    return "-" if v is None else spec % v
 
 
 def margins(d):
@@ -146,10 +174,9 @@ for key, dp, dropped in rows:
         w("| %s | %s | %s | | run %s | | | | | | | | | | |" % (label, dp, start, st))
         continue
     t_end = "%g" % summary(d)["t_end"]
-    r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
+    r = draft(d)
     settled, good = box_verdict(r)
-    so = "%.2f" % r["standoff_dp"] if r["standoff_dp"] is not None else "-"
-    pr = "%.3f" % r["p_face_ratio"] if r["p_face_ratio"] is not None else "-"
+    so, pr = fmt("%.2f", r["standoff_dp"]), fmt("%.3f", r["p_face_ratio"])
     w("| %s | %s | %s | %s | %.4f | %+.1f%% | %+.1f%% | %+.2f%% | %s | %s | %.4f | %.1e | %.1e | %.0f | %s |" % (
         label, dp, start, t_end, r["draft"], 100 * r["draft_err"], 100 * r["draft_last_err"],
         100 * r["draft_trend"], so, pr,
@@ -247,8 +274,9 @@ for f in K_FACTORS if m else ():
     if st != "done":
         w("| %g | %.6g | run %s | | |" % (f, K, st))
         continue
-    r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
-    w("| %g | %.6g | %+.1f%% | %.2f | %.3f |" % (f, K, 100 * r["draft_last_err"], r["standoff_dp"], r["p_face_ratio"]))
+    r = draft(d)
+    w("| %g | %.6g | %+.1f%% | %s | %s |" % (f, K, 100 * r["draft_last_err"], fmt("%.2f", r["standoff_dp"]),
+                                            fmt("%.3f", r["p_face_ratio"])))
 if not m:
     w("| | | run %s | | |" % st0)
 w()
@@ -287,18 +315,18 @@ for dp, kinds in DIFF_RUNS:
         name = "floating_potential_%sdp%s" % (tag, dp)
         # the case's own (Fourtakas) runs are the table's above
         d = run("floating_box", name, ["dp=%s" % dp] + sets + VARIANTS["potential"][1]) if sets \
-            else os.path.join(OUT, name)
+            else ran(name)
         st = status(d)[0]
         if st != "done":
             w("| %s | %s | run %s | | | | | |" % (label, dp, st))
             continue
-        r = fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")
+        r = draft(d)
         settled, good = box_verdict(r)
         P = list(csv.DictReader(open(os.path.join(d, "probes.csv"))))
         lev = [float(x["level"]) for x in P if float(x["t"]) >= 1.0]
-        w("| %s | %s | %+.2f%% | %+.2f%% | %s | %.2f | %.3f | %+.1f |" % (
+        w("| %s | %s | %+.2f%% | %+.2f%% | %s | %s | %s | %+.1f |" % (
             label, dp, 100 * r["draft_last_err"], 100 * r["draft_trend"], "yes" if settled else "no",
-            r["standoff_dp"], r["p_face_ratio"], 1e3 * (lev[-1] - lev[0])))
+            fmt("%.2f", r["standoff_dp"]), fmt("%.3f", r["p_face_ratio"]), 1e3 * (lev[-1] - lev[0])))
         short = {"fourtakas": "Fourtakas", "molteni": "Molteni", "none": "no diffusion",
                  "shepard": "Shepard every 30"}[kind]
         diff_tracks.append(("%s, dp = %s m" % (short, dp), d))
@@ -376,7 +404,7 @@ for dp in SEL["CANELAS_DPS"].split():
                     canelas1_open[key] = (dp, ck[0])
             w("| %s | %s | %s | %d | %s | %.0f | %s | %s | %s | %s | %s |" % (
                 case, stage, dp, n, shown, wall, rms, lag, rms_lag, marg,
-                in_walls(d, summary(d).get("n_lost")) if st != "missing" else ""))
+                in_walls(d, summary(d).get("n_lost"), archive=ARCHIVE) if st != "missing" else ""))
             if case == "canelas1" and rms:
                 canelas1_rms.setdefault(key, []).append((float(dp), float(rms.split()[0]),
                                                          summary(d).get("n_fluid", 0)))
@@ -410,7 +438,7 @@ w("| diffusion | status | x(t) RMS vs data (m) | lag (s) | RMS, lag removed (m) 
 w("|---|---|---|---|---|---|")
 for kind, name in (("Fourtakas, delta 0.1 (the case's)", "canelas1_potential_dp0.03"),
                    ("none", "canelas1_potential_nodiff_dp0.03")):
-    d = os.path.join(OUT, name) if kind != "none" else run(
+    d = ran(name) if kind != "none" else run(
         "canelas1", name, ["dp=0.03", "pipeline.rates[3].diffusion=none"] + VARIANTS["potential"][1])
     st, wall, _ = status(d)
     w("| %s | %s | %s | %.0f |" % (kind, st, " | ".join(track(d, DATA, CANELAS_LAG_D)) if st == "done" else " |  | ", wall))
@@ -437,7 +465,7 @@ w("|---|---|---|---|---|---|---|---|---|---|")
 os.makedirs(os.path.join(os.path.dirname(IMG), "runs"), exist_ok=True)
 for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
     name = "%s_mdbc_dp%s" % (case, dp)
-    d = run_long(case, name, ["dp=%s" % dp], ["--checkpoint-every", "600"], partial_ok=True)
+    d = run(case, name, ["dp=%s" % dp], ["--checkpoint-every", "600"], partial_ok=True)
     s_, ck = summary(d), checkpoint_state(d)
     st = s_.get("status", "running or killed" if os.path.exists(os.path.join(d, "log.txt")) else "not run")
     what = ("%s at dp = %s m to t = 2.5 s" % (case, dp), "no instability; bodies.csv, plots, wall time")
@@ -458,7 +486,7 @@ for case, dp in (x.split(":") for x in SEL["CANELAS_LONG"].split()):
                     "--x0", "3.5", "--title", "%s, dp = %s m, %s" % (case, dp, st)],
                    stdout=subprocess.DEVNULL)
     w("| %s | %s | %d | %s | %.3f | %s | %s | %s | %s | [runs/%s](runs/%s) |" % (
-        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True, archive=LONG_ARCHIVE), dtmin, margins(d), travel(d),
+        case, dp, n, st, t_reach, in_walls(d, lost, with_t=True, archive=ARCHIVE), dtmin, margins(d), travel(d),
         os.path.basename(csv_doc), os.path.basename(csv_doc)))
     plots.append(name)
 w()
@@ -531,7 +559,7 @@ for dp in SEL["FRONT_DPS"].split():
             dp, vs, hs, vv, hv, vv - vs, r[2], r[3]))
 r = pair("floating_box", "floating_mdbc_dp0.03", "floating_mdbc_verlet_dp0.03", ["dp=0.03"], [], VERLET_SET)
 if r:
-    es, ev = (fsi_check("draft", d, str(BOX_L), str(BOX_S), "1.0")["draft_last_err"] for d in r[:2])
+    es, ev = (draft(d)["draft_last_err"] for d in r[:2])
     w("| floating_box (mDBC) | 0.03 | draft error, last 0.5 s | %+.4f%% | %+.4f%% | %+.4f%% | %s | %s |" % (
         100 * es, 100 * ev, 100 * (ev - es), r[2], r[3]))
 r = pair("canelas3", "canelas3_mdbc_symplectic_dp0.04", "canelas3_mdbc_dp0.04", ["dp=0.04"], SYMPL, [])
