@@ -55,7 +55,7 @@ def row(d, name=None):
     except (OSError, ValueError):
         s = None
     med, last = log_rate(d)
-    name = name or os.path.basename(d.rstrip("/"))
+    name = name or os.path.basename(os.path.normpath(d))
     if s is None:
         if last is None:
             return "| %s | not run | | | | | | |" % name
