@@ -110,5 +110,32 @@ ax.plot(t, 1e3 * fm.fall(t, d[0, 1], tb["textbook_s"], CUBE_L, fm.TEXTBOOK["Ca"]
 ax.set_ylim(bottom=0)  # the floor (the model's falls go on through it)
 label_axes(ax, "t (s)", "z of the centre (mm)", "Qiu sinking cube: the data against a steady-drag fall")
 doc.figure(fig, IMG, "data_qiu_fall.png", "Qiu sinking cube against a steady-drag fall")
+
+# --- The Qiu floating block: where it floats, for each reading of "52 mm of water".
+BLOCK = (0.048, 0.049, 0.024)  # m (shared/data/README.md)
+BLOCK_S, TANK_AREA, DEPTH = 0.8005, 0.150 * 0.140, 0.052  # relative density; tank floor (m^2); water (m)
+fb = np.loadtxt(qiu_data(DATA, "qiu_floating"), delimiter=",", skiprows=1)
+vol, hgt = BLOCK[0] * BLOCK[1] * BLOCK[2], BLOCK[2]
+draft_b = BLOCK_S * hgt
+# 52 mm with the block on the floor (under water): afloat it displaces s V instead of V
+z_in = DEPTH - (1 - BLOCK_S) * vol / TANK_AREA - draft_b + hgt / 2
+# 52 mm before the block went in: afloat it raises the level by s V / A
+z_out = DEPTH + BLOCK_S * vol / TANK_AREA - draft_b + hgt / 2
+LATE = 0.6  # s: from the first rise's top on, the block bobs about its floating height
+m = fb[:, 0] >= LATE
+z_mean = float(np.trapz(fb[m, 1], fb[m, 0]) / (fb[m, 0][-1] - fb[m, 0][0]))
+w("### The Qiu et al. 2017 floating block: where it floats")
+w()
+w("The %g x %g x %g mm block of relative density %g floats with a draft of %.1f mm; where its" % (
+    1e3 * BLOCK[0], 1e3 * BLOCK[1], 1e3 * BLOCK[2], BLOCK_S, 1e3 * draft_b))
+w("centre comes to rest depends on what the 52 mm of water were measured with. With the block on the")
+w("floor (as the case sets it: water to 52 mm around the block): %.1f mm; before the block went in:" % (
+    1e3 * z_in))
+w("%.1f mm (the %.0f x %.0f mm tank's level rises by s V / A as it floats). The data's block, from" % (
+    1e3 * z_out, 1e3 * 0.150, 1e3 * 0.140))
+w("t = %g s to their end at %.2f s, bobs between %.1f and %.1f mm about a time mean of %.1f mm: the" % (
+    LATE, fb[-1, 0], 1e3 * fb[m, 1].min(), 1e3 * fb[m, 1].max(), 1e3 * z_mean))
+w("first reading, %.1f mm off, against %.1f for the second." % (1e3 * abs(z_mean - z_in), 1e3 * abs(z_mean - z_out)))
+w()
 doc.write(FRAG)
 print("wrote " + FRAG, file=sys.stderr)
