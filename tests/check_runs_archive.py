@@ -71,6 +71,9 @@ assert runs.outside_once(hand, *box) == n, "the second figure lost the first"
 runs.outside_once(d, *box, archive=archive)  # out1/b: the archive holds another run (out3's)
 assert not os.path.exists(os.path.join(kept, runs.MEASURED)), "kept another run's count"
 assert runs.outside_once(kept, *box) == (None, None)
+# Archiving the same run again keeps its figures; another run over it drops them.
+assert subprocess.run(cli + [d4]).returncode == 0 and runs.outside_once(hand, *box) == n
+assert subprocess.run(cli + [d3]).returncode == 0 and not os.path.exists(os.path.join(hand, runs.MEASURED))
 
 # bench_long.py reads the archived copy of a run out/ no longer holds.
 bench = [sys.executable, "tools/bench_long.py", "--archive", os.path.join(tmp, "hand"), os.path.join(tmp, "gone", "b")]

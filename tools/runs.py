@@ -93,8 +93,12 @@ def kept_hash_matches(d, case_file):
 def archive_run(out, dst, case_file):
     """Copy run OUT's small outputs (ARCHIVED) into folder DST with the hash
     of the case file it ran (case.sha256), which a reader compares with
-    the case file as it is now."""
+    the case file as it is now; figures kept there of another run (MEASURED)
+    go."""
     os.makedirs(dst, exist_ok=True)
+    if not same_bytes(os.path.join(out, "summary.json"), os.path.join(dst, "summary.json")) \
+            and os.path.exists(os.path.join(dst, MEASURED)):
+        os.remove(os.path.join(dst, MEASURED))  # another run's figures: not this one's
     for f in ARCHIVED:
         if os.path.exists(os.path.join(out, f)):
             shutil.copyfile(os.path.join(out, f), os.path.join(dst, f))
