@@ -32,23 +32,22 @@ G = 9.81
 TEXTBOOK = {"Ca": 0.7, "Cd": 1.05}
 
 
+def log_cosh(x):
+    """ln cosh x, without overflow for large |x|."""
+    return np.abs(x) + np.log1p(np.exp(-2 * np.abs(x))) - np.log(2)
+
+
 def fall_ab(t, z0, A, B):
     """z(t) from rest at z0 for dv/dt = A - B v^2 (B = 0: uniform acceleration)."""
     if B <= 0:
         return z0 - A * t ** 2 / 2
     vt, tau = np.sqrt(A / B), 1 / np.sqrt(A * B)
-    x = t / tau
-    # ln cosh x, without overflow for large x
-    return z0 - vt * tau * (np.abs(x) + np.log1p(np.exp(-2 * np.abs(x))) - np.log(2))
-
-
-def coefficients(s, L):
-    """(A, B) of relative density s with the cube's (Ca, Cd) -> a function."""
-    return lambda Ca, Cd: (G * (s - 1) / (s + Ca), Cd / (2 * L * (s + Ca)))
+    return z0 - vt * tau * log_cosh(t / tau)
 
 
 def fall(t, z0, s, L, Ca, Cd):
-    return fall_ab(t, z0, *coefficients(s, L)(Ca, Cd))
+    """z(t) of a cube of side L, relative density s, with coefficients Ca, Cd."""
+    return fall_ab(t, z0, G * (s - 1) / (s + Ca), Cd / (2 * L * (s + Ca)))
 
 
 def minimise_1d(f, lo, hi, n=400, refine=60):
@@ -72,8 +71,7 @@ def fit_ab(t, z):
     t0, dz = t - t[0], z[0] - z
 
     def shape(tau):
-        x = t0 / tau
-        return tau ** 2 * (np.abs(x) + np.log1p(np.exp(-2 * np.abs(x))) - np.log(2))  # ln cosh, times tau^2
+        return tau ** 2 * log_cosh(t0 / tau)
 
     def best_c(tau):
         f = shape(tau)
