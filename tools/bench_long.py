@@ -22,7 +22,7 @@ import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from runs import archived_case_changed  # noqa: E402
+from runs import archived_case_changed, archived_copy  # noqa: E402
 
 # "wall" is the time since the run's first start; "wall+" (after a checkpoint
 # that did not record it) since this part's start: usable for rates only.
@@ -84,7 +84,7 @@ if __name__ == "__main__":
         archive, args = args[1], args[2:]
     for d in args:
         name = os.path.basename(os.path.normpath(d))
-        kept = os.path.join(archive, name) if archive else None
+        kept = archived_copy(archive, d) if archive else None
         if kept and not os.path.exists(os.path.join(d, "log.txt")) and os.path.exists(os.path.join(kept, "log.txt")):
             changed = archived_case_changed(kept)
             print(row(kept, "%s (archived in %s%s)" % (

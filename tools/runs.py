@@ -90,6 +90,11 @@ def kept_hash_matches(d, case_file):
         return None
 
 
+def archived_copy(archive, d):
+    """Where ARCHIVE keeps (or would keep) run folder D: under the run's name."""
+    return os.path.join(archive, os.path.basename(os.path.normpath(d)))
+
+
 def archive_run(out, dst, case_file):
     """Copy run OUT's small outputs (ARCHIVED) into folder DST with the hash
     of the case file it ran (case.sha256), which a reader compares with
@@ -161,9 +166,9 @@ def measured_once(d, archive, key, compute):
     kept.  None when there is neither (or compute gives None)."""
     if os.path.exists(os.path.join(d, "particles.h5")):
         v = compute(d)
-        kept = os.path.join(archive, os.path.basename(os.path.normpath(d))) if archive else None
-        if v is not None and kept and os.path.realpath(kept) != os.path.realpath(d) \
-                and same_bytes(os.path.join(d, "summary.json"), os.path.join(kept, "summary.json")):
+        # (an archived copy has no snapshots, so D is never KEPT itself here)
+        kept = archived_copy(archive, d) if archive else None
+        if v is not None and kept and same_bytes(os.path.join(d, "summary.json"), os.path.join(kept, "summary.json")):
             m = read_measured(kept)
             m[key] = v
             with open(os.path.join(kept, MEASURED), "w") as f:
@@ -338,7 +343,7 @@ if __name__ == "__main__":
             print("runs.py: %s: status %s, not archived (only a finished run is)" % (d, st), file=sys.stderr)
             bad = 1
             continue
-        dst = os.path.join(sys.argv[2], os.path.basename(os.path.normpath(d)))
+        dst = archived_copy(sys.argv[2], d)
         archive_run(d, dst, summary(d)["case"])
         print("archived %s -> %s" % (d, dst))
     sys.exit(bad)
