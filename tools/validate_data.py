@@ -113,7 +113,8 @@ doc.figure(fig, IMG, "data_qiu_fall.png", "Qiu sinking cube against a steady-dra
 
 # --- The Qiu floating block: where it floats, for each reading of "52 mm of water".
 BLOCK = (0.048, 0.049, 0.024)  # m (shared/data/README.md)
-BLOCK_S, TANK_AREA, DEPTH = 0.8005, 0.150 * 0.140, 0.052  # relative density; tank floor (m^2); water (m)
+BLOCK_S, TANK, DEPTH = 0.8005, (0.150, 0.140), 0.052  # relative density; tank floor (m); water (m)
+TANK_AREA = TANK[0] * TANK[1]
 fb = np.loadtxt(qiu_data(DATA, "qiu_floating"), delimiter=",", skiprows=1)
 vol, hgt = BLOCK[0] * BLOCK[1] * BLOCK[2], BLOCK[2]
 draft_b = BLOCK_S * hgt
@@ -132,7 +133,7 @@ w("centre comes to rest depends on what the 52 mm of water were measured with. W
 w("floor (as the case sets it: water to 52 mm around the block): %.1f mm; before the block went in:" % (
     1e3 * z_in))
 w("%.1f mm (the %.0f x %.0f mm tank's level rises by s V / A as it floats). The data's block, from" % (
-    1e3 * z_out, 1e3 * 0.150, 1e3 * 0.140))
+    1e3 * z_out, 1e3 * TANK[0], 1e3 * TANK[1]))
 w("t = %g s to their end at %.2f s, bobs between %.1f and %.1f mm about a time mean of %.1f mm: the" % (
     LATE, fb[-1, 0], 1e3 * fb[m, 1].min(), 1e3 * fb[m, 1].max(), 1e3 * z_mean))
 w("first reading, %.1f mm off, against %.1f for the second." % (1e3 * abs(z_mean - z_in), 1e3 * abs(z_mean - z_out)))
