@@ -404,6 +404,8 @@ mkdir -p "$TMP/fluid_archive"
 run "tools/validate_lib fluid archive" env PY="$PY" sh tests/check_fluid_archive.sh "$SD" "$TMP/fluid_archive"
 # The steady-drag fall model the data section fits to the Qiu cube.
 run "tools/fall_model closed form and fits" "$PY" tests/check_fall_model.py
+# The convergence guides the canelas1 pages read (a line to the target, a power law's limit).
+run "tools/convergence fits" "$PY" tests/check_convergence.py
 
 echo
 echo "$pass passed, $failn failed"

@@ -232,6 +232,19 @@ def body_track(d, axis, body="0"):
     return np.array([float(r["t"]) for r in rows]), np.array([float(r[axis]) for r in rows])
 
 
+def lifted(d, t_end):
+    """A body's largest rise (m) above its start while t <= t_end (body 0)."""
+    t, z = body_track(d, "z")
+    return z[t <= t_end].max() - z[0]
+
+
+def tipped(d, t_end):
+    """A body's largest rotation (degrees) from its start while t <= t_end
+    (body 0, which starts unrotated: qw = 1)."""
+    t, qw = body_track(d, "qw")
+    return np.degrees(2 * np.arccos(min(1.0, np.abs(qw[t <= t_end]).min())))
+
+
 def front_track(d):
     """A run's probe front_x against t, as an array of rows (t, x)."""
     return np.array([[float(r["t"]), float(r["front_x"])]

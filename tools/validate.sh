@@ -5,10 +5,10 @@
 # REUSE=1 keeps runs newer than their case file whose summary.json says done,
 # or interrupted (a long run stopped with SIGINT: compared over its span).
 # It is for iterating on the comparison tools; a release runs without it.
-# REUSE=only (the fsi, choices and placement sections) runs nothing and shows what is
+# REUSE=only (the fsi, choices, placement and fine sections) runs nothing and shows what is
 # there; with REUSE=1 the long runs of those sections go on from their
 # checkpoints. The placement section archives its finished runs (no
-# snapshots) in docs/runs/placement/, the fsi section its runs in
+# snapshots) in docs/runs/placement/, the fine section in docs/runs/fine/, the fsi section its runs in
 # docs/runs/fsi/, the fluid section its dam breaks and SPHERIC runs in
 # docs/runs/fluid/ (with what a page reads of their snapshots, taken once:
 # tools/runs.py measured_once), and REUSE
@@ -17,7 +17,7 @@
 # Takes hours on 2 cores: the wall times of every run are on the pages
 # (SPHERIC Test 2 at dp = 0.02 m and each canelas run at 0.02 m to 2.5 s
 # take one to two hours each).
-# SECTIONS="fluid dem fsi choices placement data" (default: all) picks what to rerun; each section
+# SECTIONS="fluid dem fsi choices fine placement data" (default: all) picks what to rerun; each section
 # writes its own fragment in docs/validation/ and docs/validation.md is
 # put together from all fragments.
 set -eu
@@ -29,7 +29,7 @@ DATA=../shared/data
 OUT=out/validate
 REUSE=${REUSE:-0}
 mkdir -p "$OUT" docs/img
-SECTIONS=${SECTIONS:-fluid dem fsi choices placement data}
+SECTIONS=${SECTIONS:-fluid dem fsi choices fine placement data}
 mkdir -p docs/validation
 doc=docs/validation/fluid.md
 want() { case " $SECTIONS " in *" $1 "*) return 0 ;; esac; return 1; }
@@ -270,6 +270,10 @@ if want choices; then
     status=1
 fi
 
+if want fine; then  # canelas1 to a finer dp with the best-converging settings: hours
+  REUSE=$REUSE $PY tools/validate_fine.py "$SD" "$OUT/fine" "$DATA" docs/validation/fine.md docs/img || status=1
+fi
+
 if want placement; then
   REUSE=$REUSE $PY tools/validate_placement.py "$SD" "$OUT/placement" "$DATA" docs/validation/placement.md \
     docs/img || status=1
@@ -292,13 +296,13 @@ fi
   echo
   echo "| section | what | target | figure | status |"
   echo "|---|---|---|---|---|"
-  for f in fluid dem fsi choices placement; do
+  for f in fluid dem fsi choices fine placement; do
     [ -f "docs/validation/$f.targets.tsv" ] || continue
-    case $f in fluid) sec="fluid (issue 3)" ;; dem) sec="DEM (issue 4)" ;; choices) sec="stage choices (issues 3, 5)" ;; placement) sec="placement (issue 5)" ;; *) sec="coupling (issue 5)" ;; esac
+    case $f in fluid) sec="fluid (issue 3)" ;; dem) sec="DEM (issue 4)" ;; choices) sec="stage choices (issues 3, 5)" ;; fine) sec="canelas1 finer (issue 5)" ;; placement) sec="placement (issue 5)" ;; *) sec="coupling (issue 5)" ;; esac
     awk -F'\t' -v s="$sec" '{st = ($4 == "met" || $4 == "stated") ? $4 : "**" $4 "**"
       printf "| %s | %s | %s | %s | %s |\n", s, $1, $2, $3, st}' "docs/validation/$f.targets.tsv"
   done
-  for f in fluid dem fsi choices placement data; do
+  for f in fluid dem fsi choices fine placement data; do
     [ -f "docs/validation/$f.md" ] && { echo; cat "docs/validation/$f.md"; }
   done
 } >docs/validation.md

@@ -22,6 +22,7 @@ CHOICE_SPHERIC_VB0_DP: SPHERIC Test 2's without the wall viscosity over 0-2 s
 (default "0.02", an hour or more on 2 cores, checkpointed).
 """
 import csv
+import functools
 import json
 import math
 import os
@@ -36,6 +37,8 @@ from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, added_mass, \
     body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, in_walls, qiu_data, qiu_track, \
     start_gap, status, summary  # noqa: E402
+from runs import lifted as lifted_until, tipped as tipped_until  # noqa: E402
+from convergence import line_reaches  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 SEL = {k: os.environ.get(k, dflt) for k, dflt in (
@@ -292,16 +295,8 @@ w("| settings | coupling | dp (m) | status | wall s | threads | x(t) RMS vs data
 w("|---|---|---|---|---|---|---|---|---|---|---|---|")
 
 
-def lifted(d):
-    """The cube's largest rise (m) above its start while t <= the data's end."""
-    t, z = body_track(d, "z")
-    return z[t <= DATA_END].max() - z[0]
-
-
-def tipped(d):
-    """The cube's largest rotation (degrees) from its start while t <= the data's end."""
-    t, qw = body_track(d, "qw")
-    return math.degrees(2 * math.acos(min(1.0, abs(qw[t <= DATA_END]).min())))
+lifted = functools.partial(lifted_until, t_end=DATA_END)  # over the data's span
+tipped = functools.partial(tipped_until, t_end=DATA_END)
 
 
 # (settings, coupling, dp): the case's own and the paper's clamp alone at the
@@ -529,9 +524,9 @@ for which in ("clamp_a02_seep_h", "clamp_a02_seep_h_vb0", "clamp_a02_seep_h_vb0_
               "clamp_a02_seep_h_vb0_floor_fill%r" % min(FILL_GAPS)):
     pts = chosen_by_coupling.get((which, "dbc"), [])
     if len(pts) >= 3:
-        slope, icpt = np.polyfit([float(dp) for dp, _ in pts], [r for _, r in pts], 1)
-        if slope > 0 and icpt < CANELAS_RMS_TARGET:
-            line_at.append("%s: dp = %.4f m" % (CANELAS_SETTINGS[which][0], (CANELAS_RMS_TARGET - icpt) / slope))
+        at = line_reaches(pts, CANELAS_RMS_TARGET)
+        if at is not None:
+            line_at.append("%s: dp = %.4f m" % (CANELAS_SETTINGS[which][0], at))
         else:  # the RMS does not fall with dp: no line to follow
             no_trend.append("%s (%s m at dp %s)" % (CANELAS_SETTINGS[which][0], ", ".join(
                 "%.3f" % r for _, r in pts), ", ".join(dp for dp, _ in pts)))
