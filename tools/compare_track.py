@@ -2,7 +2,7 @@
 """RMS of body 0's centre track against a digitised experiment, over the
 data's time span (points outside the run's span are left out and said so).
 
-  compare_track.py RUN_DIR DATA.csv AXIS [SHIFT] [--lag D] [--until T]
+  compare_track.py RUN_DIR DATA.csv AXIS [SHIFT] [--lag D] [--since T] [--until T]
 
 AXIS x or z; the data's columns are t_s and x_m or z_m; SHIFT is
 subtracted from the simulated coordinate (the Canelas data measure x from
@@ -17,7 +17,8 @@ on.  Prints the three tab-separated, "-" for the last two when the run or
 the data never moves the body D.
 
 --until T: only the data points at or before T s (a diagnostic too: e.g.
-the fall before the data's body comes to rest).
+the fall before the data's body comes to rest); --since T: only those at or
+after T s (e.g. once the water can have reached the body).
 """
 import argparse
 import csv
@@ -29,13 +30,14 @@ ap.add_argument("data")
 ap.add_argument("axis")
 ap.add_argument("shift", nargs="?", type=float, default=0.0)
 ap.add_argument("--lag", type=float, default=None)
+ap.add_argument("--since", type=float, default=None)
 ap.add_argument("--until", type=float, default=None)
 a = ap.parse_args()
 rows = [r for r in csv.DictReader(open(a.run + "/bodies.csv")) if r["body"] == "0"]
 t = [float(r["t"]) for r in rows]
 x = [float(r[a.axis]) - a.shift for r in rows]
 d = [(float(r["t_s"]), float(r[a.axis + "_m"])) for r in csv.DictReader(open(a.data))
-     if a.until is None or float(r["t_s"]) <= a.until]
+     if (a.until is None or float(r["t_s"]) <= a.until) and (a.since is None or float(r["t_s"]) >= a.since)]
 
 
 def rms(lag):

@@ -220,6 +220,7 @@ COUPLINGS = {
     "dbc": ("fsi.boundary_particles (DBC)", ["pipeline.rates[1]=null"]),
     "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
 }
+CANELAS_CUBE_SIDE = 0.15  # m, the canelas cubes' side
 CUBE_FACE_X = 5.2  # m: the canelas1 cube's upstream face (1.7 m past the gate at x = 3.5 m)
 C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
 CANELAS_RMS_TARGET = 0.05  # m, issue 5's bound on the canelas1 cube's x(t) RMS at dp <= 0.02 m
@@ -281,14 +282,31 @@ def qiu_track(d, data_dir, case, lag_d=None, until=None):
     return out if lag_d is None else out.split("\t")
 
 
-def canelas1_track(d, data_dir, lag_d):
-    """compare_track.py on a canelas1 run: RMS of x(t) against the data, the
-    lag (by a move of lag_d metres) and the RMS with the lag removed
-    (strings as the tool prints them)."""
-    return subprocess.check_output(
+def canelas1_track(d, data_dir, lag_d=None, shift=3.5, since=None):
+    """compare_track.py on a canelas1 run: RMS of x(t) against the data (the
+    data measure x from the gate, at x = SHIFT in the run), and with lag_d
+    the lag (by a move of lag_d metres) and the RMS with the lag removed
+    (strings as the tool prints them: a list of three with lag_d, else the
+    RMS alone); with since, over the data points from that time on only."""
+    out = subprocess.check_output(
         [sys.executable, os.path.join(HERE, "compare_track.py"), d,
-         os.path.join(data_dir, "canelas-single-cube", "cube_x.csv"), "x", "3.5",
-         "--lag", str(lag_d)]).decode().strip().split("\t")
+         os.path.join(data_dir, "canelas-single-cube", "cube_x.csv"), "x", str(shift)]
+        + ([] if lag_d is None else ["--lag", str(lag_d)])
+        + ([] if since is None else ["--since", str(since)])).decode().strip()
+    return out if lag_d is None else out.split("\t")
+
+
+def canelas1_creep(data_dir):
+    """What the canelas1 data say before the water can reach the cube: the
+    track (t, its travel from its first point), the cube's upstream face from
+    the gate, when Ritter's ideal front (2 sqrt(gH) t, no dam-break front is
+    faster) reaches it, and how far the data's cube has moved by then."""
+    cx = np.loadtxt(os.path.join(data_dir, "canelas-single-cube", "cube_x.csv"), delimiter=",", skiprows=1)
+    t, x = cx[:, 0], cx[:, 1] - cx[0, 1]
+    face = cx[0, 1] - CANELAS_CUBE_SIDE / 2
+    t_ritter = face / (2 * C_DAM)
+    return {"start": cx[0, 1], "t": t, "x": x, "face": face, "t_ritter": t_ritter,
+            "moved": float(np.interp(t_ritter, t, x))}
 
 
 GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")

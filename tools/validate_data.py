@@ -13,7 +13,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import fall_model as fm  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import C_DAM, CANELAS_RMS_TARGET, qiu_data  # noqa: E402
+from runs import C_DAM, CANELAS_RMS_TARGET, canelas1_creep, qiu_data  # noqa: E402
 
 DATA, FRAG, IMG = sys.argv[1:4]
 doc = Fragment()
@@ -25,12 +25,8 @@ w("shared/data/ that need no run, for what a run can be held to.")
 w()
 
 # --- canelas1: how far the cube moves before any water can reach it.
-CUBE_SIDE = 0.15  # m
-cx = np.loadtxt(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), delimiter=",", skiprows=1)
-t, x = cx[:, 0], cx[:, 1] - cx[0, 1]  # the cube's travel from where the data start
-face = cx[0, 1] - CUBE_SIDE / 2  # its upstream face, from the gate
-t_ritter = face / (2 * C_DAM)  # Ritter's front, 2 sqrt(gH) t: no dam-break front is faster
-moved = float(np.interp(t_ritter, t, x))
+creep = canelas1_creep(DATA)
+t, x, face, t_ritter, moved = (creep[k] for k in ("t", "x", "face", "t_ritter", "moved"))
 then = float(np.interp(t_ritter + 0.1, t, x)) - moved
 early = t < t_ritter
 rms_early = float(np.sqrt((x[early] ** 2).sum() / len(t)))  # a run that sat still until the water came
@@ -38,7 +34,7 @@ rms_late = moved * float(np.sqrt((~early).sum() / len(t)))  # a run moved as the
 w("### canelas1: how far the cube moves before the water can reach it")
 w()
 w("The digitised cube (shared/data/canelas-single-cube/cube_x.csv, %d points to t = %.2f s) starts" % (len(t), t[-1]))
-w("%.3f m from the gate, its upstream face at %.3f m. No dam-break front runs faster than" % (cx[0, 1], face))
+w("%.3f m from the gate, its upstream face at %.3f m. No dam-break front runs faster than" % (creep["start"], face))
 w("Ritter's ideal one, 2 sqrt(gH) = %.2f m/s for H = 0.4 m on a dry frictionless bed released at" % (2 * C_DAM))
 w("once (a real gate and bed only slow it), which reaches the face at t = %.2f s. By then the" % t_ritter)
 w("data's cube has moved %.1f mm, and in the 0.1 s after it only %.1f mm more, before its" % (1e3 * moved, 1e3 * then))

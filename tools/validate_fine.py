@@ -22,8 +22,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import line_reaches, power_limit  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, Runs, body_track, canelas1_track, checkpoint_state, \
-    in_walls, lifted, status, summary, tipped  # noqa: E402
+from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, Runs, body_track, canelas1_creep, canelas1_track, \
+    checkpoint_state, in_walls, lifted, status, summary, tipped  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
@@ -157,6 +157,30 @@ if done:
         0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])))
     w("and the floor's) acts on %s of the weight." % ", ".join(
         "%.0f %%" % (100 * (1 - min(1.0, v["film"] / WEIGHT))) for v in done.values()))
+    w()
+
+# The data's first points (the data section): the cube has moved some 33 mm
+# before any front can reach it. The RMS over the points from then on, the
+# run as the case places it and moved on by that creep (were the track's
+# start off, not its first points): how much of a run's figure that
+# ambiguity of the data can hold.
+if done:
+    creep = canelas1_creep(DATA)
+    w("*The data's first points* (see the data section: by t = %.2f s, when Ritter's ideal front first" % (
+        creep["t_ritter"]))
+    w("reaches the cube's face, the data's cube has moved %.1f mm). RMS over the data points from then on" % (
+        1e3 * creep["moved"]))
+    w("only, with the run as the case places the cube, and with the run moved on by those %.1f mm (as" % (
+        1e3 * creep["moved"]))
+    w("if the cube had stood that much further on); a diagnostic of the data, not the target's figure:")
+    w()
+    w("| dp (m) | RMS, all points (m) | from t = %.2f s (m) | from then, the run %.1f mm on (m) |" % (
+        creep["t_ritter"], 1e3 * creep["moved"]))
+    w("|---|---|---|---|")
+    for dp, v in done.items():
+        w("| %s | %.4f | %s | %s |" % (dp, v["rms"], canelas1_track(v["d"], DATA, since=creep["t_ritter"]),
+                                      canelas1_track(v["d"], DATA, shift=GATE - creep["moved"],
+                                                     since=creep["t_ritter"])))
     w()
 
 fin = [dp for dp in DPS if dp in done and float(dp) <= 0.02 + 1e-12]
