@@ -352,6 +352,20 @@ grep -qF "along its x axis (faces 0.75 | 1.25 dp from the fluid); moving it -0.2
 grep -qF "at its faces the fluid starts 0.50 | 0.50 (x), 0.50 | 0.50 (y)" "$TMP/qg2/log.txt" &&
   ! grep -q "without fluid" "$TMP/qg2/log.txt" && ok "fsi/the warned move aligns the faces" ||
   ko "fsi/the warned move aligns the faces" "$(grep "at its faces" "$TMP/qg2/log.txt")"
+# probe.body_force is the load the body moved under: with one step between outputs, no gravity
+# and no contact, M dV/dt over each step is the probed force, to the round-off of differencing
+# V, about 1e-16 |V| / |dV| (measured 1.1e-14 of the largest force with symplectic and Verlet;
+# 3.6e-12 with the contact potential, whose force, and so dV, is 300 times smaller).
+BF='pipeline.output=[{"stage":"probe.body_force","name":"fx","body":"box","axis":"x"},{"stage":"probe.body_force","name":"fy","body":"box","axis":"y"},{"stage":"probe.body_force","name":"fz","body":"box","axis":"z"},"out.probes","out.bodies"]'
+run "fsi/body force probe: symplectic run" "$SD" run $FM --out "$TMP/bfs" --quiet --set "$BF" \
+  --set output.every=0.0002 --set time.end=0.03
+run "fsi/body force probe: symplectic, M dV/dt" "$PY" tools/fsi_check.py load "$TMP/bfs" 1e-12
+run "fsi/body force probe: Verlet run" "$SD" run $FM --out "$TMP/bfv" --quiet --set "$BF" \
+  --set output.every=0.0002 --set time.end=0.03 --set 'integrator={"type":"verlet","corrective_every":40}'
+run "fsi/body force probe: Verlet, M dV/dt" "$PY" tools/fsi_check.py load "$TMP/bfv" 1e-12
+run "fsi/body force probe: contact potential run" "$SD" run $FM --out "$TMP/bfc" --quiet --set "$BF" \
+  --set output.every=0.0002 --set time.end=0.03 --set 'pipeline.rates[2]=fsi.contact_potential'
+run "fsi/body force probe: contact potential, M dV/dt" "$PY" tools/fsi_check.py load "$TMP/bfc" 1e-10
 run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
 run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
 FMD='pipeline.rates=[{"stage":"boundary.mdbc","kernel":"wendland"},{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","kernel":"wendland","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'

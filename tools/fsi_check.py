@@ -4,6 +4,13 @@
   fsi_check.py momentum DIR TOL      total momentum of fluid and bodies
                                      (probes px, py, pz) changes by at most
                                      TOL |M V0| (exit 1 if not)
+  fsi_check.py load DIR TOL          probe.body_force columns fx, fy, fz of
+                                     body 0 against M dV/dt from bodies.csv,
+                                     in a run without gravity whose body
+                                     touches nothing and that outputs after
+                                     every step: largest difference over
+                                     the largest |F| at most TOL (exit 1 if
+                                     not)
   fsi_check.py draft DIR L S T0      floating box of height L, relative
                                      density S: mean draft (level probe minus
                                      the bottom of the box) after T0 s
@@ -36,6 +43,23 @@ def momentum(d):
     scale = M * np.sqrt((B[0, 8:11] ** 2).sum())
     err = np.abs(p - p[0]).max() / scale
     print(json.dumps({"rel_change": err, "body_dv": float(np.abs(B[-1, 8:11] - B[0, 8:11]).max())}))
+    return err
+
+
+def load(d):
+    """The largest difference between the probed fluid force on body 0 (fx,
+    fy, fz) and M (V[k+1] - V[k]) / (t[k+1] - t[k]), over the largest |F|:
+    with one step between outputs and no other force on the body, the DEM
+    moves it by exactly the probed force over that step."""
+    P = list(csv.DictReader(open(d + "/probes.csv")))
+    F = np.array([[float(r[k]) for k in ("fx", "fy", "fz")] for r in P])
+    tp = np.array([float(r["t"]) for r in P])
+    B = bodies(d)
+    assert np.array_equal(tp, B[:, 0]), "probes.csv and bodies.csv must share their output times"
+    M = json.load(open(d + "/summary.json"))["bodies"][0]["mass"]
+    acc = M * np.diff(B[:, 8:11], axis=0) / np.diff(B[:, 0])[:, None]
+    err = np.abs(acc - F[1:]).max() / np.abs(F[1:]).max()
+    print(json.dumps({"rel_diff": err, "max_force": float(np.abs(F[1:]).max()), "outputs": len(tp)}))
     return err
 
 
@@ -143,6 +167,8 @@ def outside(d, lo, hi):
 if __name__ == "__main__":
     if sys.argv[1] == "momentum":
         sys.exit(int(momentum(sys.argv[2]) > float(sys.argv[3])))
+    if sys.argv[1] == "load":
+        sys.exit(int(load(sys.argv[2]) > float(sys.argv[3])))
     if sys.argv[1] == "tunnel":
         L = float(sys.argv[3])
         lo = np.array([float(x) for x in sys.argv[4].split(",")])
