@@ -8,7 +8,10 @@ docs/validation/fine.md and its plots in docs/img/.
 
 FINE_DPS (default "0.04 0.03 0.02 0.015"): the resolutions; at 0.02 m a run
 is about 40 minutes on 2 cores, at 0.015 m about 2 hours (both checkpointed
-every 600 s: REUSE=1 goes on from the checkpoint). REUSE as in
+every 600 s: REUSE=1 goes on from the checkpoint). FORCE_DPS (default
+"0.04", minutes a run): the same settings with the fluid's load on the cube
+probed (probe.body_force) every millisecond, for what holds the cube back.
+REUSE as in
 tools/runs.py; finished runs are archived in docs/runs/fine/ (summary,
 bodies.csv, probes.csv, log), so REUSE=only regenerates the page from a
 fresh checkout.
@@ -27,6 +30,7 @@ from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, Runs, body_track, canelas1_c
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
+FORCE_DPS = os.environ.get("FORCE_DPS", "0.04").split()
 ARCHIVE = os.path.join("docs", "runs", "fine")
 CHECKPOINTED = 0.02  # m: runs at this dp or finer are checkpointed (an hour or more each)
 doc = Fragment()
@@ -39,6 +43,16 @@ runs = Runs(SD, OUT, doc, archive=ARCHIVE)
 SETS = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02",
         'pipeline.rates[5]={"stage":"fsi.seepage","name":"film"}', "pipeline.rates[3].visc_boundary=0",
         "pipeline.rates[1]=null", "time.end=1.6"]
+# The force runs: the fluid's load on the cube along x and z probed beside the
+# film, the probes and out.probes every FORCE_EVERY (the clock lands on each,
+# a few steps apart), the rest of the case's outputs as they are.
+FORCE_EVERY = 0.001  # s
+FORCE_OUTPUT = ('pipeline.output=[{"stage":"probe.position","name":"front_x","axis":"x","stat":"max","every":%g},'
+                '{"stage":"probe.body_force","name":"fx","body":"cube0","axis":"x","every":%g},'
+                '{"stage":"probe.body_force","name":"fz","body":"cube0","axis":"z","every":%g},'
+                '{"stage":"out.probes","every":%g},{"stage":"out.bodies","every":0.01},'
+                '{"stage":"out.hdf5","every":0.05}]' % ((FORCE_EVERY,) * 4))
+FORCE_WINDOW = 0.1  # s: the balance is read over windows this long
 # Its figures there (dp -> x(t) RMS, m), the runs without the film's name:
 # whether these runs repeat them is the first check of this page.
 CHOICES_RMS = {"0.04": 0.1066, "0.03": 0.0811, "0.02": 0.0684}
@@ -214,6 +228,65 @@ if len(pts) >= 3:
     else:
         w("The three finest do not fall by less each time, so no e_inf + C dp^p goes through them.")
     w()
+
+# What holds the cube back: the fluid's load against the cube's own momentum.
+# Over a window the body's momentum changes by the fluid's impulse, its
+# weight's and the contacts' (floor and walls, DEM's): the contacts' is the
+# rest, M dV - F dt - M g dt, read with V from bodies.csv at the window's
+# ends and F the mean of the probed load (every millisecond) within it.
+force_rows = {}
+for dp in FORCE_DPS:
+    d = runs.run("canelas1", "canelas1_forces_dp%s" % dp, ["dp=%s" % dp] + SETS + [FORCE_OUTPUT])
+    if status(d)[0] != "done":
+        w("The force run at dp %s m: %s." % (dp, status(d)[0]))
+        w()
+        continue
+    P = np.genfromtxt(os.path.join(d, "probes.csv"), delimiter=",", names=True)
+    B = np.genfromtxt(os.path.join(d, "bodies.csv"), delimiter=",", names=True)
+    M = summary(d)["bodies"][0]["mass"]
+    rows = []
+    for t0 in np.arange(0.7, 1.6 - 1e-9, FORCE_WINDOW):
+        t1 = t0 + FORCE_WINDOW
+        tb = [np.argmin(abs(B["t"] - t)) for t in (t0, t1)]
+        dv = [B["v" + a][tb[1]] - B["v" + a][tb[0]] for a in "xz"]
+        sel = (P["t"] > t0 + 1e-9) & (P["t"] <= t1 + 1e-9)
+        fx, fz, film = P["fx"][sel].mean(), P["fz"][sel].mean(), np.nan_to_num(P["film"][sel]).mean()
+        cx = M * dv[0] / FORCE_WINDOW - fx
+        cz = M * dv[1] / FORCE_WINDOW - fz + M * G
+        rows.append((t0, t1, M * dv[0] / FORCE_WINDOW, fx, cx, fz, film, cz, np.interp(t0, B["t"], B["vx"]),
+                     B["z"][tb[0]:tb[1] + 1].max() - B["z"][0]))
+    force_rows[dp] = rows
+if force_rows:
+    w("*What holds the cube back* (`%s` beside the settings: the fluid's load on the cube," % FORCE_OUTPUT)
+    w("probe.body_force, every %g s). Over each %.1f s window: the cube's momentum change M dV/dt," % (
+        FORCE_EVERY, FORCE_WINDOW))
+    w("the fluid's mean force on it (all couplings' share, the film's within F_z), and the contacts' (floor")
+    w("and walls): M dV/dt - F - M g. *Friction ratio*: the contacts' x over their z, the floor's mu while")
+    w("the cube slides flat on it (%.2f); off that, the cube rests on an edge or is tumbling (*risen*: its" % (
+        0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])))
+    w("centre's highest rise above its start in the window). Weight %.1f N." % WEIGHT)
+    w()
+    for dp, rows in force_rows.items():
+        w("dp %s m:" % dp)
+        w()
+        w("| t (s) | cube's vx at the start (m/s) | M dVx/dt (N) | fluid F_x (N) | contacts x (N) | fluid F_z (N) "
+          "| of it the film (N) | contacts z (N) | friction ratio | risen (mm) |")
+        w("|" + "---|" * 10)
+        for t0, t1, max_, fx, cx, fz, film, cz, vx, rise in rows:
+            w("| %.1f-%.1f | %.2f | %.1f | %.1f | %.1f | %.1f | %.1f | %.1f | %s | %.0f |" % (
+                t0, t1, vx, max_, fx, cx, fz, film, cz, "%.2f" % (-cx / cz) if cz > 0.05 * WEIGHT else "-",
+                1e3 * rise))
+        w()
+        late = [r for r in rows if r[0] >= 0.9 - 1e-9]
+        if late:
+            w("From t = 0.9 s on (means over the windows) the fluid pushes the cube on with %.1f N and the" % (
+                np.mean([r[3] for r in late])))
+            w("contacts hold it back with %.1f N; upwards the contacts push with %.1f N and the fluid with" % (
+                -np.mean([r[4] for r in late]), np.mean([r[7] for r in late])))
+            w("%.1f N (the film %.1f N of it), against the weight's %.1f N (the rest is the cube's own rise and" % (
+                np.mean([r[5] for r in late]), np.mean([r[6] for r in late]), WEIGHT))
+            w("fall as it rocks or tumbles).")
+            w()
 
 if done:
     fig, ax = subplots(1, 2, figsize=(11, 4))
