@@ -124,29 +124,51 @@ w("| dp (m) | status | simulated to (s) | particles | wall s | threads | x(t) RM
 w("|" + "---|" * 16)
 done = {}
 missing = []
+partial = {}  # dp -> figures of a run stopped before its end (not read against the target)
+
+
+def figures(d):
+    """A run's figures for its row: the RMS and lag (over the data points its
+    span reaches), the slide, the film, the lift and turn."""
+    rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
+    tf, ff = film_force(d)
+    return {"d": d, "rms": float(rms.split()[0]), "rms_s": rms, "lag": lag, "rms_lag": rms_lag,
+            "film": float(ff[(tf >= FILM[0]) & (tf <= FILM[1])].mean()), "slide": slide_speed(d)}
+
+
+def cells(dp, v, d, lost):
+    """The row's cells from the RMS on."""
+    return "%s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %s" % (
+        v["rms_s"], "%.4f" % CHOICES_RMS[dp] if dp in CHOICES_RMS else "-", v["lag"], v["rms_lag"],
+        "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"], v["film"] / WEIGHT,
+        1e3 * lifted(d, DATA_END), tipped(d, DATA_END), in_walls(d, lost, archive=ARCHIVE))
+
+
 for dp in DPS:
     d = fine_run(dp)
     st, wall, npart = status(d)
     s = summary(d)
     ck = checkpoint_state(d)
-    upto = s.get("t_end", ck[0] if ck else None) if st == "done" else (ck[0] if ck else None)
-    if st != "done":
-        missing.append(dp)
-        w("| %s | %s | %s | %s | %s | %s |%s" % (
-            dp, st, "%.3f (checkpoint)" % upto if upto is not None else "-", npart or "", "%.0f" % wall if wall else "",
-            s.get("threads", ""), " |" * 10))
+    if st == "done":
+        done[dp] = figures(d)
+        w("| %s | %s | %g | %d | %.0f | %s | %s |" % (dp, st, s.get("t_end"), npart, wall, s.get("threads", ""),
+                                                   cells(dp, done[dp], d, s.get("n_lost"))))
         continue
-    rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
-    tf, ff = film_force(d)
-    film = float(ff[(tf >= FILM[0]) & (tf <= FILM[1])].mean())
-    done[dp] = {"d": d, "rms": float(rms.split()[0]), "film": film, "slide": slide_speed(d)}
-    w("| %s | %s | %g | %d | %.0f | %s | %s | %s | %s | %s | %.2f | %.1f | %.2f | %.1f | %.0f | %s |" % (
-        dp, st, s.get("t_end"), npart, wall, s.get("threads", ""), rms,
-        "%.4f" % CHOICES_RMS[dp] if dp in CHOICES_RMS else "-", lag, rms_lag, done[dp]["slide"], film,
-        film / WEIGHT, 1e3 * lifted(d, DATA_END), tipped(d, DATA_END), in_walls(d, s.get("n_lost"), archive=ARCHIVE)))
+    missing.append(dp)
+    t_run = body_track(d, "x")[0][-1] if os.path.exists(os.path.join(d, "bodies.csv")) else None
+    upto = "%.3f%s" % (t_run, ", checkpoint at %.3f" % ck[0] if ck else "") if t_run is not None else "-"
+    head = "| %s | %s | %s | %s | %s | %s |" % (dp, st, upto, npart or "", "%.0f" % wall if wall else "",
+                                                s.get("threads", ""))
+    if t_run is not None and t_run > SLIDE[1]:  # far enough into the data to be worth reading
+        partial[dp] = figures(d)
+        w("%s %s |" % (head, cells(dp, partial[dp], d, s.get("n_lost"))))
+    else:
+        w(head + " |" * 10)
 w()
 if missing:
-    w("Not finished: dp %s m (a checkpointed run goes on from its checkpoint with `REUSE=1`)." % ", ".join(missing))
+    w("Not finished: dp %s m (a checkpointed run goes on from its checkpoint with `REUSE=1`)%s." % (
+        ", ".join(missing), "; the figures of %s are over the data points it has reached, not read against the "
+        "target" % ", ".join("dp %s m" % dp for dp in partial) if partial else ""))
     w()
 
 same = [dp for dp in done if dp in CHOICES_RMS and abs(done[dp]["rms"] - CHOICES_RMS[dp]) < 5e-5]
@@ -158,19 +180,28 @@ if same or differ:
             "%.4f against %.4f" % (done[dp]["rms"], CHOICES_RMS[dp]) for dp in differ)) if differ else ""))
     w()
 
+# Every run read so far, finished or not (in FINE_DPS order), for the film, the
+# data's first points and the plot; the target and the fits read finished ones only.
+shown = {dp: done.get(dp, partial.get(dp)) for dp in DPS if dp in done or dp in partial}
+
+
+def tag(dp):
+    return " (not finished)" if dp in partial else ""
+
+
 # The film's share against what the water beside the cube could carry: a
 # film at the hydrostatic pressure of a depth D under the whole base carries
 # rho0 g D BASE, so the share says the depth it stands for.
-if done:
+if shown:
     w("The film's mean force is the hydrostatic pressure over the whole base of a depth of water of %s" % ", ".join(
-        "%.0f mm at dp %s m" % (1e3 * v["film"] / (RHO0 * G * BASE), dp) for dp, v in done.items()))
+        "%.0f mm at dp %s m%s" % (1e3 * v["film"] / (RHO0 * G * BASE), dp, tag(dp)) for dp, v in shown.items()))
     w("(the film takes its pressure from the water at its rim: a depth like the water's beside the")
     w("cube). The cube would float with %.0f mm of water under it (its weight over rho0 g" % (
         1e3 * WEIGHT / (RHO0 * G * BASE)))
     w("times its base), so the floor carries the rest, and its friction (mu = %.2f, the mean of the cube's" % (
         0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])))
     w("and the floor's) acts on %s of the weight." % ", ".join(
-        "%.0f %%" % (100 * (1 - min(1.0, v["film"] / WEIGHT))) for v in done.values()))
+        "%.0f %%" % (100 * (1 - min(1.0, v["film"] / WEIGHT))) for v in shown.values()))
     w()
 
 # The data's first points (the data section): the cube has moved some 33 mm
@@ -178,7 +209,7 @@ if done:
 # run as the case places it and moved on by that creep (were the track's
 # start off, not its first points): how much of a run's figure that
 # ambiguity of the data can hold.
-if done:
+if shown:
     creep = canelas1_creep(DATA)
     w("*The data's first points* (see the data section: by t = %.2f s, when Ritter's ideal front first" % (
         creep["t_ritter"]))
@@ -191,8 +222,8 @@ if done:
     w("| dp (m) | RMS, all points (m) | from t = %.2f s (m) | from then, the run %.1f mm on (m) |" % (
         creep["t_ritter"], 1e3 * creep["moved"]))
     w("|---|---|---|---|")
-    for dp, v in done.items():
-        w("| %s | %.4f | %s | %s |" % (dp, v["rms"], canelas1_track(v["d"], DATA, since=creep["t_ritter"]),
+    for dp, v in shown.items():
+        w("| %s%s | %s | %s | %s |" % (dp, tag(dp), v["rms_s"], canelas1_track(v["d"], DATA, since=creep["t_ritter"]),
                                       canelas1_track(v["d"], DATA, shift=GATE - creep["moved"],
                                                      since=creep["t_ritter"])))
     w()
@@ -211,7 +242,9 @@ if best:
                "met" if ok else "NOT met")
 else:
     doc.target("canelas1 x(t) RMS, DBC body particles, the choices page's best settings, dp <= 0.02 m",
-               "<= %.2f m" % CANELAS_RMS_TARGET, "-", "not run")
+               "<= %.2f m" % CANELAS_RMS_TARGET, "; ".join(
+                   "%s at dp %s m over the points it reached" % (partial[dp]["rms_s"], dp) for dp in partial) or "-",
+               "not finished" if any(float(dp) <= 0.02 + 1e-12 for dp in missing) else "not run")
 
 pts = sorted(((float(dp), v["rms"]) for dp, v in done.items()), reverse=True)
 if len(pts) >= 3:
@@ -288,14 +321,14 @@ if force_rows:
             w("fall as it rocks or tumbles).")
             w()
 
-if done:
+if shown:
     fig, ax = subplots(1, 2, figsize=(11, 4))
     ax[0].plot(CUBE[:, 0], CUBE[:, 1], "k.", label="experiment")
-    for dp, v in done.items():
+    for dp, v in shown.items():
         t, x = body_track(v["d"], "x")
-        ax[0].plot(t, x - GATE, label="dp %s m (RMS %.3f m)" % (dp, v["rms"]))
+        ax[0].plot(t, x - GATE, label="dp %s m (RMS %.3f m)%s" % (dp, v["rms"], tag(dp)))
         tf, ff = film_force(v["d"])
-        ax[1].plot(tf, ff, lw=0.8, label="dp %s m" % dp)
+        ax[1].plot(tf, ff, lw=0.8, label="dp %s m%s" % (dp, tag(dp)))
     ax[0].set_xlim(0, 1.6)
     label_axes(ax[0], "t (s)", "x of the cube's centre from the gate (m)", "canelas1, the best-converging settings")
     ax[1].axhline(WEIGHT, color="k", ls="--", lw=0.8, label="the cube's weight")
