@@ -159,7 +159,7 @@ for dp in DPS:
     upto = "%.3f%s" % (t_run, ", checkpoint at %.3f" % ck[0] if ck else "") if t_run is not None else "-"
     head = "| %s | %s | %s | %s | %s | %s |" % (dp, st, upto, npart or "", "%.0f" % wall if wall else "",
                                                 s.get("threads", ""))
-    if t_run is not None and t_run > SLIDE[1]:  # far enough into the data to be worth reading
+    if t_run is not None and t_run > SLIDE[0]:  # into the slide: worth reading, over what it reached
         partial[dp] = figures(d)
         w("%s %s |" % (head, cells(dp, partial[dp], d, s.get("n_lost"))))
     else:
