@@ -221,6 +221,7 @@ COUPLINGS = {
     "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential", "pipeline.rates[1]=null"]),
 }
 CANELAS_CUBE_SIDE = 0.15  # m, the canelas cubes' side
+CANELAS_GATE = 3.5  # m: the gate's x in the cases; the canelas data measure x from it
 CUBE_FACE_X = 5.2  # m: the canelas1 cube's upstream face (1.7 m past the gate at x = 3.5 m)
 C_DAM = (9.81 * 0.4) ** 0.5  # sqrt(g H), H = 0.4 m: the canelas reservoir's depth
 CANELAS_RMS_TARGET = 0.05  # m, issue 5's bound on the canelas1 cube's x(t) RMS at dp <= 0.02 m
@@ -282,7 +283,7 @@ def qiu_track(d, data_dir, case, lag_d=None, until=None):
     return out if lag_d is None else out.split("\t")
 
 
-def canelas1_track(d, data_dir, lag_d=None, shift=3.5, since=None):
+def canelas1_track(d, data_dir, lag_d=None, shift=CANELAS_GATE, since=None):
     """compare_track.py on a canelas1 run: RMS of x(t) against the data (the
     data measure x from the gate, at x = SHIFT in the run), and with lag_d
     the lag (by a move of lag_d metres) and the RMS with the lag removed

@@ -26,7 +26,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import line_reaches, power_limit  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, Runs, body_track, canelas1_creep, canelas1_track, \
-    checkpoint_state, in_walls, lifted, status, summary, tipped  # noqa: E402
+    CANELAS_GATE, checkpoint_state, in_walls, lifted, status, summary, tipped  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
@@ -65,7 +65,7 @@ G = -CASE["physics"]["gravity"][2]
 WEIGHT = MAT["density"] * SIDE ** 3 * G  # N
 BASE = SIDE * SIDE  # m^2, the cube's bottom face
 RHO0 = CASE["physics"]["rho0"]
-GATE = 3.5  # m: the data measure x from the gate
+MU = 0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])  # the cube-floor pair's (hertz_mindlin.h: the mean)
 CUBE = np.loadtxt(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), delimiter=",", skiprows=1)
 DATA_END = CUBE[:, 0].max()
 SLIDE = (1.07, 1.51)  # s: where the experiment's cube slides at about 2 m/s (its x(t) nearly a line)
@@ -199,7 +199,7 @@ if shown:
     w("cube). The cube would float with %.0f mm of water under it (its weight over rho0 g" % (
         1e3 * WEIGHT / (RHO0 * G * BASE)))
     w("times its base), so the floor carries the rest, and its friction (mu = %.2f, the mean of the cube's" % (
-        0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])))
+        MU))
     w("and the floor's) acts on %s of the weight." % ", ".join(
         "%.0f %%" % (100 * (1 - min(1.0, v["film"] / WEIGHT))) for v in shown.values()))
     w()
@@ -224,7 +224,7 @@ if shown:
     w("|---|---|---|---|")
     for dp, v in shown.items():
         w("| %s%s | %s | %s | %s |" % (dp, tag(dp), v["rms_s"], canelas1_track(v["d"], DATA, since=creep["t_ritter"]),
-                                      canelas1_track(v["d"], DATA, shift=GATE - creep["moved"],
+                                      canelas1_track(v["d"], DATA, shift=CANELAS_GATE - creep["moved"],
                                                      since=creep["t_ritter"])))
     w()
 
@@ -296,7 +296,7 @@ if force_rows:
     w("the fluid's mean force on it (all couplings' share, the film's within F_z), and the contacts' (floor")
     w("and walls): M dV/dt - F - M g. *Friction ratio*: the contacts' x over their z, the floor's mu while")
     w("the cube slides flat on it (%.2f); off that, the cube rests on an edge or is tumbling (*risen*: its" % (
-        0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])))
+        MU))
     w("centre's highest rise above its start in the window). Weight %.1f N." % WEIGHT)
     w()
     for dp, rows in force_rows.items():
@@ -326,7 +326,7 @@ if shown:
     ax[0].plot(CUBE[:, 0], CUBE[:, 1], "k.", label="experiment")
     for dp, v in shown.items():
         t, x = body_track(v["d"], "x")
-        ax[0].plot(t, x - GATE, label="dp %s m (RMS %.3f m)%s" % (dp, v["rms"], tag(dp)))
+        ax[0].plot(t, x - CANELAS_GATE, label="dp %s m (RMS %.3f m)%s" % (dp, v["rms"], tag(dp)))
         tf, ff = film_force(v["d"])
         ax[1].plot(tf, ff, lw=0.8, label="dp %s m%s" % (dp, tag(dp)))
     ax[0].set_xlim(0, 1.6)
