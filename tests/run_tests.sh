@@ -416,6 +416,9 @@ run "tools/runs archive" "$PY" tests/check_runs_archive.py "$SD" "$TMP/archive"
 # The same for the fluid section (shell): its long runs and their leak count.
 mkdir -p "$TMP/fluid_archive"
 run "tools/validate_lib fluid archive" env PY="$PY" sh tests/check_fluid_archive.sh "$SD" "$TMP/fluid_archive"
+# The stream a canelas cube meets, read from a made-up run whose answer is known.
+mkdir -p "$TMP/open_stream"
+run "tools/runs open_stream" "$PY" tests/check_open_stream.py "$TMP/open_stream"
 # The steady-drag fall model the data section fits to the Qiu cube.
 run "tools/fall_model closed form and fits" "$PY" tests/check_fall_model.py
 # The convergence guides the canelas1 pages read (a line to the target, a power law's limit).

@@ -310,6 +310,61 @@ def canelas1_creep(data_dir):
             "moved": float(np.interp(t_ritter, t, x))}
 
 
+def ritter(s):
+    """Ritter's ideal dam break (H = 0.4 m, a dry frictionless bed; the canelas reservoir):
+    the stream's speed and depth (m/s, m) at x/t = s from the gate, inside the wave."""
+    return 2 / 3 * (C_DAM + s), (2 * C_DAM - s) ** 2 / (9 * 9.81)
+
+
+def snapshot(d, t, fields):
+    """The arrays `fields` of the run's particles.h5 snapshot at time t, or None if it has none."""
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        g = next((f[k] for k in f if k.startswith("step") and abs(f[k].attrs["time"] - t) < 1e-6), None)
+        return None if g is None else [g[k][:] for k in fields]
+
+
+def snapshot_times(d):
+    """The times (s) of a run's particles.h5 snapshots, in order."""
+    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
+        return sorted(float(f[k].attrs["time"]) for k in f if k.startswith("step"))
+
+
+OPEN_STREAM = (0.3, 0.6)  # m upstream of a canelas cube's upstream face: past the water it backs up
+SIDE_MARGIN = 0.05  # m kept off each side wall (their particles' stand-off)
+
+
+def open_stream(d, span, archive=None):
+    """The stream that meets a canelas cube (body 0), where the cube does not
+    back it up: OPEN_STREAM upstream of its upstream face, across the tank
+    less SIDE_MARGIN at each side wall, in each snapshot of run D within
+    SPAN (s). Rows (t, depth, lowest, speed, ritter_speed, ritter_depth):
+    the water's depth as its volume over the window's area (sum of m/rho,
+    m = rho0 dp^3: so a stand-off off the floor does not count as water),
+    the height of its lowest particle's centre above the floor, its mean x
+    velocity, and Ritter's ideal stream at the window's middle. Read from
+    the snapshots once (measured_once, kept in ARCHIVE); None without."""
+    def measure(d_):
+        dp, rho0 = summary(d_)["dp"], 1000.0  # the canelas cases' rho0
+        bt, bx = body_track(d_, "x")
+        lo, hi = (float(c.split(",")[1]) for c in CANELAS_TANK)  # the tank's side walls' y (floor at z = 0)
+        rows = []
+        for t in snapshot_times(d_):
+            if not span[0] - 1e-9 <= t <= span[1] + 1e-9:
+                continue
+            kind, x, v, rho = snapshot(d_, t, ("kind", "position", "velocity", "density"))
+            face = float(np.interp(t, bt, bx)) - CANELAS_CUBE_SIDE / 2
+            x0, x1 = face - OPEN_STREAM[1], face - OPEN_STREAM[0]
+            y0, y1 = lo + SIDE_MARGIN, hi - SIDE_MARGIN
+            m = (kind == 0) & (x[:, 0] > x0) & (x[:, 0] < x1) & (x[:, 1] > y0) & (x[:, 1] < y1)
+            if m.sum() < 10:
+                continue
+            ur, hr = ritter((0.5 * (x0 + x1) - CANELAS_GATE) / t)
+            rows.append([t, float((rho0 * dp ** 3 / rho[m]).sum() / ((x1 - x0) * (y1 - y0))),
+                         float(x[m, 2].min()), float(v[m, 0].mean()), ur, hr])
+        return rows or None
+    return measured_once(d, archive, "open stream %g-%g m, %g-%g s" % (OPEN_STREAM + tuple(span)), measure)
+
+
 GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
 
 

@@ -36,7 +36,7 @@ sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, added_mass, \
     body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, in_walls, qiu_data, qiu_track, \
-    start_gap, status, summary  # noqa: E402
+    ritter, snapshot, snapshot_times, start_gap, status, summary  # noqa: E402
 from runs import lifted as lifted_until, tipped as tipped_until  # noqa: E402
 from convergence import line_reaches  # noqa: E402
 
@@ -138,12 +138,6 @@ w(", ".join("%s = `%s`" % kv for kv in SEL.items()) + ".")
 w()
 FRONT_CASE = json.load(open("cases/canelas2d_front.json"))["physics"]
 H_OVER_DP, C0 = FRONT_CASE["h_over_dp"], FRONT_CASE["coef_sound"] * C_DAM
-
-
-def ritter(s):
-    """Ritter's ideal dam break (H = 0.4 m, a dry frictionless bed; the canelas reservoir):
-    the stream's speed and depth (m/s, m) at x/t = s from the gate, inside the wave."""
-    return 2 / 3 * (C_DAM + s), (2 * C_DAM - s) ** 2 / (9 * 9.81)
 
 
 def nu_av(alpha, dp):
@@ -544,14 +538,6 @@ MU_FLOOR = (0.45 + 0.35) / 2  # the cube-floor pair's friction (the mean of the 
 CD_CUBE = 2.0  # drag coefficient of a cube face-on in a shallow stream, the order of magnitude only
 
 
-def snapshot(d, t, fields):
-    """The arrays `fields` of the run's particles.h5 snapshot at time t, or None if it has none."""
-    import h5py
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        g = next((f[k] for k in f if k.startswith("step") and abs(f[k].attrs["time"] - t) < 1e-6), None)
-        return None if g is None else [g[k][:] for k in fields]
-
-
 def flow_in(d, t, window):
     """On the snapshot at t: the fluid's mean x velocity and depth (95th percentile of z) over the
     particles window(x) picks (x: the positions); None if there is no snapshot at t or fewer than
@@ -795,13 +781,6 @@ def first_loss(d):
     """The time (s) of the first removal report in a run's log, or None."""
     r = removals(d)
     return r[0][0] if r else None
-
-
-def snapshot_times(d):
-    """The times (s) of a run's particles.h5 snapshots, in order."""
-    import h5py
-    with h5py.File(os.path.join(d, "particles.h5"), "r") as f:
-        return sorted(float(f[k].attrs["time"]) for k in f if k.startswith("step"))
 
 
 def fluid_at(d, t):

@@ -25,8 +25,9 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import line_reaches, power_limit  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, Runs, body_track, canelas1_creep, canelas1_track, \
-    CANELAS_GATE, checkpoint_state, in_walls, lifted, status, summary, tipped  # noqa: E402
+from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, SIDE_MARGIN, Runs, body_track, canelas1_creep, \
+    canelas1_track, CANELAS_GATE, checkpoint_state, in_walls, lifted, open_stream, status, summary, \
+    tipped  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
@@ -65,6 +66,8 @@ G = -CASE["physics"]["gravity"][2]
 WEIGHT = MAT["density"] * SIDE ** 3 * G  # N
 BASE = SIDE * SIDE  # m^2, the cube's bottom face
 RHO0 = CASE["physics"]["rho0"]
+WATER = next(p for p in CASE["particles"] if p["type"] == "fluid_box")
+RESERVOIR = float(np.prod(np.subtract(WATER["max"], WATER["min"])))  # m^3, the water behind the gate
 MU = 0.5 * (MAT["friction"] + CASE["materials"]["floor"]["friction"])  # the cube-floor pair's (hertz_mindlin.h: the mean)
 CUBE = np.loadtxt(os.path.join(DATA, "canelas-single-cube", "cube_x.csv"), delimiter=",", skiprows=1)
 DATA_END = CUBE[:, 0].max()
@@ -202,6 +205,44 @@ if shown:
         MU))
     w("and the floor's) acts on %s of the weight." % ", ".join(
         "%.0f %%" % (100 * (1 - min(1.0, v["film"] / WEIGHT))) for v in shown.values()))
+    w()
+
+# The stream that meets the cube, where the cube does not back it up: how
+# deep it is in particles, and how far off the floor its lowest ones ride
+# (a DBC floor that starts dry holds the water off: the choices page's cushion).
+streams = {dp: open_stream(v["d"], SLIDE, archive=ARCHIVE) for dp, v in shown.items()}
+streams = {dp: np.array(r) for dp, r in streams.items() if r}
+STANDOFF_SHARE = 0.1  # the stand-off's share of the depth the sentence below asks for
+if streams:
+    w("*The stream that meets the cube* (%g-%g m upstream of the cube's upstream face, past the water it" % OPEN_STREAM)
+    w("backs up, across the channel less %g m at each side wall; means over the snapshots within t = %g-%g s)." % (
+        SIDE_MARGIN, SLIDE[0], SLIDE[1]))
+    w("*Depth*: the water's volume over the window's area (a stand-off counts as no water); *lowest*: the")
+    w("height of its lowest particle's centre above the floor; Ritter's ideal stream (H = 0.4 m, a dry")
+    w("frictionless bed) at the window's middle:")
+    w()
+    w("| dp (m) | snapshots | depth (m) | depth (dp) | lowest (mm) | lowest (dp) | speed (m/s) "
+      "| Ritter's depth (m) | Ritter's speed (m/s) | depth / Ritter's | speed / Ritter's |")
+    w("|" + "---|" * 11)
+    for dp, r in streams.items():
+        t, dep, low, u, ur, hr = r.T
+        f = float(dp)
+        w("| %s%s | %d (%.2f-%.2f s) | %.4f | %.1f | %.1f | %.2f | %.2f | %.4f | %.2f | %.2f | %.2f |" % (
+            dp, tag(dp), len(t), t[0], t[-1], dep.mean(), dep.mean() / f, 1e3 * low.mean(), low.mean() / f,
+            u.mean(), hr.mean(), ur.mean(), dep.mean() / hr.mean(), u.mean() / ur.mean()))
+    w()
+    lows = [r[:, 2].mean() / float(dp) for dp, r in streams.items()]
+    deps = [r[:, 1].mean() for r in streams.values()]
+    layers = [r[:, 1].mean() / float(dp) for dp, r in streams.items()]
+    fine_dp = STANDOFF_SHARE * np.mean(deps) / np.mean(lows)
+    w("At every dp the water's lowest particles ride %.1f-%.1f dp above the floor, and the stream is" % (
+        min(lows), max(lows)))
+    w("%.1f-%.1f dp deep: a sheet of a few particles, held off the floor by a stand-off of the order" % (
+        min(layers), max(layers)))
+    w("of its own depth, meets the cube and fills the film's rim. The stand-off goes as dp: for it to")
+    w("be %.0f %% of the stream's depth (%.3f m) dp would be %.1f mm, some %.0f million particles in" % (
+        100 * STANDOFF_SHARE, np.mean(deps), 1e3 * fine_dp, RESERVOIR / fine_dp ** 3 / 1e6))
+    w("the reservoir alone.")
     w()
 
 # The data's first points (the data section): the cube has moved some 33 mm
