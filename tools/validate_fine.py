@@ -174,6 +174,18 @@ if missing:
         "target" % ", ".join("dp %s m" % dp for dp in partial) if partial else ""))
     w()
 
+# The question the page opens with: which reading of the choices page's
+# three figures the finer runs follow (finished ones only).
+finer = [dp for dp in DPS if dp in done and float(dp) < min(float(k) for k in CHOICES_RMS) - 1e-12]
+if finer:
+    line = np.polyfit([float(k) for k in CHOICES_RMS], list(CHOICES_RMS.values()), 1)
+    e_inf, p = CHOICES_LIMIT
+    c = (CHOICES_RMS["0.02"] - e_inf) / 0.02 ** p  # e = e_inf + c dp^p through the three
+    w("Finer than the choices page: %s." % "; ".join(
+        "at dp %s m the line through its three figures gives %.4f m, the power law %.4f m, the run %.4f m" % (
+            dp, np.polyval(line, float(dp)), e_inf + c * float(dp) ** p, done[dp]["rms"]) for dp in finer))
+    w()
+
 same = [dp for dp in done if dp in CHOICES_RMS and abs(done[dp]["rms"] - CHOICES_RMS[dp]) < 5e-5]
 differ = [dp for dp in done if dp in CHOICES_RMS and dp not in same]
 if same or differ:
