@@ -25,8 +25,9 @@ static const sd_option sph_eos_options[] = {
       "", SD_OPT_BOOL, offsetof(sph_eos, clamp), 1, 0, 1, 0, NULL, {0}},
     {"hydrostatic", "start fluid and walls at the hydrostatic density of a column at rest", "",
       SD_OPT_BOOL, offsetof(sph_eos, hydrostatic), 0, 0, 1, 0, NULL, {0}},
-    {"hydrostatic_walls", "with hydrostatic: walls start at the density of the water beside them; "
-      "false: at rho0 (DualSPHysics' way, better with a single wall layer)", "", SD_OPT_BOOL,
+    {"hydrostatic_walls", "with hydrostatic: walls below the surface height start at the hydrostatic density "
+      "of their depth, dry ones too (a floor past a gate); false: at rho0 (DualSPHysics' way, better with a "
+      "single wall layer)", "", SD_OPT_BOOL,
       offsetof(sph_eos, hydrostatic_walls), 1, 0, 1, 0, NULL, {0}},
     {"surface_z",
       "free-surface height for the hydrostatic start; below -1e9: the top of the fluid (highest particle + dp/2)",
