@@ -9,7 +9,7 @@ docs/validation/fine.md and its plots in docs/img/.
 FINE_DPS (default "0.04 0.03 0.02 0.015"): the resolutions; at 0.02 m a run
 is about 40 minutes on 2 cores, at 0.015 m about 2 hours (both checkpointed
 every 600 s: REUSE=1 goes on from the checkpoint). FORCE_DPS (default
-"0.04", minutes a run): the same settings with the fluid's load on the cube
+"0.04 0.03", minutes a run): the same settings with the fluid's load on the cube
 probed (probe.body_force) every millisecond, for what holds the cube back.
 REUSE as in
 tools/runs.py; finished runs are archived in docs/runs/fine/ (summary,
@@ -31,7 +31,7 @@ from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, SIDE_MARGIN, Ru
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
-FORCE_DPS = os.environ.get("FORCE_DPS", "0.04").split()
+FORCE_DPS = os.environ.get("FORCE_DPS", "0.04 0.03").split()
 ARCHIVE = os.path.join("docs", "runs", "fine")
 CHECKPOINTED = 0.02  # m: runs at this dp or finer are checkpointed (an hour or more each)
 doc = Fragment()
