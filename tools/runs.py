@@ -347,20 +347,21 @@ def open_stream(d, span, archive=None):
         dp, rho0 = summary(d_)["dp"], 1000.0  # the canelas cases' rho0
         bt, bx = body_track(d_, "x")
         lo, hi = (float(c.split(",")[1]) for c in CANELAS_TANK)  # the tank's side walls' y (floor at z = 0)
+        y0, y1 = lo + SIDE_MARGIN, hi - SIDE_MARGIN
         rows = []
-        for t in snapshot_times(d_):
-            if not span[0] - 1e-9 <= t <= span[1] + 1e-9:
-                continue
-            kind, x, v, rho = snapshot(d_, t, ("kind", "position", "velocity", "density"))
-            face = float(np.interp(t, bt, bx)) - CANELAS_CUBE_SIDE / 2
-            x0, x1 = face - OPEN_STREAM[1], face - OPEN_STREAM[0]
-            y0, y1 = lo + SIDE_MARGIN, hi - SIDE_MARGIN
-            m = (kind == 0) & (x[:, 0] > x0) & (x[:, 0] < x1) & (x[:, 1] > y0) & (x[:, 1] < y1)
-            if m.sum() < 10:
-                continue
-            ur, hr = ritter((0.5 * (x0 + x1) - CANELAS_GATE) / t)
-            rows.append([t, float((rho0 * dp ** 3 / rho[m]).sum() / ((x1 - x0) * (y1 - y0))),
-                         float(x[m, 2].min()), float(v[m, 0].mean()), ur, hr])
+        with h5py.File(os.path.join(d_, "particles.h5"), "r") as f:  # one pass, a snapshot at a time
+            for t, k in sorted((float(f[k].attrs["time"]), k) for k in f if k.startswith("step")):
+                if not span[0] - 1e-9 <= t <= span[1] + 1e-9:
+                    continue
+                kind, x, v, rho = (f[k][a][:] for a in ("kind", "position", "velocity", "density"))
+                face = float(np.interp(t, bt, bx)) - CANELAS_CUBE_SIDE / 2
+                x0, x1 = face - OPEN_STREAM[1], face - OPEN_STREAM[0]
+                m = (kind == 0) & (x[:, 0] > x0) & (x[:, 0] < x1) & (x[:, 1] > y0) & (x[:, 1] < y1)
+                if m.sum() < 10:
+                    continue
+                ur, hr = ritter((0.5 * (x0 + x1) - CANELAS_GATE) / t)
+                rows.append([t, float((rho0 * dp ** 3 / rho[m]).sum() / ((x1 - x0) * (y1 - y0))),
+                             float(x[m, 2].min()), float(v[m, 0].mean()), ur, hr])
         return rows or None
     return measured_once(d, archive, "open stream %g-%g m, %g-%g s" % (OPEN_STREAM + tuple(span)), measure)
 

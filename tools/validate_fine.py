@@ -176,11 +176,12 @@ if missing:
 
 # The question the page opens with: which reading of the choices page's
 # three figures the finer runs follow (finished ones only).
-finer = [dp for dp in DPS if dp in done and float(dp) < min(float(k) for k in CHOICES_RMS) - 1e-12]
+CHOICES_FINEST = min(CHOICES_RMS, key=float)
+finer = [dp for dp in DPS if dp in done and float(dp) < float(CHOICES_FINEST) - 1e-12]
 if finer:
     line = np.polyfit([float(k) for k in CHOICES_RMS], list(CHOICES_RMS.values()), 1)
     e_inf, p = CHOICES_LIMIT
-    c = (CHOICES_RMS["0.02"] - e_inf) / 0.02 ** p  # e = e_inf + c dp^p through the three
+    c = (CHOICES_RMS[CHOICES_FINEST] - e_inf) / float(CHOICES_FINEST) ** p  # e = e_inf + c dp^p through the three
     w("Finer than the choices page: %s." % "; ".join(
         "at dp %s m the line through its three figures gives %.4f m, the power law %.4f m, the run %.4f m" % (
             dp, np.polyval(line, float(dp)), e_inf + c * float(dp) ** p, done[dp]["rms"]) for dp in finer))
@@ -337,9 +338,9 @@ for dp in FORCE_DPS:
         dv = [B["v" + a][tb[1]] - B["v" + a][tb[0]] for a in "xz"]
         sel = (P["t"] > t0 + 1e-9) & (P["t"] <= t1 + 1e-9)
         fx, fz, film = P["fx"][sel].mean(), P["fz"][sel].mean(), np.nan_to_num(P["film"][sel]).mean()
-        cx = M * dv[0] / FORCE_WINDOW - fx
-        cz = M * dv[1] / FORCE_WINDOW - fz + M * G
-        rows.append((t0, t1, M * dv[0] / FORCE_WINDOW, fx, cx, fz, film, cz, np.interp(t0, B["t"], B["vx"]),
+        max_, maz = (M * v / FORCE_WINDOW for v in dv)  # the cube's momentum change, N
+        cx, cz = max_ - fx, maz - fz + M * G
+        rows.append((t0, t1, max_, fx, cx, fz, film, cz, np.interp(t0, B["t"], B["vx"]),
                      B["z"][tb[0]:tb[1] + 1].max() - B["z"][0]))
     force_rows[dp] = rows
 if force_rows:
