@@ -293,3 +293,20 @@ int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
   }
   return SD_OK;
 }
+
+int sd_geom_unfilled(const sd_geom *g, int n, int dim, const double p[3]) {
+  for (int e = 0; e < n; e++) {
+    int in = 1; /* p strictly inside entry e's box */
+    for (int d = 0; d < 3; d++) {
+      if (dim == 2 && d == 1)
+        continue;
+      const int open = d == 2 && g[e].type == SD_GEOM_TANK && g[e].open_top;
+      in &= p[d] > g[e].min[d] && (open || p[d] < g[e].max[d]);
+    }
+    /* a tank holds its fluid inside it; an obstacle or a fluid box is
+     * either solid or already full there */
+    if (in != (g[e].type == SD_GEOM_TANK))
+      return 0;
+  }
+  return 1;
+}

@@ -20,6 +20,8 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "grid.h"
+
 #if defined(__AVX512F__) && defined(__AVX512VL__)
 #include <immintrin.h>
 #define SD_NEAR_AVX512 1
@@ -99,5 +101,42 @@ sd_near_filter(const double *restrict x, const double *restrict y,
   return sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, j0, nc, off, r2);
 #endif
 }
+
+/**
+ * Run the statements __VA_ARGS__ for every fluid particle within
+ * sqrt(R2MAX) of the point P (double[3]) in the grid G, whose store has
+ * the coordinate arrays XS (double *const[3]): the cells of P's rows,
+ * each cell's fluid filtered a chunk at a time.  The statements see J
+ * (size_t, the particle's index) and R2 (double, its squared distance).
+ * The gathering loop of a stage that sums the fluid round a point which
+ * is no particle of the pair (a wall particle, a ghost node).
+ */
+#define SD_FOR_FLUID_NEAR(G, XS, P, R2MAX, J, R2, ...)                         \
+  do {                                                                         \
+    size_t sd_rf_[SD_GRID_MAX_ROWS], sd_rl_[SD_GRID_MAX_ROWS];                 \
+    const int sd_nr_ =                                                         \
+        sd_grid_rows((G), sd_grid_cell_of_point((G), (P)), sd_rf_, sd_rl_);    \
+    for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++)                               \
+      for (size_t sd_c_ = sd_rf_[sd_q_]; sd_c_ <= sd_rl_[sd_q_]; sd_c_++) {    \
+        const size_t sd_j0_ = sd_grid_begin((G), sd_c_),                       \
+                     sd_j1_ = sd_grid_fluid_end((G), sd_c_);                   \
+        for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_;                          \
+             sd_jc_ += SD_NEAR_CHUNK) {                                        \
+          int32_t sd_off_[SD_NEAR_CAP];                                        \
+          double sd_r2_[SD_NEAR_CAP];                                          \
+          const int sd_nh_ = sd_near_filter(                                   \
+              (XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1], (P)[2], (R2MAX),      \
+              sd_jc_,                                                          \
+              (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_          \
+                                                    : SD_NEAR_CHUNK),          \
+              sd_off_, sd_r2_);                                                \
+          for (int sd_u_ = 0; sd_u_ < sd_nh_; sd_u_++) {                       \
+            const size_t J = sd_jc_ + (size_t)sd_off_[sd_u_];                  \
+            const double R2 = sd_r2_[sd_u_];                                   \
+            __VA_ARGS__                                                        \
+          }                                                                    \
+        }                                                                      \
+      }                                                                        \
+  } while (0)
 
 #endif

@@ -88,6 +88,19 @@ int sd_sim_rates_index(const sd_sim *sim, const char *name, const void *priv) {
   return -1;
 }
 
+int sd_sim_rates_order(const sd_sim *sim, const void *priv, const char *other,
+                       int before, const char *why, sd_error *err) {
+  const int me = sd_sim_rates_index(sim, NULL, priv),
+            it = sd_sim_rates_index(sim, other, priv);
+  if (it >= 0 && me >= 0 && (before ? me < it : me > it))
+    return SD_OK;
+  const sd_instance *in = me >= 0 ? &sim->pipe[SD_PHASE_RATES][me] : NULL;
+  return sd_error_set(err, SD_ERR_INPUT,
+                      "%s: %s must come %s %s in pipeline.rates (%s)",
+                      in ? in->path : "", in ? in->stage->name : "?",
+                      before ? "before" : "after", other, why);
+}
+
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...) {
   if (sim->err.code)
     return sim->err.code;

@@ -143,6 +143,13 @@ const char *sd_sim_instance_path(const sd_sim *sim, const void *priv);
  *  must run before or after another. */
 int sd_sim_rates_index(const sd_sim *sim, const char *name, const void *priv);
 
+/** SD_OK if the instance owning priv comes before (before = 1) or after
+ *  (before = 0) the first stage called other in pipeline.rates, and other
+ *  is there; else an SD_ERR_INPUT error "PATH: STAGE must come before|after
+ *  OTHER in pipeline.rates (WHY)". */
+int sd_sim_rates_order(const sd_sim *sim, const void *priv, const char *other,
+                       int before, const char *why, sd_error *err);
+
 /** Record a failure during run(); returns code. */
 int sd_sim_fail(sd_sim *sim, int code, const char *fmt, ...)
     __attribute__((format(printf, 3, 4)));

@@ -199,31 +199,42 @@ PYEOF
 echo "== the fluid: a coarse tank at rest and a coarse dam break"
 # Hydrostatic criteria of the fluid issue (interior layer pressure within 2%
 # of rho0 g H, surface within dp, nothing through the walls, KE/(m g H) <
-# 1e-4), on a 2D tank 20 particles deep, 1 s.
-run "fluid/hydrostatic2d run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --out "$TMP/hs" --quiet
-run "fluid/hydrostatic2d criteria" "$PY" - "$TMP/hs" <<'PYEOF'
+# 1e-4), on a 2D tank 20 particles deep, 1 s.  at_rest DIR [ARGS...]: run
+# DIR meets them at t = 1 s (ARGS to tools/check_hydrostatic.py).
+at_rest() {
+  "$PY" - "$@" <<'PYEOF'
 import json, subprocess, sys
-r = json.loads(subprocess.check_output(["/usr/bin/python3", "tools/check_hydrostatic.py", sys.argv[1], "cases/hydrostatic2d.json"]))
-assert r["p_layer_err"] < 0.02, r
-assert r["surface_err"] < 1.0, r
-assert r["escaped"] == 0, r
-assert r["ke_ratio"] < 1e-4, r
-PYEOF
-
-# Moving walls (boundary.motion): the same tank carried at 0.5 m/s with its
-# water must meet the same criteria in its own frame (walls given the wrong
-# velocity blow this up within 0.2 s); a sine law places the walls exactly.
-MOVE="--set dp=0.02 --set time.end=1 --set domain.max=[1.4,0,0.8] --set particles[1].velocity=[0.5,0,0]"
-run "boundary/moving tank run" "$SD" run cases/hydrostatic2d.json $MOVE --set 'pipeline.after_step=[{"stage":"boundary.motion","target":"tank","velocity":[0.5,0,0]}]' --out "$TMP/mt" --quiet
-run "boundary/moving tank at rest in its frame" "$PY" - "$TMP/mt" <<'PYEOF'
-import json, subprocess, sys
-r = json.loads(subprocess.check_output(["/usr/bin/python3", "tools/check_hydrostatic.py", sys.argv[1], "cases/hydrostatic2d.json", "--frame-velocity", "0.5,0,0"]))
+r = json.loads(subprocess.check_output(["/usr/bin/python3", "tools/check_hydrostatic.py", sys.argv[1],
+                                        "cases/hydrostatic2d.json"] + sys.argv[2:]))
 assert r["t"] == 1.0, r
 assert r["p_layer_err"] < 0.02, r
 assert r["surface_err"] < 1.0, r
 assert r["escaped"] == 0, r
 assert r["ke_ratio"] < 1e-4, r
 PYEOF
+}
+run "fluid/hydrostatic2d run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --out "$TMP/hs" --quiet
+run "fluid/hydrostatic2d criteria" at_rest "$TMP/hs"
+
+# Walls by summation (boundary.dry_walls): the tank at rest meets the same
+# criteria (the stage's sums: tests/unit/test_dry_walls.c).  No penetration
+# (boundary.no_penetration) touches nothing the walls hold: the same bytes.
+DRY="pipeline.rates=[\"gravity\",{\"stage\":\"boundary.dry_walls\",\"kernel\":\"cubic\"},{\"stage\":\"sph.eos\",\"hydrostatic\":true},{\"stage\":\"sph.forces\",\"kernel\":\"cubic\",\"alpha\":0.1,\"diffusion\":\"fourtakas\",\"delta\":0.1}]"
+run "boundary/dry walls: tank run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY" --out "$TMP/hsd" --quiet
+run "boundary/dry walls: tank at rest" at_rest "$TMP/hsd"
+# The reference R_b is state (checkpointed, not recomputed on a restart).
+run "boundary/dry walls: stop at step 300" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY" --out "$TMP/hsr" --quiet --max-steps 300
+run "boundary/dry walls: continue" "$SD" run --restart "$TMP/hsr/checkpoint.h5" --out "$TMP/hsr" --quiet
+run "boundary/dry walls: restart, probes.csv equal" cmp "$TMP/hsd/probes.csv" "$TMP/hsr/probes.csv"
+run "boundary/no_penetration: tank run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set 'pipeline.after_step=["boundary.no_penetration"]' --out "$TMP/hsn" --quiet
+run "boundary/no_penetration: nothing crossed, nothing changed" cmp "$TMP/hs/probes.csv" "$TMP/hsn/probes.csv"
+
+# Moving walls (boundary.motion): the same tank carried at 0.5 m/s with its
+# water must meet the same criteria in its own frame (walls given the wrong
+# velocity blow this up within 0.2 s); a sine law places the walls exactly.
+MOVE="--set dp=0.02 --set time.end=1 --set domain.max=[1.4,0,0.8] --set particles[1].velocity=[0.5,0,0]"
+run "boundary/moving tank run" "$SD" run cases/hydrostatic2d.json $MOVE --set 'pipeline.after_step=[{"stage":"boundary.motion","target":"tank","velocity":[0.5,0,0]}]' --out "$TMP/mt" --quiet
+run "boundary/moving tank at rest in its frame" at_rest "$TMP/mt" --frame-velocity 0.5,0,0
 run "boundary/sine motion run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=0.35 --set 'pipeline.after_step=[{"stage":"boundary.motion","target":"tank","law":"sine","amplitude":[0.01,0,0.004],"period":0.5,"phase_deg":30,"start":0.05}]' --out "$TMP/ms" --quiet
 run "boundary/sine motion law" "$PY" - "$TMP/ms" <<'PYEOF'
 import sys

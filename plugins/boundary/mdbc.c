@@ -144,20 +144,22 @@ static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
                         "the bodies boundary particles (add "
                         "fsi.boundary_particles, or set \"on\": \"walls\")",
                         sd_sim_instance_path(sim, priv));
-  const int me = sd_sim_rates_index(sim, NULL, priv),
-            eos = sd_sim_rates_index(sim, "sph.eos", priv);
-  if (eos < 0 || eos < me)
-    return sd_error_set(err, SD_ERR_INPUT,
-                        "%s: boundary.mdbc must come before sph.eos in "
-                        "pipeline.rates (it sets the densities sph.eos turns "
-                        "into pressures)",
-                        sd_sim_instance_path(sim, priv));
+  if (sd_sim_rates_order(sim, priv, "sph.eos", 1,
+                         "it sets the densities sph.eos turns into pressures",
+                         err) != SD_OK)
+    return SD_ERR_INPUT;
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
   s->f_ghost = -1;
   s->f_wall_ghost = -1;
   if (s->on == ON_BODIES)
     return SD_OK;
+  if ((sim->density_by_stage >> SD_KIND_WALL) & 1u)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s: boundary.mdbc on the walls: another stage "
+                        "before it sets the walls' density (boundary.dry_walls "
+                        "or a second boundary.mdbc): one of them",
+                        sd_sim_instance_path(sim, priv));
   /* every wall particle's density is set here before each use: sph.forces
    * need not sum its continuity (eq. 2.3), which this would overwrite */
   sim->density_by_stage |= 1u << SD_KIND_WALL;
@@ -217,40 +219,26 @@ ghost_density(const sd_sim *sim, const mdbc *s, const int KT,
   const double *restrict m = sd_f64(P, SD_MASS, 0);
   const double X[3] = {xb[0] + n[0], xb[1] + n[1], xb[2] + n[2]};
   double A[4][4] = {{0}}, rhs[4] = {0};
-  size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
-  const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
   const double ih = 1.0 / k->h, ih2 = ih * ih;
-  for (int q = 0; q < nr; q++)
-    for (size_t c = rf[q]; c <= rl[q]; c++) {
-      /* the cell's fluid, filtered first (core/grid_filter.h) */
-      const size_t j0 = sd_grid_begin(g, c), j1 = sd_grid_fluid_end(g, c);
-      for (size_t jc = j0; jc < j1; jc += SD_NEAR_CHUNK) {
-        int32_t off[SD_NEAR_CAP];
-        double r2l[SD_NEAR_CAP];
-        const int nh = sd_near_filter(
-            x[0], x[1], x[2], X[0], X[1], X[2], r2max, jc,
-            (int)(j1 - jc < SD_NEAR_CHUNK ? j1 - jc : SD_NEAR_CHUNK), off, r2l);
-        for (int u = 0; u < nh; u++) {
-          const size_t j = jc + (size_t)off[u];
-          const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
-          const double q_ = sqrt(r2l[u]) * ih;
-          const double W = sd_kernel_w_t(KT, k->alpha, q_);
-          /* grad_g W = F (x_g - x_j) */
-          const double F = sd_kernel_f_t(KT, k->alpha, ih2, q_);
-          const double V = vol[j];
-          const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
-          A[0][0] += V * W;
-          rhs[0] += m[j] * W;
-          for (int a = 0; a < 3; a++) {
-            A[0][1 + a] += V * d[a] * W;
-            A[1 + a][0] += V * gw[a];
-            rhs[1 + a] += m[j] * gw[a];
-            for (int b = 0; b < 3; b++)
-              A[1 + a][1 + b] += V * gw[a] * d[b];
-          }
-        }
-      }
+  /* the fluid round the ghost node, filtered first (core/grid_filter.h) */
+  SD_FOR_FLUID_NEAR(g, x, X, r2max, j, r2, {
+    const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
+    const double q_ = sqrt(r2) * ih;
+    const double W = sd_kernel_w_t(KT, k->alpha, q_);
+    /* grad_g W = F (x_g - x_j) */
+    const double F = sd_kernel_f_t(KT, k->alpha, ih2, q_);
+    const double V = vol[j];
+    const double gw[3] = {-F * d[0], -F * d[1], -F * d[2]};
+    A[0][0] += V * W;
+    rhs[0] += m[j] * W;
+    for (int a = 0; a < 3; a++) {
+      A[0][1 + a] += V * d[a] * W;
+      A[1 + a][0] += V * gw[a];
+      rhs[1 + a] += m[j] * gw[a];
+      for (int b = 0; b < 3; b++)
+        A[1 + a][1 + b] += V * gw[a] * d[b];
     }
+  });
   const double shepard_w = A[0][0], shepard = rhs[0];
   /* the unknowns rho_g and its gradient's components along the axes the
    * case has: x, z in 2D (the y row and column are all zero there) */

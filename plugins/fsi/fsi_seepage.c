@@ -135,12 +135,9 @@ static int seep_init(sd_sim *sim, void *priv, sd_error *err) {
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s: fsi.seepage: the case has no \"bodies\"", path);
   /* The rim's pressure is the fluid's of this evaluation: sph.eos first. */
-  const int eos = sd_sim_rates_index(sim, "sph.eos", priv);
-  if (eos < 0 || eos > sd_sim_rates_index(sim, NULL, priv))
-    return sd_error_set(err, SD_ERR_INPUT,
-                        "%s: fsi.seepage must come after sph.eos in "
-                        "pipeline.rates (it reads the fluid's pressure)",
-                        path);
+  if (sd_sim_rates_order(sim, priv, "sph.eos", 0,
+                         "it reads the fluid's pressure", err) != SD_OK)
+    return SD_ERR_INPUT;
   sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
   sd_sim_need_radius(sim, s->k.support);
   if (s->rim_offset == 0)

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "case.h"
+#include "geometry.h"
 #include "sim.h"
 #include "test_util.h"
 
@@ -161,6 +162,33 @@ static void ghosts_mirror_through_faces_edges_corners(void **state) {
   assert_true(off[0] == 0 && off[1] == 0 && off[2] == 0);
 }
 
+/* Where fluid could be but none was placed: inside the tank (above it when
+ * open), outside the fluid box and the obstacle; 2D ignores y. */
+static void unfilled_regions(void **state) {
+  (void)state;
+  sd_geom g[3] = {
+      {.type = SD_GEOM_TANK, .min = {0, 0, 0}, .max = {1, 1, 1}, .open_top = 1},
+      {.type = SD_GEOM_FLUID_BOX, .min = {0, 0, 0}, .max = {0.5, 1, 0.4}},
+      {.type = SD_GEOM_BOX_OBSTACLE,
+       .min = {0.7, 0.2, 0},
+       .max = {0.8, 0.4, 0.1}},
+  };
+  const double empty[3] = {0.6, 0.5, 0.5}, water[3] = {0.2, 0.5, 0.2},
+               solid[3] = {0.75, 0.3, 0.05}, beside[3] = {0.75, 0.6, 0.05},
+               wall[3] = {0.5, 0.5, -0.01}, above[3] = {0.5, 0.5, 1.3},
+               off_y[3] = {0.6, 7.0, 0.5};
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, empty), 1);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, water), 0);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, solid), 0);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, beside), 1);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, wall), 0);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, above), 1);
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, off_y), 0);
+  assert_int_equal(sd_geom_unfilled(g, 3, 2, off_y), 1);
+  g[0].open_top = 0;
+  assert_int_equal(sd_geom_unfilled(g, 3, 3, above), 0);
+}
+
 int main(void) {
   sd_test_trap_fp();
   const struct CMUnitTest tests[] = {
@@ -168,6 +196,7 @@ int main(void) {
       cmocka_unit_test(counts_2d_and_wall_spacing),
       cmocka_unit_test(overlaps_and_domain_are_refused),
       cmocka_unit_test(ghosts_mirror_through_faces_edges_corners),
+      cmocka_unit_test(unfilled_regions),
   };
   return cmocka_run_group_tests_name("geometry", tests, NULL, NULL);
 }
