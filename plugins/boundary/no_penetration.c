@@ -15,16 +15,18 @@
  * v.n >= 0 at it can be imposed where the pressure failed to.
  *
  * The surface: a tank's inner box (its open top, if it has one, excluded),
- * a box obstacle's faces.  A particle behind a surface by s is put at s in
- * front of it (the mirror image), and the normal component of its
- * velocities (v, and the Verlet scheme's v^{n-1}) into the wall set to 0:
- * a perfectly inelastic impact, the tangential motion kept.  Walls moved
- * by boundary.motion are not covered (refused at init).  Fluid that never
- * crosses a surface is not touched, so a run in which the walls hold
+ * for fluid within the tank's outer box (its walls' layers round it: the
+ * fluid of another tank is not this one's), a box obstacle's faces.  A particle
+ * behind a surface by s is put at s in front of it (the mirror image), and the
+ * normal component of its velocities (v, and the Verlet scheme's v^{n-1}) into
+ * the wall set to 0: a perfectly inelastic impact, the tangential motion kept.
+ * Walls moved by boundary.motion are not covered (refused at init).  Fluid that
+ * never crosses a surface is not touched, so a run in which the walls hold
  * everything is the same with or without this stage.
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "../../core/geometry.h"
@@ -33,6 +35,7 @@
 
 typedef struct no_penetration {
   int f_vm1;       /* verlet.v_prev, or -1 */
+  double *pad;     /* per entry: its walls' thickness (tanks) */
   long mirrored;   /* particles put back over the run */
   double reported; /* sim time of the last log line */
 } no_penetration;
@@ -53,7 +56,32 @@ static int no_penetration_init(sd_sim *sim, void *priv, sd_error *err) {
                             "only, and %s moves one",
                             path, sim->pipe[ph][k].path);
   s->f_vm1 = sd_particles_find(&sim->P, "verlet.v_prev");
+  if (!(s->pad = calloc((size_t)sim->ngeom + 1, sizeof *s->pad)))
+    return sd_error_set(err, SD_ERR_FAIL, "%s: out of memory", path);
+  for (int e = 0; e < sim->ngeom; e++) /* the layers as geometry.c lays them */
+    s->pad[e] =
+        sim->dp * (sim->geom[e].layers ? sim->geom[e].layers
+                                       : ceil(2.0 * sim->h / sim->dp - 1e-9));
   return SD_OK;
+}
+
+static void no_penetration_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  free(((no_penetration *)priv)->pad);
+}
+
+/* Whether x lies within tank g's outer box (grown by pad; no lid when open). */
+static inline int in_tank(const sd_geom *g, double pad, const int axes[3],
+                          const double *const x[3], size_t i) {
+  for (int q = 0; q < 3; q++) {
+    const int d = axes[q];
+    if (d < 0)
+      continue;
+    if (x[d][i] < g->min[d] - pad ||
+        (!(d == 2 && g->open_top) && x[d][i] > g->max[d] + pad))
+      return 0;
+  }
+  return 1;
 }
 
 /* Put coordinate *x on the side of `face` that `sign` (+1: x >= face) says,
@@ -89,6 +117,8 @@ static int no_penetration_run(sd_sim *sim, void *priv) {
     for (int e = 0; e < sim->ngeom; e++) {
       const sd_geom *g = &sim->geom[e];
       if (g->type == SD_GEOM_TANK) {
+        if (!in_tank(g, s->pad[e], axes, (const double *const *)x, i))
+          continue;
         for (int q = 0; q < 3; q++) {
           const int d = axes[q];
           if (d < 0)
@@ -140,4 +170,5 @@ const sd_stage sd_stage_boundary_no_penetration = {
     .phases = 1u << SD_PHASE_AFTER_STEP,
     .init = no_penetration_init,
     .run = no_penetration_run,
+    .uninit = no_penetration_uninit,
 };

@@ -4,7 +4,8 @@
  * behind a tank's faces or inside a box obstacle is mirrored back and
  * loses its velocity into the wall (both Verlet levels), its other
  * components kept; fluid in front of every surface, wall particles and an
- * open top are left alone; 2D ignores y; moving walls are refused.
+ * open top are left alone; a tank's faces act on its own fluid only; 2D
+ * ignores y; moving walls are refused.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -17,7 +18,7 @@
 
 typedef struct scene {
   sd_sim sim;
-  sd_geom geom[2];
+  sd_geom geom[3];
   sd_instance after[2];
   const sd_stage *st;
   void *priv;
@@ -31,6 +32,7 @@ static void build(scene *S, int dim, int open_top, int obstacle, size_t n) {
   sd_sim *sim = &S->sim;
   sim->dim = dim;
   sim->dp = 0.02;
+  sim->h = 1.7320508075688772 * sim->dp; /* walls 4 layers thick */
   sd_particles_init(&sim->P);
   S->f_vm1 = sd_particles_add_field(&sim->P, "verlet.v_prev", SD_F64, 3, 0);
   assert_true(S->f_vm1 >= 0);
@@ -83,6 +85,7 @@ static void expect(const scene *S, size_t i, const double x[3],
 }
 
 static void done(scene *S) {
+  S->st->uninit(&S->sim, S->priv);
   sd_particles_free(&S->sim.P);
   free(S->priv);
 }
@@ -143,6 +146,30 @@ static void obstacle_nearest_face(void **state) {
   done(&S);
 }
 
+/* A second tank [2,3] x [0,0.5] x [0,1]: each tank keeps its own fluid; the
+ * other's faces do not reach it. */
+static void two_tanks(void **state) {
+  (void)state;
+  scene S;
+  build(&S, 3, 0, 0, 3);
+  S.geom[2] = S.geom[0];
+  S.geom[2].min[0] = 2;
+  S.geom[2].max[0] = 3;
+  S.sim.geom = (sd_geom[]){S.geom[0], S.geom[2]};
+  S.sim.ngeom = 2;
+  put(&S, 0, 0.5, 0.25, 0.3, 0, 0, -5);   /* in the first: untouched */
+  put(&S, 1, 2.5, 0.25, -0.01, 0, 0, -2); /* under the second's floor */
+  put(&S, 2, 1.5, 0.25, 0.5, 1, 0, 0);    /* between them, in neither */
+  run(&S);
+  expect(&S, 0, (double[3]){0.5, 0.25, 0.3}, (double[3]){0, 0, -5},
+         (double[3]){0, 0, -7.5});
+  expect(&S, 1, (double[3]){2.5, 0.25, 0.01}, (double[3]){0, 0, 0},
+         (double[3]){0, 0, 0});
+  expect(&S, 2, (double[3]){1.5, 0.25, 0.5}, (double[3]){1, 0, 0},
+         (double[3]){1.5, 0, 0});
+  done(&S);
+}
+
 static void moving_walls_refused(void **state) {
   (void)state;
   scene S;
@@ -163,6 +190,7 @@ int main(void) {
       cmocka_unit_test(tank_faces),
       cmocka_unit_test(open_top_and_2d),
       cmocka_unit_test(obstacle_nearest_face),
+      cmocka_unit_test(two_tanks),
       cmocka_unit_test(moving_walls_refused),
   };
   return cmocka_run_group_tests(tests, NULL, NULL);
