@@ -295,6 +295,7 @@ int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
 }
 
 int sd_geom_unfilled(const sd_geom *g, int n, int dim, const double p[3]) {
+  int tanks = 0, in_a_tank = 0;
   for (int e = 0; e < n; e++) {
     int in = 1; /* p strictly inside entry e's box */
     for (int d = 0; d < 3; d++) {
@@ -303,10 +304,12 @@ int sd_geom_unfilled(const sd_geom *g, int n, int dim, const double p[3]) {
       const int open = d == 2 && g[e].type == SD_GEOM_TANK && g[e].open_top;
       in &= p[d] > g[e].min[d] && (open || p[d] < g[e].max[d]);
     }
-    /* a tank holds its fluid inside it; an obstacle or a fluid box is
-     * either solid or already full there */
-    if (in != (g[e].type == SD_GEOM_TANK))
+    if (g[e].type == SD_GEOM_TANK) {
+      tanks++;
+      in_a_tank |= in;
+    } else if (in) /* an obstacle is solid there, a fluid box full */
       return 0;
   }
-  return 1;
+  /* a tank holds its fluid inside it: with tanks, only inside one */
+  return !tanks || in_a_tank;
 }

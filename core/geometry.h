@@ -79,9 +79,9 @@ void sd_geom_ghost(const sd_geom *g, int dim, const double p[3], double off[3]);
 
 /**
  * Whether point p lies where the fluid could go but none was placed at the
- * start: inside every tank of the n entries g (above its top when it has
- * none), outside every box obstacle and outside every fluid box.  In 2D
- * (dim 2) the y axis is left out.
+ * start: inside one of the tanks of the n entries g, if there are any
+ * (above its top too when it has none), and outside every box obstacle
+ * and every fluid box.  In 2D (dim 2) the y axis is left out.
  */
 int sd_geom_unfilled(const sd_geom *g, int n, int dim, const double p[3]);
 

@@ -187,6 +187,18 @@ static void unfilled_regions(void **state) {
   assert_int_equal(sd_geom_unfilled(g, 3, 2, off_y), 1);
   g[0].open_top = 0;
   assert_int_equal(sd_geom_unfilled(g, 3, 3, above), 0);
+  /* a second tank beside the first: inside either is room for fluid */
+  sd_geom two[4] = {g[0], g[1], g[2], g[0]};
+  two[3].min[0] = 2;
+  two[3].max[0] = 3;
+  const double second[3] = {2.5, 0.5, 0.5}, between[3] = {1.5, 0.5, 0.5};
+  assert_int_equal(sd_geom_unfilled(two, 4, 3, empty), 1);
+  assert_int_equal(sd_geom_unfilled(two, 4, 3, second), 1);
+  assert_int_equal(sd_geom_unfilled(two, 4, 3, between), 0);
+  assert_int_equal(sd_geom_unfilled(two, 4, 3, water), 0);
+  /* no tank: anywhere outside the obstacle and the fluid box */
+  assert_int_equal(sd_geom_unfilled(g + 1, 2, 3, between), 1);
+  assert_int_equal(sd_geom_unfilled(g + 1, 2, 3, solid), 0);
 }
 
 int main(void) {
