@@ -18,6 +18,7 @@ fresh checkout.
 """
 import json
 import os
+import re
 import sys
 
 import numpy as np
@@ -32,6 +33,8 @@ from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, SIDE_MARGIN, Ru
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
 DPS = os.environ.get("FINE_DPS", "0.04 0.03 0.02 0.015").split()
 FORCE_DPS = os.environ.get("FORCE_DPS", "0.04 0.03").split()
+DRY_DPS = os.environ.get("DRY_DPS", "0.04 0.03 0.02").split()
+DRY_POTENTIAL_DPS = os.environ.get("DRY_POTENTIAL_DPS", "0.04 0.03 0.02").split()
 ARCHIVE = os.path.join("docs", "runs", "fine")
 CHECKPOINTED = 0.02  # m: runs at this dp or finer are checkpointed (an hour or more each)
 doc = Fragment()
@@ -44,6 +47,13 @@ runs = Runs(SD, OUT, doc, archive=ARCHIVE)
 SETS = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02",
         'pipeline.rates[5]={"stage":"fsi.seepage","name":"film"}', "pipeline.rates[3].visc_boundary=0",
         "pipeline.rates[1]=null", "time.end=1.6"]
+# The same over walls by summation: the tank's density by boundary.dry_walls
+# instead of DBC's continuity (the stand-off off a dry floor gone), and
+# boundary.no_penetration after each step for the spray that passes a wall
+# all the same. Runs at dp <= DRY_CHECKPOINTED are checkpointed.
+SETS_DRY = SETS[:4] + ['pipeline.rates[1]={"stage":"boundary.dry_walls","kernel":"cubic"}', "time.end=1.6",
+                       "pipeline.after_step[1]=boundary.no_penetration"]
+DRY_CHECKPOINTED = 0.03
 # The force runs: the fluid's load on the cube along x and z probed beside the
 # film, the probes and out.probes every FORCE_EVERY (the clock lands on each,
 # a few steps apart), the rest of the case's outputs as they are.
@@ -93,6 +103,20 @@ def slide_speed(d):
     t, x = body_track(d, "x")
     sel = (t >= SLIDE[0]) & (t <= SLIDE[1])
     return float(np.polyfit(t[sel], x[sel], 1)[0]) if sel.sum() > 2 else None
+
+
+def stream_table(streams, tag):
+    """The table of open_stream's figures, a row per dp (means over the snapshots)."""
+    w("| dp (m) | snapshots | depth (m) | depth (dp) | lowest (mm) | lowest (dp) | speed (m/s) "
+      "| Ritter's depth (m) | Ritter's speed (m/s) | depth / Ritter's | speed / Ritter's |")
+    w("|" + "---|" * 11)
+    for dp, r in streams.items():
+        t, dep, low, u, ur, hr = r.T
+        f = float(dp)
+        w("| %s%s | %d (%.2f-%.2f s) | %.4f | %.1f | %.1f | %.2f | %.2f | %.4f | %.2f | %.2f | %.2f |" % (
+            dp, tag(dp), len(t), t[0], t[-1], dep.mean(), dep.mean() / f, 1e3 * low.mean(), low.mean() / f,
+            u.mean(), hr.mean(), ur.mean(), dep.mean() / hr.mean(), u.mean() / ur.mean()))
+    w()
 
 
 w("## canelas1 to a finer dp: the settings that converged best")
@@ -234,16 +258,7 @@ if streams:
     w("height of its lowest particle's centre above the floor; Ritter's ideal stream (H = 0.4 m, a dry")
     w("frictionless bed) at the window's middle:")
     w()
-    w("| dp (m) | snapshots | depth (m) | depth (dp) | lowest (mm) | lowest (dp) | speed (m/s) "
-      "| Ritter's depth (m) | Ritter's speed (m/s) | depth / Ritter's | speed / Ritter's |")
-    w("|" + "---|" * 11)
-    for dp, r in streams.items():
-        t, dep, low, u, ur, hr = r.T
-        f = float(dp)
-        w("| %s%s | %d (%.2f-%.2f s) | %.4f | %.1f | %.1f | %.2f | %.2f | %.4f | %.2f | %.2f | %.2f |" % (
-            dp, tag(dp), len(t), t[0], t[-1], dep.mean(), dep.mean() / f, 1e3 * low.mean(), low.mean() / f,
-            u.mean(), hr.mean(), ur.mean(), dep.mean() / hr.mean(), u.mean() / ur.mean()))
-    w()
+    stream_table(streams, tag)
     lows = [r[:, 2].mean() / float(dp) for dp, r in streams.items()]
     deps = [r[:, 1].mean() for r in streams.values()]
     layers = [r[:, 1].mean() / float(dp) for dp, r in streams.items()]
@@ -374,6 +389,119 @@ if force_rows:
                 np.mean([r[5] for r in late]), np.mean([r[6] for r in late]), WEIGHT))
             w("fall as it rocks or tumbles).")
             w()
+
+# Over walls by summation: the same settings with the tank's particles
+# boundary.dry_walls' (no stand-off) and boundary.no_penetration, with the
+# cube's DBC particles and with the contact potential (DRY_COUPLINGS).
+WALL_STAGES = ("boundary.dry_walls", "boundary.no_penetration")
+PUT_BACK = re.compile(r"t = ([0-9.]+) s: (\d+) fluid particles put back")
+DRY_COUPLINGS = {"dbc": ("fsi.boundary_particles (DBC)", [], DRY_DPS, "canelas1_dry_dp%s"),
+                 "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential"],
+                               DRY_POTENTIAL_DPS, "canelas1_dry_potential_dp%s")}
+dry, dry_dirs = {}, {}  # (coupling, dp) -> figures, run folder
+for key, (label, more, dps, name) in DRY_COUPLINGS.items():
+    for dp in dps:
+        extra = ["--checkpoint-every", "600"] if float(dp) <= DRY_CHECKPOINTED + 1e-12 else []
+        d = runs.run("canelas1", name % dp, ["dp=%s" % dp] + SETS_DRY + more, extra, partial_ok=True)
+        dry_dirs[key, dp] = d
+        if status(d)[0] != "done":
+            continue
+        v = dry[key, dp] = figures(d)
+        log = os.path.join(d, "log.txt")
+        back = PUT_BACK.findall(open(log).read()) if os.path.exists(log) else []
+        v["put_back"] = int(back[-1][1]) if back else 0
+        v["summary"] = summary(d)
+if dry_dirs:
+    w("### Over walls by summation")
+    w()
+    w("The stand-off above has one cause: a DBC wall particle's density follows continuity, so it keeps")
+    w("the excess over the fluid's kernel sum it started with; one that starts dry reaches rho0 + its")
+    w("whole kernel sum, some rho0/2 above the water's, when a flow covers it, and the flow rides where")
+    w("that sum is small. boundary.dry_walls sets each wall particle's density before every evaluation")
+    w("from the fluid's kernel sum against the sum of a fluid covering it at rest (the fluid there at the")
+    w("start and, where there is none, the fluid's lattice continued), so a covered wall that started dry")
+    w("is at rho0 as one that started under water; fluid nearer than dp/2 counts in full, as under DBC, and")
+    w("in part out to dp (plugins/boundary/dry_walls.c).")
+    w("A lone splash particle can still pass a wall that does not push from afar: boundary.no_penetration")
+    w("mirrors any fluid particle found behind a fixed wall's surface back in front of it, its velocity")
+    w("into the wall removed (*put back*: particle-steps over the run, from its log, and per step; a wall")
+    w("by summation pushes only on fluid within dp of its particles, so water that reaches the surface at")
+    w("speed, spray or the stream's lowest particles, can cross it within a step). The settings above")
+    w("with `%s`; for the contact potential `%s` as well." % (
+        "`, `".join(SETS_DRY[4:]), "`, `".join(DRY_COUPLINGS["potential"][1])))
+    w("*Over DBC walls*: the same settings and coupling over the DBC tank (this page's first table); the")
+    w("potential has not run over DBC walls with exactly these settings (the choices page has it with the")
+    w("walls' viscosity, and with sph.density_floor).")
+    w()
+    w("| coupling | dp (m) | status | particles | the two stages' share of the wall time | x(t) RMS vs data (m) "
+      "| over DBC walls (m) | lag (s) | RMS, lag removed (m) | slide (m/s) | film (N) | film / weight "
+      "| lifted (mm) | tipped (deg) | put back | in walls / lost |")
+    w("|" + "---|" * 16)
+    for (key, dp), d in dry_dirs.items():
+        label = DRY_COUPLINGS[key][0]
+        if (key, dp) not in dry:
+            w("| %s | %s | %s |%s" % (label, dp, status(d)[0], " |" * 13))
+            continue
+        v = dry[key, dp]
+        sm = v["summary"]
+        share = sum(st["wall_s"] for st in sm.get("stages", []) if st["stage"] in WALL_STAGES) / sm["wall_s"]
+        over_dbc = done[dp]["rms"] if key == "dbc" and dp in done else None
+        w("| %s | %s | done | %d | %.0f %% | %s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %d (%.1f a step) "
+          "| %s |" % (label, dp, status(d)[2], 100 * share, v["rms_s"], "-" if over_dbc is None else "%.4f" % over_dbc,
+                      v["lag"], v["rms_lag"], "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"],
+                      v["film"] / WEIGHT, 1e3 * lifted(d, DATA_END), tipped(d, DATA_END), v["put_back"],
+                      v["put_back"] / max(1, sm.get("steps", 1)), in_walls(d, sm.get("n_lost"), archive=ARCHIVE)))
+    w()
+    turned = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], dp) for (k, dp), v in dry.items() if tipped(v["d"], DATA_END) > 90]
+    if turned:
+        flat = [dp for (k, dp) in dry if k == "dbc" and dp in done and tipped(done[dp]["d"], DATA_END) <= 90]
+        w("The cube turns over (by more than 90 deg within the data's span, rolling on its edges) with %s%s." % (
+            ", ".join(turned), "; over DBC walls it does not at dp %s m" % ", ".join(flat) if flat else ""))
+        w()
+    dry_streams = {}
+    for (key, dp), v in dry.items():
+        if key == "dbc":
+            r = open_stream(v["d"], SLIDE, archive=ARCHIVE)
+            if r:
+                dry_streams[dp] = np.array(r)
+    if dry_streams:
+        w("The stream that meets the cube over these walls (DBC body particles; as above):")
+        w()
+        stream_table(dry_streams, lambda dp: "")
+        lows = [r[:, 2].mean() / float(dp) for dp, r in dry_streams.items()]
+        dbc = [r[:, 2].mean() / float(dp) for dp, r in streams.items()]
+        w("Its lowest particles ride %.2f-%.2f dp above the floor%s." % (min(lows), max(lows), (
+            " (over DBC walls %.1f-%.1f dp, above)" % (min(dbc), max(dbc))) if dbc else ""))
+        w()
+    for key, (label, more, dps, name) in DRY_COUPLINGS.items():
+        fin = [dp for dp in dps if (key, dp) in dry and float(dp) <= 0.02 + 1e-12]
+        if not fin:
+            continue
+        b = min(fin, key=lambda dp: dry[key, dp]["rms"])
+        ok = dry[key, b]["rms"] <= CANELAS_RMS_TARGET
+        w("At dp <= 0.02 m over walls by summation, %s: RMS %s, %s the target of %.2f m." % (
+            label, ", ".join("%.4f m at dp %s" % (dry[key, dp]["rms"], dp) for dp in fin),
+            "within" if ok else "above", CANELAS_RMS_TARGET))
+        w()
+        doc.target("canelas1 x(t) RMS, %s over walls by summation (boundary.dry_walls, boundary.no_penetration), "
+                   "dp <= 0.02 m" % label, "<= %.2f m" % CANELAS_RMS_TARGET,
+                   "%.4f m at dp %s m" % (dry[key, b]["rms"], b), "met" if ok else "NOT met")
+    if dry:
+        fig, ax = subplots(1, len(DRY_COUPLINGS), figsize=(6 * len(DRY_COUPLINGS), 4))
+        for axis, (key, (label, more, dps, name)) in zip(np.atleast_1d(ax), DRY_COUPLINGS.items()):
+            axis.plot(CUBE[:, 0], CUBE[:, 1], "k.", label="experiment")
+            for k, dp in enumerate(dps):
+                if (key, dp) not in dry:
+                    continue
+                t, x = body_track(dry[key, dp]["d"], "x")
+                axis.plot(t, x - CANELAS_GATE, color="C%d" % k, label="dp %s m, walls by summation (RMS %.3f m)" % (
+                    dp, dry[key, dp]["rms"]))
+                if key == "dbc" and dp in done:
+                    t, x = body_track(done[dp]["d"], "x")
+                    axis.plot(t, x - CANELAS_GATE, color="C%d" % k, ls=":", lw=1, label="dp %s m, DBC walls" % dp)
+            axis.set_xlim(0, 1.6)
+            label_axes(axis, "t (s)", "x of the cube's centre from the gate (m)", "%s over walls by summation" % label)
+        doc.figure(fig, IMG, "fine_canelas1_dry.png", "canelas1 over walls by summation against DBC walls")
 
 if shown:
     fig, ax = subplots(1, 2, figsize=(11, 4))
