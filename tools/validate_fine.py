@@ -394,6 +394,8 @@ if force_rows:
 # boundary.dry_walls' (no stand-off) and boundary.no_penetration, with the
 # cube's DBC particles and with the contact potential (DRY_COUPLINGS).
 WALL_STAGES = ("boundary.dry_walls", "boundary.no_penetration")
+REMOVED = re.compile(r"warning: t = ([0-9.]+) s: \d+ fluid particle\(s\) (fell to a density|left the domain)"
+                     r".*?at x = \(([-0-9.e]+),")
 PUT_BACK = re.compile(r"t = ([0-9.]+) s: (\d+) fluid particles put back")
 DRY_COUPLINGS = {"dbc": ("fsi.boundary_particles (DBC)", [], DRY_DPS, "canelas1_dry_dp%s"),
                  "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential"],
@@ -452,6 +454,20 @@ if dry_dirs:
                       v["film"] / WEIGHT, 1e3 * lifted(d, DATA_END), tipped(d, DATA_END), v["put_back"],
                       v["put_back"] / max(1, sm.get("steps", 1)), in_walls(d, sm.get("n_lost"), archive=ARCHIVE)))
     w()
+    removed = []
+    for (key, dp), v in dry.items():
+        log = os.path.join(v["d"], "log.txt")
+        first = REMOVED.search(open(log).read()) if os.path.exists(log) else None
+        if first and v["summary"].get("n_lost"):
+            t0, why, x0 = float(first.group(1)), first.group(2), float(first.group(3))
+            bt, bx = body_track(v["d"], "x")
+            removed.append("%s at dp %s m: %d, the first at t = %.2f s (%s) at x = %.2f m, the cube's centre then at "
+                           "%.2f m" % (DRY_COUPLINGS[key][0], dp, v["summary"]["n_lost"], t0,
+                                       "its density down to 0" if why.startswith("fell") else "out of the domain",
+                                       x0, np.interp(t0, bt, bx)))
+    if removed:
+        w("Fluid the guard removed (*lost*): %s." % "; ".join(removed))
+        w()
     turned = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], dp) for (k, dp), v in dry.items() if tipped(v["d"], DATA_END) > 90]
     if turned:
         flat = [dp for (k, dp) in dry if k == "dbc" and dp in done and tipped(done[dp]["d"], DATA_END) <= 90]
