@@ -410,8 +410,9 @@ for key, (label, more, dps, name) in DRY_COUPLINGS.items():
             continue
         v = dry[key, dp] = figures(d)
         log = os.path.join(d, "log.txt")
-        back = PUT_BACK.findall(open(log).read()) if os.path.exists(log) else []
-        v["put_back"] = int(back[-1][1]) if back else 0
+        back = [int(n) for _, n in PUT_BACK.findall(open(log).read())] if os.path.exists(log) else []
+        # the stage counts from 0 again after a restart: the sum of each leg's last count
+        v["put_back"] = sum(n for n, after in zip(back, back[1:] + [0]) if after < n)
         v["summary"] = summary(d)
 if dry_dirs:
     w("### Over walls by summation")
@@ -426,7 +427,8 @@ if dry_dirs:
     w("in part out to dp (plugins/boundary/dry_walls.c).")
     w("A lone splash particle can still pass a wall that does not push from afar: boundary.no_penetration")
     w("mirrors any fluid particle found behind a fixed wall's surface back in front of it, its velocity")
-    w("into the wall removed (*put back*: particle-steps over the run, from its log, and per step; a wall")
+    w("into the wall removed (*put back*: particle-steps over the run to its log's last report, one at most")
+    w("every 0.1 s, and per step; a wall")
     w("by summation pushes only on fluid within dp of its particles, so water that reaches the surface at")
     w("speed, spray or the stream's lowest particles, can cross it within a step). The settings above")
     w("with `%s`; for the contact potential `%s` as well." % (
