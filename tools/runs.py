@@ -366,6 +366,20 @@ def open_stream(d, span, archive=None):
     return measured_once(d, archive, "open stream %g-%g m, %g-%g s" % (OPEN_STREAM + tuple(span)), measure)
 
 
+# The guard's removal warning (core/run.c guard_check): "t = T s: N fluid particle(s) HOW and were
+# removed (...); the first, id I, at x = (X, Y, Z) ...".
+REMOVAL_LINE = re.compile(r"t = ([0-9.eE+-]+) s: (\d+) fluid particle\(s\) (.*) and were removed"
+                          r".* at x = \(([^,]+), ([^,]+), ([^)]+)\)")
+REMOVAL_REASONS = (("left the domain", "out of the domain"), ("moved faster than", "faster than sound"),
+                   ("fell to a density", "at a density <= the guard's bound"))
+
+
+def guard_reports(d):
+    """Each removal warning in a run's log: (t, count, how, position (x, y, z) of the first particle it names)."""
+    return [(float(m.group(1)), int(m.group(2)), m.group(3), tuple(float(m.group(k)) for k in (4, 5, 6)))
+            for m in map(REMOVAL_LINE.search, open(os.path.join(d, "log.txt"))) if m]
+
+
 GAP_LINE = re.compile(r"bodies\[0\]: the nearest fluid starts ([0-9.]+) dp from its surface")
 
 

@@ -34,8 +34,8 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, Runs, added_mass, \
-    body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, in_walls, qiu_data, qiu_track, \
+from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, REMOVAL_REASONS, Runs, \
+    added_mass, body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, guard_reports, in_walls, qiu_data, qiu_track, \
     ritter, snapshot, snapshot_times, start_gap, status, summary  # noqa: E402
 from runs import lifted as lifted_until, tipped as tipped_until  # noqa: E402
 from convergence import line_reaches  # noqa: E402
@@ -745,23 +745,9 @@ FLOOR_SETS += [(which + "_hyd", (lab + ", mDBC hydrostatic", sets + [MDBC_HYDROS
                for which, (lab, sets, after) in FLOOR_SETS]
 
 
-# The guard's removal warning (core/run.c guard_check): "t = T s: N fluid particle(s) HOW and were
-# removed (...); the first, id I, at x = (X, Y, Z) ...".
-REMOVAL_LINE = re.compile(r"t = ([0-9.eE+-]+) s: (\d+) fluid particle\(s\) (.*) and were removed"
-                          r".* at x = \([^,]+, [^,]+, ([^)]+)\)")
-REMOVAL_REASONS = (("left the domain", "out of the domain"), ("moved faster than", "faster than sound"),
-                   ("fell to a density", "at a density <= the guard's bound"))
-
-
-def guard_reports(d):
-    """Each removal warning in a run's log: (t, count, how, z of the first particle it names)."""
-    return [(float(m.group(1)), int(m.group(2)), m.group(3), float(m.group(4)))
-            for m in map(REMOVAL_LINE.search, open(os.path.join(d, "log.txt"))) if m]
-
-
 def removals(d):
     """Each 'left the domain' report in a run's log: (t, z of the first particle it names)."""
-    return [(t, z) for t, _, how, z in guard_reports(d) if how.startswith(REMOVAL_REASONS[0][0])]
+    return [(t, x[2]) for t, _, how, x in guard_reports(d) if how.startswith(REMOVAL_REASONS[0][0])]
 
 
 def removed_by_reason(d):

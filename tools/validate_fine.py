@@ -26,8 +26,8 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import line_reaches, power_limit  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
-from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, SIDE_MARGIN, Runs, body_track, canelas1_creep, \
-    canelas1_track, CANELAS_GATE, checkpoint_state, in_walls, lifted, open_stream, status, summary, \
+from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, REMOVAL_REASONS, SIDE_MARGIN, Runs, body_track, canelas1_creep, \
+    canelas1_track, CANELAS_GATE, checkpoint_state, guard_reports, in_walls, lifted, open_stream, status, summary, \
     tipped  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
@@ -394,8 +394,6 @@ if force_rows:
 # boundary.dry_walls' (no stand-off) and boundary.no_penetration, with the
 # cube's DBC particles and with the contact potential (DRY_COUPLINGS).
 WALL_STAGES = ("boundary.dry_walls", "boundary.no_penetration")
-REMOVED = re.compile(r"warning: t = ([0-9.]+) s: \d+ fluid particle\(s\) (fell to a density|left the domain)"
-                     r".*?at x = \(([-0-9.e]+),")
 PUT_BACK = re.compile(r"t = ([0-9.]+) s: (\d+) fluid particles put back")
 DRY_COUPLINGS = {"dbc": ("fsi.boundary_particles (DBC)", [], DRY_DPS, "canelas1_dry_dp%s"),
                  "potential": ("fsi.contact_potential", ["pipeline.rates[4]=fsi.contact_potential"],
@@ -409,11 +407,11 @@ for key, (label, more, dps, name) in DRY_COUPLINGS.items():
         if status(d)[0] != "done":
             continue
         v = dry[key, dp] = figures(d)
-        log = os.path.join(d, "log.txt")
-        back = [int(n) for _, n in PUT_BACK.findall(open(log).read())] if os.path.exists(log) else []
+        back = [int(n) for _, n in PUT_BACK.findall(open(os.path.join(d, "log.txt")).read())]
         # the stage counts from 0 again after a restart: the sum of each leg's last count
         v["put_back"] = sum(n for n, after in zip(back, back[1:] + [0]) if after < n)
         v["summary"] = summary(d)
+        v["removals"] = guard_reports(d)
 if dry_dirs:
     w("### Over walls by summation")
     w()
@@ -458,15 +456,13 @@ if dry_dirs:
     w()
     removed = []
     for (key, dp), v in dry.items():
-        log = os.path.join(v["d"], "log.txt")
-        first = REMOVED.search(open(log).read()) if os.path.exists(log) else None
-        if first and v["summary"].get("n_lost"):
-            t0, why, x0 = float(first.group(1)), first.group(2), float(first.group(3))
+        if v["removals"] and v["summary"].get("n_lost"):
+            t0, _, how, x0 = v["removals"][0]
             bt, bx = body_track(v["d"], "x")
             removed.append("%s at dp %s m: %d, the first at t = %.2f s (%s) at x = %.2f m, the cube's centre then at "
                            "%.2f m" % (DRY_COUPLINGS[key][0], dp, v["summary"]["n_lost"], t0,
-                                       "its density down to 0" if why.startswith("fell") else "out of the domain",
-                                       x0, np.interp(t0, bt, bx)))
+                                       next(lab for k, lab in REMOVAL_REASONS if how.startswith(k)),
+                                       x0[0], np.interp(t0, bt, bx)))
     if removed:
         w("Fluid the guard removed (*lost*): %s." % "; ".join(removed))
         w()
