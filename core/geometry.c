@@ -77,8 +77,12 @@ typedef struct lattice {
   int layers;  /* wall layers */
 } lattice;
 
+int sd_geom_layers(const sd_geom *g, const sd_sim *sim) {
+  return g->layers ? g->layers : (int)ceil(2.0 * sim->h / sim->dp - 1e-9);
+}
+
 static void make_lattice(const sd_geom *g, const sd_sim *sim, lattice *L) {
-  L->layers = g->layers ? g->layers : (int)ceil(2.0 * sim->h / sim->dp - 1e-9);
+  L->layers = sd_geom_layers(g, sim);
   for (int d = 0; d < 3; d++) {
     double ext = g->max[d] - g->min[d];
     if (sim->dim == 2 && d == 1) {

@@ -51,6 +51,9 @@ int sd_geom_check(const sd_geom *g, int n, const struct sd_sim *sim,
  */
 size_t sd_geom_generate(const sd_geom *g, struct sd_sim *sim, int write);
 
+/** The wall layers entry g is laid with: its "layers", or 0: ceil(2h/dp). */
+int sd_geom_layers(const sd_geom *g, const struct sd_sim *sim);
+
 /**
  * The id of the first particle entry k of sim->geom made (0 <= k <=
  * ngeom): ids are given in generation order, entry after entry, so entry

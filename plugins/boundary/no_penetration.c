@@ -58,10 +58,8 @@ static int no_penetration_init(sd_sim *sim, void *priv, sd_error *err) {
   s->f_vm1 = sd_particles_find(&sim->P, "verlet.v_prev");
   if (!(s->pad = calloc((size_t)sim->ngeom + 1, sizeof *s->pad)))
     return sd_error_set(err, SD_ERR_FAIL, "%s: out of memory", path);
-  for (int e = 0; e < sim->ngeom; e++) /* the layers as geometry.c lays them */
-    s->pad[e] =
-        sim->dp * (sim->geom[e].layers ? sim->geom[e].layers
-                                       : ceil(2.0 * sim->h / sim->dp - 1e-9));
+  for (int e = 0; e < sim->ngeom; e++)
+    s->pad[e] = sim->dp * sd_geom_layers(&sim->geom[e], sim);
   return SD_OK;
 }
 
