@@ -160,7 +160,8 @@ def figures(d):
     rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
     tf, ff = film_force(d)
     return {"d": d, "rms": float(rms.split()[0]), "rms_s": rms, "lag": lag, "rms_lag": rms_lag,
-            "film": float(ff[(tf >= FILM[0]) & (tf <= FILM[1])].mean()), "slide": slide_speed(d)}
+            "film": float(ff[(tf >= FILM[0]) & (tf <= FILM[1])].mean()), "slide": slide_speed(d),
+            "lifted": lifted(d, DATA_END), "tipped": tipped(d, DATA_END)}
 
 
 def cells(dp, v, d, lost):
@@ -168,7 +169,7 @@ def cells(dp, v, d, lost):
     return "%s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %s" % (
         v["rms_s"], "%.4f" % CHOICES_RMS[dp] if dp in CHOICES_RMS else "-", v["lag"], v["rms_lag"],
         "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"], v["film"] / WEIGHT,
-        1e3 * lifted(d, DATA_END), tipped(d, DATA_END), in_walls(d, lost, archive=ARCHIVE))
+        1e3 * v["lifted"], v["tipped"], in_walls(d, lost, archive=ARCHIVE))
 
 
 for dp in DPS:
@@ -451,7 +452,7 @@ if dry_dirs:
         w("| %s | %s | done | %d | %.0f %% | %s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %d (%.1f a step) "
           "| %s |" % (label, dp, status(d)[2], 100 * share, v["rms_s"], "-" if over_dbc is None else "%.4f" % over_dbc,
                       v["lag"], v["rms_lag"], "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"],
-                      v["film"] / WEIGHT, 1e3 * lifted(d, DATA_END), tipped(d, DATA_END), v["put_back"],
+                      v["film"] / WEIGHT, 1e3 * v["lifted"], v["tipped"], v["put_back"],
                       v["put_back"] / max(1, sm.get("steps", 1)), in_walls(d, sm.get("n_lost"), archive=ARCHIVE)))
     w()
     removed = []
@@ -466,9 +467,9 @@ if dry_dirs:
     if removed:
         w("Fluid the guard removed (*lost*): %s." % "; ".join(removed))
         w()
-    turned = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], dp) for (k, dp), v in dry.items() if tipped(v["d"], DATA_END) > 90]
+    turned = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], dp) for (k, dp), v in dry.items() if v["tipped"] > 90]
     if turned:
-        flat = [dp for (k, dp) in dry if k == "dbc" and dp in done and tipped(done[dp]["d"], DATA_END) <= 90]
+        flat = [dp for (k, dp) in dry if k == "dbc" and dp in done and done[dp]["tipped"] <= 90]
         w("The cube turns over (by more than 90 deg within the data's span, rolling on its edges) with %s%s." % (
             ", ".join(turned), "; over DBC walls it does not at dp %s m" % ", ".join(flat) if flat else ""))
         w()
