@@ -16,10 +16,10 @@ Over walls by summation (boundary.dry_walls): DRY_DPS and DRY_POTENTIAL_DPS
 0.03"; 0.02 not run yet) the contact potential over DBC walls beside them, DRY_FLOOR_DPS ("0.03") and
 DRY_POTENTIAL_FLOOR_DPS ("": not run yet) with sph.density_floor,
 DRY_VISC_DPS ("0.04") with the walls' viscosity, DRY_FORCE_DPS ("0.04") the
-cube's torque with and without the film; SPREAD_DPS ("0.04 0.03": DBC walls)
+cube's torque with and without the film; SPREAD_DPS ("0.04 0.03 0.02": DBC walls)
 and SPREAD_DRY_DPS ("0.04": walls by summation) the same runs with
 out.probes at other cadences, SPREAD_EVERY ("0.04:0.0013,0.0017
-0.03:0.0013", dp:seconds): the steps land elsewhere, the physics the same.
+0.03:0.0013 0.02:0.0013,0.0017", dp:seconds): the steps land elsewhere, the physics the same.
 REUSE as in
 tools/runs.py; finished runs are archived in docs/runs/fine/ (summary,
 bodies.csv, probes.csv, log), so REUSE=only regenerates the page from a
@@ -48,10 +48,10 @@ DRY_FLOOR_DPS = os.environ.get("DRY_FLOOR_DPS", "0.03").split()
 DRY_POTENTIAL_FLOOR_DPS = os.environ.get("DRY_POTENTIAL_FLOOR_DPS", "").split()
 DRY_VISC_DPS = os.environ.get("DRY_VISC_DPS", "0.04").split()
 POTENTIAL_DPS = os.environ.get("FINE_POTENTIAL_DPS", "0.04 0.03").split()
-SPREAD_DPS = os.environ.get("SPREAD_DPS", "0.04 0.03").split()
+SPREAD_DPS = os.environ.get("SPREAD_DPS", "0.04 0.03 0.02").split()
 SPREAD_DRY_DPS = os.environ.get("SPREAD_DRY_DPS", "0.04").split()
 SPREAD_EVERY = dict((dp, every.split(",")) for dp, every in (  # dp -> out.probes cadences (s)
-    item.split(":") for item in os.environ.get("SPREAD_EVERY", "0.04:0.0013,0.0017 0.03:0.0013").split()))
+    item.split(":") for item in os.environ.get("SPREAD_EVERY", "0.04:0.0013,0.0017 0.03:0.0013 0.02:0.0013,0.0017").split()))
 DRY_FORCE_DPS = os.environ.get("DRY_FORCE_DPS", "0.04").split()
 ARCHIVE = os.path.join("docs", "runs", "fine")
 CHECKPOINTED = 0.02  # m: runs at this dp or finer are checkpointed (an hour or more each)
@@ -723,7 +723,8 @@ for key, (label, sets, name, dps) in SPREAD_WALLS.items():
             got.append(("outputs every %g s" % FORCE_EVERY, b["rms"], b["lag"], b["slide"], b["tipped"]))
         for every in SPREAD_EVERY.get(dp, []):
             d = runs.run("canelas1", name % (dp, every), ["dp=%s" % dp] + sets + [
-                'pipeline.output[1]={"stage":"out.probes","every":%s}' % every])
+                'pipeline.output[1]={"stage":"out.probes","every":%s}' % every], checkpointing(dp, CHECKPOINTED),
+                partial_ok=True)
             if status(d)[0] == "done":
                 b = brief(d)
                 got.append(("out.probes every %s s" % every, b["rms"], b["lag"], b["slide"], b["tipped"]))
