@@ -147,12 +147,15 @@ _brief = {}
 
 def brief(d):
     """A run's x(t) RMS (m; and as the table writes it), lag (s), RMS with
-    the lag removed, slide (m/s) and largest turn (deg), read once per run
+    the lag removed, slide (m/s; and as the tables write it: "-" where the
+    run does not reach the span) and largest turn (deg), read once per run
     folder."""
     if d not in _brief:
         rms, lag, rms_lag = canelas1_track(d, DATA, CANELAS_LAG_D)
+        slide = slide_speed(d)
         _brief[d] = {"rms_s": rms, "rms": float(rms.split()[0]), "lag": lag, "rms_lag": rms_lag,
-                     "slide": slide_speed(d), "tipped": tipped(d, DATA_END)}
+                     "slide": slide, "slide_s": "-" if slide is None else "%.2f" % slide,
+                     "tipped": tipped(d, DATA_END)}
     return _brief[d]
 
 
@@ -238,7 +241,7 @@ def cells(dp, v, d, lost):
     """The row's cells from the RMS on."""
     return "%s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %s" % (
         v["rms_s"], "%.4f" % CHOICES_RMS[dp] if dp in CHOICES_RMS else "-", v["lag"], v["rms_lag"],
-        "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"], v["film"] / WEIGHT,
+        v["slide_s"], v["film"], v["film"] / WEIGHT,
         1e3 * v["lifted"], v["tipped"], in_walls(d, lost, archive=ARCHIVE))
 
 
@@ -545,7 +548,7 @@ if dry_dirs:
         over_dbc = dbc_walls[key][dp]["rms"] if dp in dbc_walls.get(key, {}) else None
         w("| %s | %s | done | %d | %.0f %% | %s | %s | %s | %s | %s | %.1f | %.2f | %.1f | %.0f | %d (%.1f a step) "
           "| %s |" % (label, dp, status(d)[2], 100 * share, v["rms_s"], "-" if over_dbc is None else "%.4f" % over_dbc,
-                      v["lag"], v["rms_lag"], "%.2f" % v["slide"] if v["slide"] is not None else "-", v["film"],
+                      v["lag"], v["rms_lag"], v["slide_s"], v["film"],
                       v["film"] / WEIGHT, 1e3 * v["lifted"], v["tipped"], v["put_back"],
                       v["put_back"] / max(1, sm.get("steps", 1)), in_walls(d, sm.get("n_lost"), archive=ARCHIVE)))
     w()
@@ -584,8 +587,8 @@ if dry_dirs:
         b = dry[base, dp]
         w("%s at dp %s m: RMS %.4f m (lag %s s, slide %s m/s, %d fluid particles lost) against %.4f m (lag %s s, "
           "slide %s m/s, %d lost) without %s." % (
-              DRY_COUPLINGS[key][0], dp, v["rms"], v["lag"], "%.2f" % v["slide"] if v["slide"] is not None else "-",
-              v["summary"].get("n_lost", 0), b["rms"], b["lag"], "%.2f" % b["slide"] if b["slide"] is not None else "-",
+              DRY_COUPLINGS[key][0], dp, v["rms"], v["lag"], v["slide_s"],
+              v["summary"].get("n_lost", 0), b["rms"], b["lag"], b["slide_s"],
               b["summary"].get("n_lost", 0), DRY_VARIANTS[key[len(base):]][2]))
         w()
     dry_streams = {}
@@ -684,7 +687,7 @@ if turn_rows:
     for (var, dp), (fig_, rows) in turn_rows.items():
         w("dp %s m, %s (x(t) RMS %s; tipped %.0f deg within the data's span; slide %s m/s):" % (
             dp, DRY_FORCE_VARIANTS[var][0], fig_["rms_s"], fig_["tipped"],
-            "%.2f" % fig_["slide"] if fig_["slide"] is not None else "-"))
+            fig_["slide_s"]))
         w()
         table(["t (s)", "vx at the start (m/s)", "w_y at the start (rad/s)", "turned (deg)", "I dw_y/dt (N m)",
                "fluid T_y (N m)", "contacts T_y (N m)", "fluid F_x (N)", "film (N)"],
@@ -711,23 +714,21 @@ if turn_rows:
 SPREAD_WALLS = {"dry": ("walls by summation", SETS_DRY, "canelas1_spread_dry_dp%s_every%s", SPREAD_DRY_DPS),
                 "dbc": ("DBC walls", SETS, "canelas1_spread_dp%s_every%s", SPREAD_DPS)}
 spread = {}  # (walls, dp) -> [(what, figures)]
-for key, (label, sets, name, dps) in SPREAD_WALLS.items():
+for key, (_, sets, name, dps) in SPREAD_WALLS.items():
     for dp in dps:
         got = []
         plain = done.get(dp) if key == "dbc" else dry.get(("dbc", dp))
         if plain:
-            got.append(("the plain run", plain["rms"], plain["lag"], plain["slide"], plain["tipped"]))
+            got.append(("the plain run", plain))
         forced = force_runs.get(dp) if key == "dbc" else turn_dirs.get(dp)
         if forced:
-            b = brief(forced)
-            got.append(("outputs every %g s" % FORCE_EVERY, b["rms"], b["lag"], b["slide"], b["tipped"]))
+            got.append(("outputs every %g s" % FORCE_EVERY, brief(forced)))
         for every in SPREAD_EVERY.get(dp, []):
             d = runs.run("canelas1", name % (dp, every), ["dp=%s" % dp] + sets + [
                 'pipeline.output[1]={"stage":"out.probes","every":%s}' % every], checkpointing(dp, CHECKPOINTED),
                 partial_ok=True)
             if status(d)[0] == "done":
-                b = brief(d)
-                got.append(("out.probes every %s s" % every, b["rms"], b["lag"], b["slide"], b["tipped"]))
+                got.append(("out.probes every %s s" % every, brief(d)))
         if len(got) >= 2:
             spread[key, dp] = got
 if spread:
@@ -742,19 +743,19 @@ if spread:
     w()
     rows = []
     for (key, dp), got in spread.items():
-        for what, rms, lag, slide, tip in got:
-            rows.append([SPREAD_WALLS[key][0], dp, what, "%.4f" % rms, "%s" % lag,
-                         "%.2f" % slide if slide is not None else "-", "%.0f" % tip])
+        for what, v in got:
+            rows.append([SPREAD_WALLS[key][0], dp, what, "%.4f" % v["rms"], "%s" % v["lag"], v["slide_s"],
+                         "%.0f" % v["tipped"]])
     table(["walls", "dp (m)", "run", "x(t) RMS vs data (m)", "lag (s)", "slide (m/s)", "tipped (deg)"], rows)
     for (key, dp), got in spread.items():
-        r = np.array([g[1] for g in got])
-        over = sum(g[4] > 90 for g in got)
+        r = np.array([v["rms"] for _, v in got])
+        over = sum(v["tipped"] > 90 for _, v in got)
         w("Over %s at dp %s m, %d runs: RMS %.4f m on average, standard deviation %.4f m, %.4f-%.4f m; the "
           "cube turns over in %d of them." % (SPREAD_WALLS[key][0], dp, len(got), r.mean(), r.std(ddof=1),
                                                 r.min(), r.max(), over))
         w()
     split = ["%s at dp %s m" % (SPREAD_WALLS[key][0], dp) for (key, dp), got in spread.items()
-             if 0 < sum(g[4] > 90 for g in got) < len(got)]
+             if 0 < sum(v["tipped"] > 90 for _, v in got) < len(got)]
     if split:
         w("Whether the cube turns over is decided by so little over %s: the turn is a fork in the cube's" % (
             ", ".join(split)))
