@@ -23,6 +23,15 @@ run() {
   if out=$("$@" 2>&1); then ok "$name"; else ko "$name" "$(printf '%s' "$out" | tail -n 5)"; fi
 }
 
+# stop_continue NAME DIR STEPS ARGS...: `sphdem run ARGS` into DIR stopped
+# after STEPS steps, then continued there from its checkpoint (two tests;
+# the caller compares DIR's outputs with an uninterrupted run's)
+stop_continue() {
+  sc_name=$1 sc_dir=$2 sc_steps=$3; shift 3
+  run "$sc_name: stop at step $sc_steps" "$SD" run "$@" --out "$sc_dir" --quiet --max-steps "$sc_steps"
+  run "$sc_name: continue" "$SD" run --restart "$sc_dir/checkpoint.h5" --out "$sc_dir" --quiet
+}
+
 echo "== unit tests (CMocka)"
 for t in "$BUILD"/tests/test_*; do
   [ -x "$t" ] || continue
@@ -223,14 +232,13 @@ DRY="pipeline.rates=[\"gravity\",{\"stage\":\"boundary.dry_walls\",\"kernel\":\"
 run "boundary/dry walls: tank run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY" --out "$TMP/hsd" --quiet
 run "boundary/dry walls: tank at rest" at_rest "$TMP/hsd"
 # The reference R_b is state (checkpointed, not recomputed on a restart).
-run "boundary/dry walls: stop at step 300" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY" --out "$TMP/hsr" --quiet --max-steps 300
-run "boundary/dry walls: continue" "$SD" run --restart "$TMP/hsr/checkpoint.h5" --out "$TMP/hsr" --quiet
+stop_continue "boundary/dry walls" "$TMP/hsr" 300 cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY"
 run "boundary/dry walls: restart, probes.csv equal" cmp "$TMP/hsd/probes.csv" "$TMP/hsr/probes.csv"
 run "boundary/no_penetration: tank run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set 'pipeline.after_step=["boundary.no_penetration"]' --out "$TMP/hsn" --quiet
 run "boundary/no_penetration: nothing crossed, nothing changed" cmp "$TMP/hs/probes.csv" "$TMP/hsn/probes.csv"
 # Its count is state: a checkpoint holds it and a restart reads it back.
-run "boundary/no_penetration: stop at step 300" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set 'pipeline.after_step=["boundary.no_penetration"]' --out "$TMP/hsnr" --quiet --max-steps 300
-run "boundary/no_penetration: continue" "$SD" run --restart "$TMP/hsnr/checkpoint.h5" --out "$TMP/hsnr" --quiet
+stop_continue "boundary/no_penetration" "$TMP/hsnr" 300 cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 \
+  --set 'pipeline.after_step=["boundary.no_penetration"]'
 run "boundary/no_penetration: restart, probes.csv equal" cmp "$TMP/hsn/probes.csv" "$TMP/hsnr/probes.csv"
 
 # Moving walls (boundary.motion): the same tank carried at 0.5 m/s with its
@@ -325,8 +333,7 @@ run "dem/two bodies collide run" "$SD" run tests/cases/dem_two_cubes.json --out 
 run "dem/two bodies: momentum to 1e-10" $CHECK momentum "$TMP/tc" 1e-10
 # Restart: contact history (the V2 state hooks) continues bit for bit.
 run "dem/restart: reference" "$SD" run cases/dem/stack3_rest.json --set time.end=0.3 --out "$TMP/dr" --quiet
-run "dem/restart: stop at step 137" "$SD" run cases/dem/stack3_rest.json --set time.end=0.3 --out "$TMP/ds" --max-steps 137 --quiet
-run "dem/restart: continue" "$SD" run --restart "$TMP/ds/checkpoint.h5" --out "$TMP/ds" --quiet
+stop_continue "dem/restart" "$TMP/ds" 137 cases/dem/stack3_rest.json --set time.end=0.3
 run "dem/restart: bodies.csv equal" cmp "$TMP/dr/bodies.csv" "$TMP/ds/bodies.csv"
 run "dem/snapshots with bodies run" "$SD" run cases/dem/stack3_rest.json --set time.end=0.1 --out "$TMP/dh" --quiet \
   --set 'pipeline.output=[{"stage": "out.hdf5", "every": 0.05}]'
@@ -388,8 +395,7 @@ run "fsi/momentum: mDBC body particles run" "$SD" run $FM --out "$TMP/fmm" --qui
 run "fsi/momentum: mDBC body particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmm" 1e-12
 run "fsi/mDBC: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fmm1' --quiet --threads 1 --set '$FMD' && cmp '$TMP/fmm1/bodies.csv' '$TMP/fmm/bodies.csv'"
 run "fsi/1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fm1' --quiet --threads 1 && cmp '$TMP/fm1/bodies.csv' '$TMP/fmb/bodies.csv'"
-run "fsi/restart: stop at step 60" "$SD" run $FM --out "$TMP/fmr" --quiet --max-steps 60
-run "fsi/restart: continue" "$SD" run --restart "$TMP/fmr/checkpoint.h5" --out "$TMP/fmr" --quiet
+stop_continue "fsi/restart" "$TMP/fmr" 60 $FM
 run "fsi/restart: bodies.csv equal" cmp "$TMP/fmr/bodies.csv" "$TMP/fmb/bodies.csv"
 run "fsi/restart: probes.csv equal" cmp "$TMP/fmr/probes.csv" "$TMP/fmb/probes.csv"
 FV='integrator={"type":"verlet","corrective_every":40}'
@@ -400,8 +406,7 @@ run "fsi/momentum: Verlet, contact potential run" "$SD" run $FM --out "$TMP/fvc"
 run "fsi/momentum: Verlet, contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fvc" 1e-12
 # The impulse is state: a restart between corrective steps (step 61; a corrective step every 40)
 # must carry it, or the chains part.
-run "fsi/restart Verlet: stop at step 61" "$SD" run $FM --out "$TMP/fvr" --quiet --set "$FV" --max-steps 61
-run "fsi/restart Verlet: continue" "$SD" run --restart "$TMP/fvr/checkpoint.h5" --out "$TMP/fvr" --quiet
+stop_continue "fsi/restart Verlet" "$TMP/fvr" 61 $FM --set "$FV"
 run "fsi/restart Verlet: bodies.csv equal" cmp "$TMP/fvr/bodies.csv" "$TMP/fvb/bodies.csv"
 # fsi.seepage: the Qiu block starts on the floor under 52 mm of water and,
 # in the experiment, rises 33 mm by t = 0.3 s.  Coarse (dp = 0.01 m): with
