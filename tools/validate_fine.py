@@ -566,9 +566,11 @@ if dry_dirs:
         w()
     turned = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], dp) for (k, dp), v in dry.items() if v["tipped"] > 90]
     if turned:
-        flat = ["%s at dp %s m" % (DRY_COUPLINGS[k][0], ", ".join(dps)) for k, dps in (
-            (k, [dp for dp, v in runs_.items() if (k, dp) in dry and v["tipped"] <= 90])
-            for k, runs_ in dbc_walls.items()) if dps]
+        flat = []  # each coupling's dps where its run over DBC walls stays flat
+        for k, over_dbc in dbc_walls.items():
+            dps = [dp for dp, v in over_dbc.items() if (k, dp) in dry and v["tipped"] <= 90]
+            if dps:
+                flat.append("%s at dp %s m" % (DRY_COUPLINGS[k][0], ", ".join(dps)))
         w("The cube turns over (by more than 90 deg within the data's span, rolling on its edges) with %s%s." % (
             ", ".join(turned), "; over DBC walls it does not with %s" % "; ".join(flat) if flat else ""))
         w()
