@@ -53,6 +53,7 @@ static const sd_option time_table[] = {
 typedef struct physics_opts {
   double gravity[3];
   double rho0, h_over_dp, c0, coef_sound, gamma;
+  int kernel;
 } physics_opts;
 /* clang-format off */
 static const sd_option physics_table[] = {
@@ -68,6 +69,8 @@ static const sd_option physics_table[] = {
       SD_OPT_DOUBLE, offsetof(physics_opts, coef_sound), 20, 1, 1000, 0, NULL, {0}},
     {"gamma", "exponent of the Tait equation of state", "1", SD_OPT_DOUBLE,
       offsetof(physics_opts, gamma), 7, 1, 10, 0, NULL, {0}},
+    {"kernel", "smoothing kernel of every pair sum in the case (cubic spline, Wendland C2)", "",
+      SD_OPT_CHOICE, offsetof(physics_opts, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -361,6 +364,13 @@ static int read_instance_options(sd_sim *sim, const cJSON *lists[SD_NPHASES],
       in->priv = sd_calloc(1, st->priv_size ? st->priv_size : 1);
       const char *reserved =
           phase == SD_PHASE_OUTPUT ? "stage|name|every" : "stage|name";
+      if (obj && cJSON_GetObjectItemCaseSensitive(obj, "kernel")) {
+        sd_path_key(p, sizeof p, in->path, "kernel");
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s: the kernel is chosen once for the case: set "
+                            "physics.kernel instead",
+                            p);
+      }
       int rc =
           sd_options_apply(st->options, obj, in->path, reserved, in->priv, err);
       if (rc)
@@ -489,6 +499,7 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
   memcpy(sim->gravity, ph.gravity, sizeof ph.gravity);
   sim->rho0 = ph.rho0;
   sim->h = ph.h_over_dp * sim->dp;
+  sd_kernel_init(&sim->kernel, ph.kernel, sim->dim, sim->h);
   if (sim->dim == 2)
     dom.min[1] = dom.max[1] = sim->gravity[1] = 0;
   for (int d = 0; d < 3; d++) {

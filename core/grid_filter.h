@@ -34,8 +34,9 @@
 
 /**
  * Candidates j0 .. j0 + nc - 1 (nc <= SD_NEAR_CHUNK) of the coordinate
- * arrays within sqrt(r2max) of (xi, yi, zi), excluding r^2 <= 1e-24 r2max
- * (the point itself, or a particle on top of it).  Writes their offsets
+ * arrays with r2min < r^2 < r2max from (xi, yi, zi): r2min = 1e-24 r2max
+ * leaves out the point itself (or a particle on top of it), r2min < 0
+ * keeps it.  Writes their offsets
  * from j0 to off[] and their r^2 to r2[] (arrays of SD_NEAR_CAP) and
  * returns how many.  The portable version; sd_near_filter() below is the
  * one to call.
@@ -43,9 +44,8 @@
 static inline __attribute__((always_inline)) int
 sd_near_filter_scalar(const double *restrict x, const double *restrict y,
                       const double *restrict z, double xi, double yi, double zi,
-                      double r2max, size_t j0, int nc, int32_t *restrict off,
-                      double *restrict r2) {
-  const double r2min = 1e-24 * r2max;
+                      double r2max, double r2min, size_t j0, int nc,
+                      int32_t *restrict off, double *restrict r2) {
   double d2[SD_NEAR_CHUNK];
   for (int t = 0; t < nc; t++) {
     const double dx = xi - x[j0 + t], dy = yi - y[j0 + t], dz = zi - z[j0 + t];
@@ -64,10 +64,9 @@ sd_near_filter_scalar(const double *restrict x, const double *restrict y,
 static inline __attribute__((always_inline)) int
 sd_near_filter(const double *restrict x, const double *restrict y,
                const double *restrict z, double xi, double yi, double zi,
-               double r2max, size_t j0, int nc, int32_t *restrict off,
-               double *restrict r2) {
+               double r2max, double r2min, size_t j0, int nc,
+               int32_t *restrict off, double *restrict r2) {
 #ifdef SD_NEAR_AVX512
-  const double r2min = 1e-24 * r2max;
   int nh = 0;
   const __m512d X = _mm512_set1_pd(xi), Y = _mm512_set1_pd(yi),
                 Z = _mm512_set1_pd(zi), HI = _mm512_set1_pd(r2max),
@@ -98,45 +97,9 @@ sd_near_filter(const double *restrict x, const double *restrict y,
   }
   return nh;
 #else
-  return sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, j0, nc, off, r2);
+  return sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, r2min, j0, nc, off,
+                               r2);
 #endif
 }
-
-/**
- * Run the statements __VA_ARGS__ for every fluid particle within
- * sqrt(R2MAX) of the point P (double[3]) in the grid G, whose store has
- * the coordinate arrays XS (double *const[3]): the cells of P's rows,
- * each cell's fluid filtered a chunk at a time.  The statements see J
- * (size_t, the particle's index) and R2 (double, its squared distance).
- * The gathering loop of a stage that sums the fluid round a point which
- * is no particle of the pair (a wall particle, a ghost node).
- */
-#define SD_FOR_FLUID_NEAR(G, XS, P, R2MAX, J, R2, ...)                         \
-  do {                                                                         \
-    size_t sd_rf_[SD_GRID_MAX_ROWS], sd_rl_[SD_GRID_MAX_ROWS];                 \
-    const int sd_nr_ =                                                         \
-        sd_grid_rows((G), sd_grid_cell_of_point((G), (P)), sd_rf_, sd_rl_);    \
-    for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++)                               \
-      for (size_t sd_c_ = sd_rf_[sd_q_]; sd_c_ <= sd_rl_[sd_q_]; sd_c_++) {    \
-        const size_t sd_j0_ = sd_grid_begin((G), sd_c_),                       \
-                     sd_j1_ = sd_grid_fluid_end((G), sd_c_);                   \
-        for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_;                          \
-             sd_jc_ += SD_NEAR_CHUNK) {                                        \
-          int32_t sd_off_[SD_NEAR_CAP];                                        \
-          double sd_r2_[SD_NEAR_CAP];                                          \
-          const int sd_nh_ = sd_near_filter(                                   \
-              (XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1], (P)[2], (R2MAX),      \
-              sd_jc_,                                                          \
-              (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_          \
-                                                    : SD_NEAR_CHUNK),          \
-              sd_off_, sd_r2_);                                                \
-          for (int sd_u_ = 0; sd_u_ < sd_nh_; sd_u_++) {                       \
-            const size_t J = sd_jc_ + (size_t)sd_off_[sd_u_];                  \
-            const double R2 = sd_r2_[sd_u_];                                   \
-            __VA_ARGS__                                                        \
-          }                                                                    \
-        }                                                                      \
-      }                                                                        \
-  } while (0)
 
 #endif

@@ -11,6 +11,7 @@
 #include "bodies.h"
 #include "geometry.h"
 #include "grid.h"
+#include "kernel.h"
 #include "particles.h"
 #include "stage.h"
 
@@ -43,6 +44,8 @@ typedef struct sd_sim {
   double B;          /**< Tait stiffness rho0 c0^2 / gamma (Pa) */
   double h_swl;      /**< height of the initial fluid column (m) */
   double gravity[3]; /**< m/s^2 */
+  sd_kernel kernel;  /**< physics.kernel at h: the one kernel of every pair
+                          sum (stages have no kernel of their own) */
   double domain_min[3], domain_max[3];
   char name[128];
 

@@ -228,7 +228,7 @@ run "fluid/hydrostatic2d criteria" at_rest "$TMP/hs"
 # Walls by summation (boundary.dry_walls): the tank at rest meets the same
 # criteria (the stage's sums: tests/unit/test_dry_walls.c).  No penetration
 # (boundary.no_penetration) touches nothing the walls hold: the same bytes.
-DRY="pipeline.rates=[\"gravity\",{\"stage\":\"boundary.dry_walls\",\"kernel\":\"cubic\"},{\"stage\":\"sph.eos\",\"hydrostatic\":true},{\"stage\":\"sph.forces\",\"kernel\":\"cubic\",\"alpha\":0.1,\"diffusion\":\"fourtakas\",\"delta\":0.1}]"
+DRY="pipeline.rates=[\"gravity\",\"boundary.dry_walls\",{\"stage\":\"sph.eos\",\"hydrostatic\":true},{\"stage\":\"sph.forces\",\"alpha\":0.1,\"diffusion\":\"fourtakas\",\"delta\":0.1}]"
 run "boundary/dry walls: tank run" "$SD" run cases/hydrostatic2d.json --set dp=0.02 --set time.end=1 --set "$DRY" --out "$TMP/hsd" --quiet
 run "boundary/dry walls: tank at rest" at_rest "$TMP/hsd"
 # The reference R_b is state (checkpointed, not recomputed on a restart).
@@ -390,7 +390,7 @@ run "fsi/body force probe: contact potential run" "$SD" run $FM --out "$TMP/bfc"
 run "fsi/body force probe: contact potential, M dV/dt" "$PY" tools/fsi_check.py load "$TMP/bfc" 1e-10
 run "fsi/momentum: contact potential run" "$SD" run $FM --out "$TMP/fmc" --quiet --set 'pipeline.rates[2]=fsi.contact_potential'
 run "fsi/momentum: contact potential conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmc" 1e-12
-FMD='pipeline.rates=[{"stage":"boundary.mdbc","kernel":"wendland"},{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","kernel":"wendland","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'
+FMD='pipeline.rates=["boundary.mdbc",{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","alpha":0.05,"diffusion":"molteni","delta":0.1},"fsi.boundary_particles"]'
 run "fsi/momentum: mDBC body particles run" "$SD" run $FM --out "$TMP/fmm" --quiet --set "$FMD"
 run "fsi/momentum: mDBC body particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmm" 1e-12
 run "fsi/mDBC: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fmm1' --quiet --threads 1 --set '$FMD' && cmp '$TMP/fmm1/bodies.csv' '$TMP/fmm/bodies.csv'"
@@ -414,7 +414,7 @@ run "fsi/restart Verlet: bodies.csv equal" cmp "$TMP/fvr/bodies.csv" "$TMP/fvb/b
 # well inside the experiment's rise); without it nothing presses on its
 # bottom face and it stays down (measured 0.7 um; bound 1 mm).
 QT="--set dp=0.01 --set time.end=0.3 --set pipeline.output[3]=null"
-QS='pipeline.rates[5]={"stage":"fsi.seepage","kernel":"wendland"}'
+QS='pipeline.rates[5]="fsi.seepage"'
 run "fsi/seepage: resting block run" "$SD" run cases/qiu_floating.json --out "$TMP/qs" --quiet $QT --set "$QS"
 run "fsi/seepage: no film run" "$SD" run cases/qiu_floating.json --out "$TMP/qn" --quiet $QT
 run "fsi/seepage: the film lifts the block off the floor" "$PY" - "$TMP/qs" "$TMP/qn" <<'PYEOF'

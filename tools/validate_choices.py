@@ -62,7 +62,7 @@ FRONT_SETTINGS = {
     "clamp_a01": ("the paper's clamp, alpha 0.01", ["pipeline.rates[1].clamp=true", "pipeline.rates[2].alpha=0.01"]),
     "clamp_a02_wendland": ("the paper's clamp, alpha 0.02, Wendland",
                            ["pipeline.rates[1].clamp=true", "pipeline.rates[2].alpha=0.02",
-                            "pipeline.rates[2].kernel=wendland"]),
+                            "physics.kernel=wendland"]),
     # sph.density_floor after each step: no density deficit stored under the clamp's p = 0
     "clamp_a02_floor": ("the paper's clamp, alpha 0.02, sph.density_floor",
                         ["pipeline.rates[1].clamp=true", "pipeline.rates[2].alpha=0.02",
@@ -924,8 +924,8 @@ if floor_runs:
         w()
 
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
-QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":0.5}"]
-QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"kernel\":\"wendland\",\"rim_offset\":%r}" % (
+QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":0.5}"]
+QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":%r}" % (
     json.load(open("cases/qiu_floating.json"))["physics"]["h_over_dp"])]
 w("### Water under a resting body: the Qiu floating block with fsi.seepage")
 w()

@@ -69,7 +69,7 @@ SETS = ["pipeline.rates[2].clamp=true", "pipeline.rates[3].alpha=0.02",
 # instead of DBC's continuity (the stand-off off a dry floor gone), and
 # boundary.no_penetration after each step for the spray that passes a wall
 # all the same. Runs at dp <= DRY_CHECKPOINTED are checkpointed.
-SETS_DRY = SETS[:4] + ['pipeline.rates[1]={"stage":"boundary.dry_walls","kernel":"cubic"}', "time.end=1.6",
+SETS_DRY = SETS[:4] + ['pipeline.rates[1]="boundary.dry_walls"', "time.end=1.6",
                        "pipeline.after_step[1]=boundary.no_penetration"]
 DRY_CHECKPOINTED = 0.03
 # sph.density_floor after the other after-step stages: over walls by

@@ -290,7 +290,7 @@ DIFFUSIONS = {
     "none": ("none", "nodiff_", ["pipeline.rates[3].diffusion=none"]),
     "shepard": ("none; Shepard filter every 30 steps (the paper's)", "shepard_",
                 ["pipeline.rates[3].diffusion=none",
-                 'pipeline.after_step=["dem.bodies",{"stage":"sph.shepard","every":30,"kernel":"wendland"}]']),
+                 'pipeline.after_step=["dem.bodies",{"stage":"sph.shepard","every":30}]']),
 }
 DIFF_RUNS = (("0.03", ("fourtakas", "molteni", "none", "shepard")), ("0.02", ("fourtakas", "none")),
              ("0.015", ("fourtakas", "none")))

@@ -48,13 +48,12 @@
 #include <stdlib.h>
 
 #include "../../core/geometry.h"
-#include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sd_error.h"
 #include "../../core/sim.h"
 
 typedef struct dry_walls {
-  int kernel;
   sd_kernel k;
   int f_ref;  /* field dry_walls.reference: the deficit, then R_b */
   int folded; /* R_b complete (the first evaluation has been) */
@@ -62,8 +61,6 @@ typedef struct dry_walls {
 
 /* clang-format off */
 static const sd_option dry_walls_options[] = {
-    {"kernel", "kernel of the walls' sums (the one sph.forces uses)", "", SD_OPT_CHOICE,
-      offsetof(dry_walls, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -103,7 +100,7 @@ static int dry_walls_init(sd_sim *sim, void *priv, sd_error *err) {
                          err) != SD_OK ||
       sd_sim_claim_density(sim, priv, SD_KIND_WALL, err) != SD_OK)
     return SD_ERR_INPUT;
-  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  s->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, s->k.support);
   sd_particles *P = &sim->P;
   if ((s->f_ref = sd_particles_add_field(P, "dry_walls.reference", SD_F64, 1,
@@ -141,7 +138,7 @@ fluid_sums(const sd_sim *sim, const dry_walls *s, const int KT,
   /* sd_near_filter writes the offsets it returns; the analyzer does not
    * follow its compaction */
   // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-  SD_FOR_FLUID_NEAR(g, x, X, r2max, j, r2, {
+  SD_FOR_NEAR(g, x, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
     const double r = sqrt(r2);
     const double mw = m[j] * sd_kernel_w_t(KT, s->k.alpha, r * ih);
     const double ph = near_weight(r, sim->dp);

@@ -48,8 +48,8 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sd_error.h"
 #include "../../core/sim.h"
 
@@ -57,7 +57,6 @@ enum { ON_BODIES, ON_WALLS, ON_BOTH };
 enum { EXTRAP_GRADIENT, EXTRAP_HYDROSTATIC };
 
 typedef struct mdbc {
-  int kernel;
   double det_min;
   int clamp;
   int on;
@@ -74,8 +73,6 @@ typedef struct mdbc {
 
 /* clang-format off */
 static const sd_option mdbc_options[] = {
-    {"kernel", "smoothing kernel (the one sph.forces uses)", "", SD_OPT_CHOICE,
-      offsetof(mdbc, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {"det_min", "smallest |det A| for the first-order extrapolation; below it: Shepard", "1",
       SD_OPT_DOUBLE, offsetof(mdbc, det_min), 1e-3, 0, 1, 0, NULL, {0}},
     {"clamp", "keep rho_b >= rho0 (a body only pushes, as with DBC); false: suction allowed", "",
@@ -148,7 +145,7 @@ static int mdbc_init(sd_sim *sim, void *priv, sd_error *err) {
                          "it sets the densities sph.eos turns into pressures",
                          err) != SD_OK)
     return SD_ERR_INPUT;
-  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  s->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, s->k.support);
   s->f_ghost = -1;
   s->f_wall_ghost = -1;
@@ -215,8 +212,8 @@ ghost_density(const sd_sim *sim, const mdbc *s, const int KT,
   const double X[3] = {xb[0] + n[0], xb[1] + n[1], xb[2] + n[2]};
   double A[4][4] = {{0}}, rhs[4] = {0};
   const double ih = 1.0 / k->h, ih2 = ih * ih;
-  /* the fluid round the ghost node, filtered first (core/grid_filter.h) */
-  SD_FOR_FLUID_NEAR(g, x, X, r2max, j, r2, {
+  /* the fluid round the ghost node (core/neighbours.h) */
+  SD_FOR_NEAR(g, x, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
     const double d[3] = {x[0][j] - X[0], x[1][j] - X[1], x[2][j] - X[2]};
     const double q_ = sqrt(r2) * ih;
     const double W = sd_kernel_w_t(KT, k->alpha, q_);

@@ -48,6 +48,17 @@ typedef struct dem_history {
   dem_spring *e;
 } dem_history;
 
+/** A pair of surface spheres (global indices ka < kb of bodies i < j), or
+ *  a sphere k of body i and wall w, that may touch before the list is
+ *  made again (the broad phase, dem_contact.c). */
+typedef struct dem_cand {
+  uint32_t i, j, ka, kb;
+} dem_cand;
+typedef struct dem_wcand {
+  uint32_t i, k;
+  int w;
+} dem_wcand;
+
 typedef struct dem_state {
   /* Options (dem.bodies's table). */
   double steps_per_contact;
@@ -87,6 +98,20 @@ typedef struct dem_state {
   int energy_col;
   FILE *log;
   size_t n_substeps; /**< sub-steps taken so far (summary) */
+
+  /* Broad phase (derived state, not checkpointed: rebuilt on demand). */
+  double skin;    /**< search margin beyond contact (m) */
+  double *moved;  /**< per body: bound on any of its spheres' travel
+                       since the lists were made (m) */
+  int lists_ok;   /**< 0: make the lists at the next evaluation */
+  dem_cand *cand; /**< sphere pairs, sorted by (i, j, ka, kb) */
+  size_t ncand, cap_cand;
+  dem_wcand *wcand; /**< spheres near walls, by (i, w, k) */
+  size_t nwcand, cap_wcand;
+  uint32_t *active; /**< the spheres the lists name (body, sphere), by
+                         sphere: the only ones a sub-step places */
+  size_t nactive, cap_active;
+  size_t n_builds; /**< times the lists were made (log) */
 } dem_state;
 
 /**
@@ -103,6 +128,10 @@ extern const sd_stage_section dem_sections[];
 /** Place every body's spheres from its pose (sw, and the bounding boxes). */
 void dem_place(dem_state *D, const struct sd_sim *sim);
 
+/** Place the spheres a sub-step needs: all of them (dem_place) when the
+ *  lists are to be made again, else only those the lists name. */
+void dem_place_substep(dem_state *D, const struct sd_sim *sim);
+
 /**
  * Contact forces at the current pose and velocities into dem_body F and T:
  * sphere-sphere between different bodies, sphere-wall.  Each open
@@ -110,6 +139,14 @@ void dem_place(dem_state *D, const struct sd_sim *sim);
  * contact log when asked (time t).
  */
 void dem_contacts(dem_state *D, struct sd_sim *sim, double h, double t);
+
+/** Add a sub-step's travel bound h (|V| + |w| rbound) to each body's
+ *  `moved` (after the drift): the lists are made again once two bodies
+ *  together may have closed the skin. */
+void dem_moved(dem_state *D, const struct sd_sim *sim, double h);
+
+/** Free the broad phase's lists. */
+void dem_lists_free(dem_state *D);
 
 /** Free the history tables. */
 void dem_history_free(dem_history *h);

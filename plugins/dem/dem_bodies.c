@@ -116,6 +116,13 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   sim->bodies.pts_world =
       sd_malloc(3 * (np ? np : 1) * sizeof *sim->bodies.pts_world);
   D->th1 = min_contact_time(D, sim);
+  /* Broad-phase skin: a fifth of the smallest sphere radius.  At rest the
+   * lists are made once; a body at 2 m/s sub-stepped at 1e-5 s crosses it
+   * in about 100 sub-steps. */
+  double rmin = INFINITY;
+  for (size_t i = 0; i < D->nb; i++)
+    rmin = fmin(rmin, sim->bodies.b[i].pt_radius);
+  D->skin = isfinite(rmin) ? 0.2 * rmin : 0;
   D->energy_col = -1;
   if (*D->energy_probe &&
       (D->energy_col = sd_sim_add_probe(sim, D->energy_probe)) < 0)
@@ -220,11 +227,13 @@ static int dem_run(sd_sim *sim, void *priv) {
       rigid_rotate(b->q, D->b[i].Ib, D->b[i].L, h);
       rigid_omega(b->q, D->b[i].Ib, D->b[i].L, b->w);
     }
-    dem_place(D, sim);
+    dem_moved(D, sim, h);
+    dem_place_substep(D, sim);
     dem_contacts(D, sim, h, t0 + (s + 1) * h);
     kick(D, sim, 0.5 * h);
   }
   D->n_substeps += (size_t)nsub;
+  dem_place(D, sim); /* every sphere, for the writers and the coupling */
   place_particles(D, sim);
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
@@ -254,6 +263,7 @@ static void dem_uninit(sd_sim *sim, void *priv) {
     fclose(D->log);
   dem_history_free(&D->hist);
   dem_history_free(&D->next);
+  dem_lists_free(D);
   free(D->b);
   free(D->w);
 }
@@ -304,6 +314,7 @@ static int dem_load(sd_sim *sim, void *priv, const double *in, size_t n) {
     memcpy(dem_history_insert(&D->hist, (uint64_t)in[k])->xi, in + k + 1,
            3 * sizeof(double));
   dem_place(D, sim);
+  D->lists_ok = 0; /* the pose moved: the broad phase starts afresh */
   D->primed = 1;
   return SD_OK;
 }

@@ -64,14 +64,20 @@ static inline hm_pair hm_pair_make(const hm_material *a, const hm_material *b,
 
 /** Normal force magnitude (positive: repulsive) for overlap delta > 0 and
  *  normal relative velocity vn (negative while approaching). */
-static inline double hm_normal_force(const hm_pair *p, double delta,
-                                     double vn) {
-  const double sd = sqrt(p->Rstar * delta);
+static inline double hm_normal_force_sd(const hm_pair *p, double delta,
+                                        double sd, double vn) {
   const double K_el = (4.0 / 3.0) * p->Estar * sd; /* K delta^(1/2) */
   const double Sn = 2.0 * p->Estar * sd;
   const double damp =
       2.0 * sqrt(5.0 / 6.0) * fabs(p->beta) * sqrt(Sn * p->mstar);
   return K_el * delta - damp * vn;
+}
+
+/** As hm_normal_force_sd with sd = sqrt(R* delta), the square root every
+ *  term of a contact shares (a contact loop computes it once). */
+static inline double hm_normal_force(const hm_pair *p, double delta,
+                                     double vn) {
+  return hm_normal_force_sd(p, delta, sqrt(p->Rstar * delta), vn);
 }
 
 /** Hertz contact time of a pair closing at speed v (NOTES.md sec. 4):
@@ -86,10 +92,11 @@ static inline double hm_contact_time(const hm_pair *p, double v) {
  * unit normal, vt the tangential relative velocity, Fn the normal force.
  * Writes Ft; returns 1 when sliding (Coulomb cap reached).
  */
-static inline int hm_tangential_force(const hm_pair *p, double delta, double Fn,
-                                      const double n[3], const double vt[3],
-                                      double dt, double xi[3], double Ft[3]) {
-  const double kt = 8.0 * p->Gstar * sqrt(p->Rstar * delta);
+static inline int hm_tangential_force_sd(const hm_pair *p, double sd, double Fn,
+                                         const double n[3], const double vt[3],
+                                         double dt, double xi[3],
+                                         double Ft[3]) {
+  const double kt = 8.0 * p->Gstar * sd;
   const double gt = 2.0 * sqrt(5.0 / 6.0) * fabs(p->beta) * sqrt(kt * p->mstar);
   /* Grow the spring, then keep it in the (rotating) tangent plane. */
   double xn = 0;
@@ -115,6 +122,14 @@ static inline int hm_tangential_force(const hm_pair *p, double delta, double Fn,
     xi[d] = -Ft[d] / kt;
   }
   return 1;
+}
+
+/** As hm_tangential_force_sd with sd = sqrt(R* delta). */
+static inline int hm_tangential_force(const hm_pair *p, double delta, double Fn,
+                                      const double n[3], const double vt[3],
+                                      double dt, double xi[3], double Ft[3]) {
+  return hm_tangential_force_sd(p, sqrt(p->Rstar * delta), Fn, n, vt, dt, xi,
+                                Ft);
 }
 
 #endif

@@ -46,7 +46,7 @@
 #include "../../core/sim.h"
 
 typedef struct fsi_cp {
-  int kernel, from_surface;
+  int from_surface;
   double K, n, cfl;
   sd_kernel k;
   double K_used, W0;
@@ -57,8 +57,6 @@ typedef struct fsi_cp {
 
 /* clang-format off */
 static const sd_option fsi_cp_options[] = {
-    {"kernel", "kernel of the potential (h: physics.h_over_dp dp)", "", SD_OPT_CHOICE,
-      offsetof(fsi_cp, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {"K", "stiffness of the potential (0: 2 p_ref W0 (W0/W(dp))^(n-1), p_ref = 0.01 rho0 c0^2)", "Pa/m^3",
       SD_OPT_DOUBLE, offsetof(fsi_cp, K), 0, 0, 1e30, 0, NULL, {0}},
     {"n", "exponent of the potential", "1", SD_OPT_DOUBLE, offsetof(fsi_cp, n), 4, 1, 16, 0, NULL, {0}},
@@ -74,7 +72,7 @@ static int fsi_cp_init(sd_sim *sim, void *priv, sd_error *err) {
   if (!cJSON_GetObjectItemCaseSensitive(sim->case_json, "bodies"))
     return sd_error_set(err, SD_ERR_INPUT,
                         "fsi.contact_potential: the case has no \"bodies\"");
-  sd_kernel_init(&c->k, c->kernel, sim->dim, sim->h);
+  c->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, c->k.support);
   c->W0 = sd_kernel_w(&c->k, sim->h);
   const double Wdp = sd_kernel_w(&c->k, sim->dp);

@@ -87,7 +87,7 @@
 #include "../sph/sph_interp.h"
 
 typedef struct seep {
-  int kernel, hydrostatic;
+  int hydrostatic;
   double gap, cover, rim_offset;
   double fill_gap, mu; /* the filling model (0: full from the start) */
   sd_kernel k;
@@ -111,8 +111,6 @@ typedef struct seep {
 
 /* clang-format off */
 static const sd_option seep_options[] = {
-    {"kernel", "kernel of the rim's interpolation (the one sph.forces uses)", "", SD_OPT_CHOICE,
-      offsetof(seep, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {"gap", "gap at which the film's pressure has faded out (whole up to half of it)", "dp",
       SD_OPT_DOUBLE, offsetof(seep, gap), 2, 0.05, 10, 0, NULL, {0}},
     {"cover", "kernel sum sum V W of the fluid at a rim point above which it counts as wet", "1",
@@ -138,7 +136,7 @@ static int seep_init(sd_sim *sim, void *priv, sd_error *err) {
   if (sd_sim_rates_order(sim, priv, "sph.eos", 0,
                          "it reads the fluid's pressure", err) != SD_OK)
     return SD_ERR_INPUT;
-  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  s->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, s->k.support);
   if (s->rim_offset == 0)
     s->rim_offset = sim->h / sim->dp;

@@ -16,7 +16,6 @@
 
 typedef struct probe_gauge {
   double x, y, z_min, z_max, threshold;
-  int kernel;
   sd_kernel k;
   int column;
 } probe_gauge;
@@ -33,8 +32,6 @@ static const sd_option probe_gauge_options[] = {
       -1e9, 1e9, 0, NULL, {0}},
     {"threshold", "volume fraction sum V W that counts as water", "1", SD_OPT_DOUBLE,
       offsetof(probe_gauge, threshold), 0.5, 0.01, 0.99, 0, NULL, {0}},
-    {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(probe_gauge, kernel), 0, 0, 0, 0,
-      SD_KERNEL_CHOICES, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -44,7 +41,7 @@ static int probe_gauge_init(sd_sim *sim, void *priv, sd_error *err) {
     return sd_error_set(err, SD_ERR_INPUT,
                         "probe.gauge@%s: z_max = %g is not above z_min = %g",
                         sd_sim_instance_name(sim, priv), p->z_max, p->z_min);
-  return sph_probe_init(sim, priv, p->kernel, &p->k, &p->column, err);
+  return sph_probe_init(sim, priv, &p->k, &p->column, err);
 }
 
 static int probe_gauge_run(sd_sim *sim, void *priv) {

@@ -16,7 +16,6 @@
 typedef struct probe_pressure {
   double point[3];
   double min_fraction;
-  int kernel;
   sd_kernel k;
   int column;
 } probe_pressure;
@@ -27,14 +26,12 @@ static const sd_option probe_pressure_options[] = {
       1, NULL, {0}},
     {"min_fraction", "below this sum V W the sensor is dry (reads 0)", "1", SD_OPT_DOUBLE,
       offsetof(probe_pressure, min_fraction), 0.01, 0, 1, 0, NULL, {0}},
-    {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(probe_pressure, kernel), 0, 0, 0,
-      0, SD_KERNEL_CHOICES, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
 static int probe_pressure_init(sd_sim *sim, void *priv, sd_error *err) {
   probe_pressure *p = priv;
-  return sph_probe_init(sim, priv, p->kernel, &p->k, &p->column, err);
+  return sph_probe_init(sim, priv, &p->k, &p->column, err);
 }
 
 static int probe_pressure_run(sd_sim *sim, void *priv) {

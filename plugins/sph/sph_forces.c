@@ -27,15 +27,15 @@
  */
 #include <math.h>
 #include <stddef.h>
+#include <stdlib.h>
 
-#include "../../core/grid_filter.h"
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
 enum { DIFF_NONE, DIFF_MOLTENI, DIFF_FOURTAKAS };
 
 typedef struct sph_forces {
-  int kernel;
   double alpha, beta, visc_boundary;
   int diffusion;
   double delta;
@@ -47,8 +47,6 @@ typedef struct sph_forces {
 
 /* clang-format off */
 static const sd_option sph_forces_options[] = {
-    {"kernel", "smoothing kernel", "", SD_OPT_CHOICE, offsetof(sph_forces, kernel), 0, 0, 0, 0,
-      SD_KERNEL_CHOICES, {0}},
     {"alpha", "artificial viscosity alpha (Monaghan 1992)", "1", SD_OPT_DOUBLE,
       offsetof(sph_forces, alpha), 0.1, 0, 10, 0, NULL, {0}},
     {"beta", "artificial viscosity beta", "1", SD_OPT_DOUBLE, offsetof(sph_forces, beta), 0, 0, 10,
@@ -68,7 +66,7 @@ static const sd_option sph_forces_options[] = {
 
 static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
   sph_forces *f = priv;
-  sd_kernel_init(&f->k, f->kernel, sim->dim, sim->h);
+  f->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, f->k.support);
   /* filled at the start of every call, after the sort */
   f->f_prho2 = sd_particles_add_field(&sim->P, "sph.p_over_rho2", SD_F64, 1,
@@ -98,6 +96,94 @@ static inline double monaghan_pi(double mu, double alpha, double beta,
 typedef struct loop_out {
   double amax2, vmax2, visc_max;
 } loop_out;
+
+/* The fluid neighbours of one fluid particle, copied side by side so that
+ * the pair terms run as one vector loop with contiguous loads (gathers of
+ * eight doubles cost more than the scalar loads and stores of this copy on
+ * the processors measured: docs/benchmarks.md). */
+#define TILE 256
+typedef struct tile {
+  double dx[TILE], dy[TILE], dz[TILE], r2[TILE];
+  double vx[TILE], vy[TILE], vz[TILE];
+  double rho[TILE], prho2[TILE], m[TILE], vol[TILE];
+  double fluid[TILE]; /* 1 for a fluid neighbour, 0 for a boundary one */
+} tile;
+
+/* Constants of a call's pair terms. */
+typedef struct pair_k {
+  double h, alpha_k, inv_h, inv_h2, eta2, c0, dcoef, hyd, h1, h2, h3;
+  double alpha, alpha_b, beta, xs;
+  int diffusion;
+} pair_k;
+
+/* Sums of fluid particle i over its neighbours. */
+typedef struct pair_sums {
+  double D, fx, fy, fz, sx, sy, sz, visc_max;
+} pair_sums;
+
+/* Eqs. (2.3)-(2.5) for the n neighbours in t of fluid particle i (velocity
+ * vi, density rhoi, p_i/rho_i^2 pi2), added to o.  Branch-free: a boundary
+ * neighbour's diffusion and XSPH terms are multiplied by 0, the viscosity
+ * of a receding pair by v.r clamped to 0. */
+static inline __attribute__((always_inline)) void
+fluid_tile(const tile *restrict t, int n, const pair_k *restrict k,
+           const int KT, const double vi[3], double rhoi, double pi2,
+           pair_sums *restrict o) {
+  double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0, vmax = 0;
+  const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
+               inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0, dcoef = k->dcoef,
+               hyd = k->hyd, h1 = k->h1, h2 = k->h2, h3 = k->h3,
+               alpha = k->alpha, alpha_b = k->alpha_b, beta = k->beta,
+               xs = k->xs;
+  const int diffusion = k->diffusion;
+#pragma omp simd reduction(+ : D, fx, fy, fz, sx, sy, sz) reduction(max : vmax)
+  for (int u = 0; u < n; u++) {
+    const double r2 = t->r2[u], dx = t->dx[u], dy = t->dy[u], dz = t->dz[u];
+    const double fl = t->fluid[u];
+    /* Divisions are the dear part: one for 1/r, one for 1/(r^2 + eta^2),
+     * volumes m/rho precomputed. */
+    const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
+    const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
+    const double dvx = vi[0] - t->vx[u], dvy = vi[1] - t->vy[u],
+                 dvz = vi[2] - t->vz[u];
+    const double vr = dvx * dx + dvy * dy + dvz * dz;
+    const double mj = t->m[u], rhoj = t->rho[u], ieta = 1.0 / (r2 + eta2);
+    /* Monaghan's viscosity for approaching pairs only (v.r < 0) */
+    const double vn = vr < 0.0 ? vr : 0.0;
+    const double Pi = monaghan_pi(h * vn * ieta, fl > 0.0 ? alpha : alpha_b,
+                                  beta, c0, rhoi + rhoj);
+    vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
+    const double s = -mj * (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
+    fx += s * dx;
+    fy += s * dy;
+    fz += s * dz;
+    double Dj = mj * vr * F;      /* eq. (2.3) */
+    if (diffusion != DIFF_NONE) { /* over fluid pairs only */
+      double drh = rhoi - rhoj;
+      if (diffusion == DIFF_FOURTAKAS) { /* + rho^H_ji */
+        const double xh = hyd * dz;
+        drh += xh * (h1 + xh * (h2 + xh * h3));
+      }
+      Dj += fl * dcoef * drh * t->vol[u] * F * r2 * ieta;
+    }
+    D += Dj;
+    if (xs > 0) { /* eq. (2.5), fluid neighbours only */
+      const double w =
+          fl * sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rhoj));
+      sx -= w * dvx;
+      sy -= w * dvy;
+      sz -= w * dvz;
+    }
+  }
+  o->D += D;
+  o->fx += fx;
+  o->fy += fy;
+  o->fz += fz;
+  o->sx += sx;
+  o->sy += sy;
+  o->sz += sz;
+  o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
+}
 
 static inline __attribute__((always_inline)) void
 forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
@@ -138,144 +224,104 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
   double *restrict xsx = xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL;
   double *restrict xsy = xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL;
   double *restrict xsz = xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL;
+  const double *const pos[3] = {x, y, z};
+  const pair_k pk = {h,  alpha_k, inv_h, inv_h2,  eta2, c0, dcoef,    hyd, h1,
+                     h2, h3,      alpha, alpha_b, beta, xs, diffusion};
   double amax2 = 0, vmax2 = 0, visc_max = 0;
 
-#pragma omp parallel for schedule(dynamic, 16)                                 \
-    reduction(max                                                              \
-              : amax2, vmax2, visc_max)
-  for (size_t c = 0; c < g->ncells; c++) {
-    if (sd_grid_begin(g, c) == sd_grid_end(g, c))
-      continue;
-    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
-    const int nr = sd_grid_rows(g, c, rf, rl);
-    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
-      const double xi = x[i], yi = y[i], zi = z[i];
-      const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
-      if (kind[i] != SD_KIND_FLUID) {
-        /* DBC: a boundary particle's density follows continuity over its
-         * fluid neighbours only (the first part of each cell).  A body's
-         * particle also takes the mirror of each fluid neighbour's
-         * momentum term (NOTES.md sec. 6b): m_b a_b = -m_f a_f pair by
-         * pair, so the fluid's force on the body is sum m_b a_b
-         * (fsi.boundary_particles) and Newton's third law holds. */
-        const int body_i = kind[i] == SD_KIND_BODY;
+#pragma omp parallel reduction(max : amax2, vmax2, visc_max)
+  {
+    tile *tb = sd_malloc(sizeof *tb); /* one per thread */
+#pragma omp for schedule(dynamic, 16)
+    for (size_t c = 0; c < g->ncells; c++) {
+      if (sd_grid_begin(g, c) == sd_grid_end(g, c))
+        continue;
+      for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
+        const double xi = x[i], yi = y[i], zi = z[i];
+        const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
+        if (kind[i] != SD_KIND_FLUID) {
+          /* DBC: a boundary particle's density follows continuity over its
+           * fluid neighbours only (the first part of each cell).  A body's
+           * particle also takes the mirror of each fluid neighbour's
+           * momentum term (NOTES.md sec. 6b): m_b a_b = -m_f a_f pair by
+           * pair, so the fluid's force on the body is sum m_b a_b
+           * (fsi.boundary_particles) and Newton's third law holds. */
+          const int body_i = kind[i] == SD_KIND_BODY;
+          const double pi2 = prho2[i];
+          double D = 0, fx = 0, fy = 0, fz = 0;
+          const double X[3] = {xi, yi, zi};
+          if (body_i || !walls_set)
+            SD_FOR_NEAR(
+                g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
+                  const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+                  const double F =
+                      sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
+                  const double vr = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
+                                    (vzi - vz[j]) * dz;
+                  D += m[j] * F * vr;
+                  if (!body_i)
+                    continue;
+                  /* the fluid side's viscosity: alpha_b, the same term */
+                  const double Pi =
+                      vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
+                                             beta, c0, rhoi + rho[j])
+                               : 0.0;
+                  const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
+                  fx += s * dx;
+                  fy += s * dy;
+                  fz += s * dz;
+                });
+          drho[i] += D; /* eq. (2.3) */
+          ax[i] += fx;
+          ay[i] += fy;
+          az[i] += fz;
+          if (xsx) /* xsx, xsy, xsz: one field's three components */
+            // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
+            xsx[i] = xsy[i] = xsz[i] = 0;
+          continue;
+        }
+        const double X[3] = {xi, yi, zi}, vi[3] = {vxi, vyi, vzi};
         const double pi2 = prho2[i];
-        double D = 0, fx = 0, fy = 0, fz = 0;
-        for (int k = 0; k < nr && (body_i || !walls_set); k++)
-          for (size_t cc = rf[k]; cc <= rl[k]; cc++) {
-            const size_t j0 = sd_grid_begin(g, cc),
-                         j1 = sd_grid_fluid_end(g, cc);
-            for (size_t jc = j0; jc < j1; jc += SD_NEAR_CHUNK) {
-              int32_t off[SD_NEAR_CAP];
-              double r2h[SD_NEAR_CAP];
-              const int nh = sd_near_filter(
-                  x, y, z, xi, yi, zi, r2max, jc,
-                  (int)(j1 - jc < SD_NEAR_CHUNK ? j1 - jc : SD_NEAR_CHUNK), off,
-                  r2h);
-              for (int u = 0; u < nh; u++) {
-                const size_t j = jc + (size_t)off[u];
-                const double r2 = r2h[u];
-                const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-                const double F =
-                    sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
-                const double vr = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
-                                  (vzi - vz[j]) * dz;
-                D += m[j] * F * vr;
-                if (!body_i)
-                  continue;
-                /* the fluid side's viscosity: alpha_b, the same term */
-                const double Pi =
-                    vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b, beta,
-                                           c0, rhoi + rho[j])
-                             : 0.0;
-                const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
-                fx += s * dx;
-                fy += s * dy;
-                fz += s * dz;
-              }
-            }
+        pair_sums o = {0, 0, 0, 0, 0, 0, 0, visc_max};
+        int nt = 0;
+        SD_FOR_NEAR(g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_ALL, j, r2, {
+          tb->dx[nt] = xi - x[j];
+          tb->dy[nt] = yi - y[j];
+          tb->dz[nt] = zi - z[j];
+          tb->r2[nt] = r2;
+          tb->vx[nt] = vx[j];
+          tb->vy[nt] = vy[j];
+          tb->vz[nt] = vz[j];
+          tb->rho[nt] = rho[j];
+          tb->prho2[nt] = prho2[j];
+          tb->m[nt] = m[j];
+          tb->vol[nt] = vol[j];
+          tb->fluid[nt] = kind[j] == SD_KIND_FLUID;
+          if (++nt == TILE) {
+            fluid_tile(tb, nt, &pk, KT, vi, rhoi, pi2, &o);
+            nt = 0;
           }
-        drho[i] += D; /* eq. (2.3) */
+        });
+        fluid_tile(tb, nt, &pk, KT, vi, rhoi, pi2, &o);
+        visc_max = o.visc_max;
+        const double D = o.D, fx = o.fx, fy = o.fy, fz = o.fz, sx = o.sx,
+                     sy = o.sy, sz = o.sz;
+        drho[i] += D;
         ax[i] += fx;
         ay[i] += fy;
         az[i] += fz;
-        if (xsx) /* xsx, xsy, xsz: one field's three components */
-          // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
-          xsx[i] = xsy[i] = xsz[i] = 0;
-        continue;
-      }
-      double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0;
-      const double pi2 = prho2[i];
-      for (int k = 0; k < nr; k++) {
-        const size_t jend = sd_grid_end(g, rl[k]);
-        for (size_t jb = sd_grid_begin(g, rf[k]); jb < jend;
-             jb += SD_NEAR_CHUNK) {
-          /* Filter the row first (core/grid_filter.h): the pair loop
-           * below then runs without rejections. */
-          int32_t off[SD_NEAR_CAP];
-          double r2h[SD_NEAR_CAP];
-          const int nh = sd_near_filter(
-              x, y, z, xi, yi, zi, r2max, jb,
-              (int)(jend - jb < SD_NEAR_CHUNK ? jend - jb : SD_NEAR_CHUNK), off,
-              r2h);
-          for (int u = 0; u < nh; u++) {
-            const size_t j = jb + (size_t)off[u];
-            const double r2 = r2h[u];
-            const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-            const int fluid_j = kind[j] == SD_KIND_FLUID;
-            /* Divisions are the dear part: one for 1/r, one for
-             * 1/(r^2 + eta^2), volumes m/rho precomputed. */
-            const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
-            const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-            const double dvx = vxi - vx[j], dvy = vyi - vy[j],
-                         dvz = vzi - vz[j];
-            const double vr = dvx * dx + dvy * dy + dvz * dz;
-            const double mj = m[j], ieta = 1.0 / (r2 + eta2);
-            D += mj * vr * F; /* eq. (2.3) */
-            double Pi = 0.0;
-            if (vr < 0.0) { /* Monaghan artificial viscosity */
-              Pi = monaghan_pi(h * vr * ieta, fluid_j ? alpha : alpha_b, beta,
-                               c0, rhoi + rho[j]);
-              visc_max = -vr * ieta > visc_max ? -vr * ieta : visc_max;
-            }
-            const double s = -mj * (pi2 + prho2[j] + Pi) * F; /* eq. (2.4) */
-            fx += s * dx;
-            fy += s * dy;
-            fz += s * dz;
-            if (!fluid_j)
-              continue;
-            if (diffusion != DIFF_NONE) {
-              double drh = rhoi - rho[j];
-              if (diffusion == DIFF_FOURTAKAS) { /* + rho^H_ji */
-                const double xh = hyd * (zi - z[j]);
-                drh += xh * (h1 + xh * (h2 + xh * h3));
-              }
-              D += dcoef * drh * vol[j] * F * r2 * ieta;
-            }
-            if (xs > 0) {
-              const double w =
-                  sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rho[j]));
-              sx -= w * dvx;
-              sy -= w * dvy;
-              sz -= w * dvz;
-            }
-          }
+        const double a2 = fx * fx + fy * fy + fz * fz;
+        const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
+        amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
+        vmax2 = v2 > vmax2 ? v2 : vmax2;
+        if (xsx) {
+          xsx[i] = xs * sx;
+          xsy[i] = xs * sy;
+          xsz[i] = xs * sz;
         }
       }
-      drho[i] += D;
-      ax[i] += fx;
-      ay[i] += fy;
-      az[i] += fz;
-      const double a2 = fx * fx + fy * fy + fz * fz;
-      const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
-      amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
-      vmax2 = v2 > vmax2 ? v2 : vmax2;
-      if (xsx) {
-        xsx[i] = xs * sx;
-        xsy[i] = xs * sy;
-        xsz[i] = xs * sz;
-      }
     }
+    free(tb);
   }
   out->amax2 = amax2;
   out->vmax2 = vmax2;
@@ -297,7 +343,7 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     vol[i] = m[i] * ir;
   }
   loop_out o;
-  if (f->kernel == SD_KERNEL_CUBIC)
+  if (f->k.type == SD_KERNEL_CUBIC)
     forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
   else
     forces_loop(sim, f, SD_KERNEL_WENDLAND, &o);

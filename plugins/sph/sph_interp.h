@@ -11,13 +11,15 @@
 #define SD_SPH_INTERP_H
 
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
-/** Init shared by the kernel probes: the kernel, its neighbour radius and
- *  the probes.csv column.  Returns SD_OK or SD_ERR_INPUT (err set). */
-static inline int sph_probe_init(sd_sim *sim, const void *priv, int kernel,
-                                 sd_kernel *k, int *column, sd_error *err) {
-  sd_kernel_init(k, kernel, sim->dim, sim->h);
+/** Init shared by the kernel probes: the case's kernel, its neighbour
+ *  radius and the probes.csv column.  Returns SD_OK or SD_ERR_INPUT (err
+ *  set). */
+static inline int sph_probe_init(sd_sim *sim, const void *priv, sd_kernel *k,
+                                 int *column, sd_error *err) {
+  *k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, k->support);
   *column = sd_sim_probe_column(sim, priv, err);
   return *column < 0 ? SD_ERR_INPUT : SD_OK;
@@ -28,29 +30,22 @@ static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
                                   double Sx[3]) {
   const sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
-  const double *x = sd_f64(P, SD_POS, 0), *y = sd_f64(P, SD_POS, 1),
-               *z = sd_f64(P, SD_POS, 2);
+  const double *const xs[3] = {sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
+                               sd_f64(P, SD_POS, 2)};
   const double *rho = sd_f64(P, SD_RHO, 0), *m = sd_f64(P, SD_MASS, 0),
                *p = sd_f64(P, SD_PRESS, 0);
   double s0 = 0, sp = 0, sx[3] = {0, 0, 0};
   if (g->built && P->n) {
-    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
-    const int nr = sd_grid_rows(g, sd_grid_cell_of_point(g, X), rf, rl);
     const double r2max = k->support * k->support;
-    for (int a = 0; a < nr; a++)
-      for (size_t c = rf[a]; c <= rl[a]; c++)
-        for (size_t j = sd_grid_begin(g, c); j < sd_grid_fluid_end(g, c); j++) {
-          const double dx = X[0] - x[j], dy = X[1] - y[j], dz = X[2] - z[j];
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= r2max)
-            continue;
-          const double vw = m[j] / rho[j] * sd_kernel_w(k, sqrt(r2));
-          s0 += vw;
-          sp += vw * p[j];
-          sx[0] += vw * x[j];
-          sx[1] += vw * y[j];
-          sx[2] += vw * z[j];
-        }
+    /* with the particle at X, if any: X may be a lattice point */
+    SD_FOR_NEAR(g, xs, X, r2max, SD_NEAR_WITH_SELF, SD_NEAR_FLUID, j, r2, {
+      const double vw = m[j] / rho[j] * sd_kernel_w(k, sqrt(r2));
+      s0 += vw;
+      sp += vw * p[j];
+      sx[0] += vw * xs[0][j];
+      sx[1] += vw * xs[1][j];
+      sx[2] += vw * xs[2][j];
+    });
   }
   *S0 = s0;
   *Sp = sp;

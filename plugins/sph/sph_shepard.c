@@ -11,11 +11,11 @@
 #include <string.h>
 
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
 typedef struct sph_shepard {
   int every;
-  int kernel;
   int with_boundary;
   sd_kernel k;
   int f_new;
@@ -25,8 +25,6 @@ typedef struct sph_shepard {
 static const sd_option sph_shepard_options[] = {
     {"every", "steps between filters", "1", SD_OPT_INT, offsetof(sph_shepard, every), 30, 1,
       1000000, 0, NULL, {0}},
-    {"kernel", "smoothing kernel (use the one of sph.forces)", "", SD_OPT_CHOICE,
-      offsetof(sph_shepard, kernel), 0, 0, 0, 0, SD_KERNEL_CHOICES, {0}},
     {"boundary", "include boundary particles in the sums", "", SD_OPT_BOOL,
       offsetof(sph_shepard, with_boundary), 1, 0, 1, 0, NULL, {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
@@ -34,7 +32,7 @@ static const sd_option sph_shepard_options[] = {
 
 static int sph_shepard_init(sd_sim *sim, void *priv, sd_error *err) {
   sph_shepard *s = priv;
-  sd_kernel_init(&s->k, s->kernel, sim->dim, sim->h);
+  s->k = sim->kernel; /* physics.kernel */
   sd_sim_need_radius(sim, s->k.support);
   s->f_new = sd_particles_add_field(&sim->P, "shepard.rho", SD_F64, 1,
                                     SD_FIELD_SCRATCH); /* within one call */
@@ -51,31 +49,23 @@ shepard_loop(sd_sim *sim, const sph_shepard *s, const int KT) {
                          *restrict z = sd_f64(P, SD_POS, 2);
   const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict m =
                                                          sd_f64(P, SD_MASS, 0);
-  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double *restrict out = sd_f64(P, s->f_new, 0);
   const double a = s->k.alpha, inv_h = s->k.inv_h, r2max = 4 * s->k.h * s->k.h;
   const int wb = s->with_boundary;
+  const double *const xs[3] = {x, y, z};
 #pragma omp parallel for schedule(dynamic, 16)
-  for (size_t c = 0; c < g->ncells; c++) {
-    size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
-    const int nr = sd_grid_rows(g, c, rf, rl);
+  for (size_t c = 0; c < g->ncells; c++)
     for (size_t i = sd_grid_begin(g, c); i < sd_grid_fluid_end(g, c); i++) {
+      const double X[3] = {x[i], y[i], z[i]};
       double num = 0, den = 0;
-      for (int k = 0; k < nr; k++) {
-        const size_t j1 = sd_grid_end(g, rl[k]);
-        for (size_t j = sd_grid_begin(g, rf[k]); j < j1; j++) {
-          const double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-          const double r2 = dx * dx + dy * dy + dz * dz;
-          if (r2 >= r2max || (!wb && kind[j] != SD_KIND_FLUID))
-            continue;
-          const double w = sd_kernel_w_t(KT, a, sqrt(r2) * inv_h);
-          num += m[j] * w;
-          den += m[j] / rho[j] * w;
-        }
-      }
+      SD_FOR_NEAR(g, xs, X, r2max, SD_NEAR_WITH_SELF,
+                  wb ? SD_NEAR_ALL : SD_NEAR_FLUID, j, r2, {
+                    const double w = sd_kernel_w_t(KT, a, sqrt(r2) * inv_h);
+                    num += m[j] * w;
+                    den += m[j] / rho[j] * w;
+                  });
       out[i] = num / den; /* den > 0: the self term is in it */
     }
-  }
 }
 
 static int sph_shepard_run(sd_sim *sim, void *priv) {
@@ -85,7 +75,7 @@ static int sph_shepard_run(sd_sim *sim, void *priv) {
   int rc = sd_sim_sort(sim); /* positions moved since the last sort */
   if (rc)
     return rc;
-  if (s->kernel == SD_KERNEL_CUBIC)
+  if (s->k.type == SD_KERNEL_CUBIC)
     shepard_loop(sim, s, SD_KERNEL_CUBIC);
   else
     shepard_loop(sim, s, SD_KERNEL_WENDLAND);

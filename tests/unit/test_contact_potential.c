@@ -66,6 +66,7 @@ static double pair_force(double z, double rs, const char *options,
   S.priv = calloc(1, S.st->priv_size);
   cJSON *o = cJSON_Parse(options);
   sd_error e = {0};
+  sd_test_take_kernel(sim, o);
   assert_int_equal(sd_options_apply(S.st->options, o, "t", NULL, S.priv, &e),
                    0);
   cJSON_Delete(o);

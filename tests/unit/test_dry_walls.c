@@ -84,6 +84,7 @@ static void build(scene *S, int eos_after) {
   S->priv = calloc(1, S->st->priv_size);
   cJSON *o = cJSON_Parse("{\"kernel\":\"cubic\"}");
   sd_error e = {0};
+  sd_test_take_kernel(&S->sim, o);
   assert_int_equal(sd_options_apply(S->st->options, o, "t", NULL, S->priv, &e),
                    0);
   cJSON_Delete(o);

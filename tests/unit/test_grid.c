@@ -12,6 +12,7 @@
 #include "bins.h"
 #include "grid.h"
 #include "grid_filter.h"
+#include "neighbours.h"
 #include "test_util.h"
 
 /* Random particles in a box (y = 0 in 2D), with ids 0..n-1. */
@@ -238,9 +239,10 @@ static void near_filter_matches_plain_loop(void **state) {
           w2[nw++] = d2;
         }
       }
-      const int n1 = sd_near_filter(x, y, z, xi, yi, zi, r2max, j0, nc, o1, r1);
-      const int n2 =
-          sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, j0, nc, o2, r2);
+      const int n1 = sd_near_filter(x, y, z, xi, yi, zi, r2max, 1e-24 * r2max,
+                                    j0, nc, o1, r1);
+      const int n2 = sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max,
+                                           1e-24 * r2max, j0, nc, o2, r2);
       assert_int_equal(n1, nw);
       assert_int_equal(n2, nw);
       for (int u = 0; u < nw; u++) {
@@ -249,6 +251,83 @@ static void near_filter_matches_plain_loop(void **state) {
         assert_true(fabs(r1[u] - w2[u]) <= 1e-15 * r2max);
         assert_true(r2[u] == w2[u]);
       }
+    }
+}
+
+/* SD_FOR_NEAR, the core's one neighbour iterator, against a loop over the
+ * whole sorted store: for particles and for arbitrary points (also outside
+ * the grid), 2D and 3D, all kinds or fluid only, with and without the
+ * point itself, the same J in the same (increasing) order and the same
+ * r^2 up to the contraction into fused multiply-adds.  Points on a lattice (the
+ * shipped cases' starts) put neighbours exactly at cell faces and at the
+ * radius. */
+static void near_iterator_matches_plain_rows(void **state) {
+  (void)state;
+  enum { N = 1500, MAXJ = 2048 };
+  for (int dim = 2; dim <= 3; dim++)
+    for (int lattice = 0; lattice <= 1; lattice++) {
+      sd_particles p;
+      fill(&p, N, dim, 99u + (uint64_t)dim);
+      /* r^2 = 11.56 dp^2: no lattice pair at the radius itself, where FMA
+       * and plain sums may round either way; cell faces at lattice planes */
+      const double dp = 0.05, r = 0.17;
+      if (lattice) /* a cubic lattice of spacing dp, as geometry.c lays */
+        for (size_t i = 0; i < N; i++) {
+          const size_t nxl = 12, nyl = dim == 3 ? 12 : 1;
+          sd_f64(&p, SD_POS, 0)[i] = dp * (double)(i % nxl);
+          sd_f64(&p, SD_POS, 1)[i] =
+              dim == 3 ? dp * (double)(i / nxl % nyl) : 0;
+          sd_f64(&p, SD_POS, 2)[i] = dp * (double)(i / (nxl * nyl));
+        }
+      for (size_t i = 0; i < N; i += 4)
+        sd_i8(&p, SD_KINDF)[i] = SD_KIND_WALL;
+      sd_grid g;
+      sd_grid_init(&g);
+      assert_int_equal(sd_grid_build(&g, &p, r, SD_GRID_REACH), 0);
+      const double *const xs[3] = {sd_f64(&p, SD_POS, 0), sd_f64(&p, SD_POS, 1),
+                                   sd_f64(&p, SD_POS, 2)};
+      const int8_t *kind = sd_i8(&p, SD_KINDF);
+      uint64_t seed = 5;
+      for (int t = 0; t < 400; t++) {
+        double X[3];
+        if (t % 2 == 0) { /* a particle */
+          const size_t i = (size_t)t * 7 % N;
+          for (int d = 0; d < 3; d++)
+            X[d] = xs[d][i];
+        } else /* anywhere round the grid, some points outside it */
+          for (int d = 0; d < 3; d++)
+            X[d] = (dim == 2 && d == 1) ? 0 : 2.4 * sd_test_rand(&seed) - 0.6;
+        for (int mode = 0; mode < 4; mode++) {
+          const int self = mode & 1 ? SD_NEAR_WITH_SELF : SD_NEAR_NOT_SELF;
+          const int which = mode & 2 ? SD_NEAR_FLUID : SD_NEAR_ALL;
+          const double r2max = r * r, r2min = self ? -1.0 : 1e-24 * r2max;
+          size_t want[MAXJ], got[MAXJ];
+          double w2[MAXJ], g2[MAXJ];
+          int nw = 0, ng = 0;
+          for (size_t j = 0; j < p.n; j++) {
+            const double dx = X[0] - xs[0][j], dy = X[1] - xs[1][j],
+                         dz = X[2] - xs[2][j];
+            const double d2 = dx * dx + dy * dy + dz * dz;
+            if (d2 < r2max && d2 > r2min &&
+                (which == SD_NEAR_ALL || kind[j] == SD_KIND_FLUID)) {
+              want[nw] = j;
+              w2[nw++] = d2;
+            }
+          }
+          SD_FOR_NEAR(&g, xs, X, r2max, self, which, j, d2, {
+            assert_true(ng < MAXJ);
+            got[ng] = j;
+            g2[ng++] = d2;
+          });
+          assert_int_equal(ng, nw);
+          for (int u = 0; u < nw; u++) {
+            assert_int_equal(got[u], want[u]);
+            assert_true(fabs(g2[u] - w2[u]) <= 1e-15 * r2max);
+          }
+        }
+      }
+      sd_grid_free(&g);
+      sd_particles_free(&p);
     }
 }
 
@@ -276,6 +355,7 @@ int main(void) {
       cmocka_unit_test(non_finite_position_is_refused),
       cmocka_unit_test(bins_find_every_near_point),
       cmocka_unit_test(near_filter_matches_plain_loop),
+      cmocka_unit_test(near_iterator_matches_plain_rows),
   };
   return cmocka_run_group_tests_name("grid", tests, NULL, NULL);
 }

@@ -105,6 +105,7 @@ static void build(scene *S, const double q[4], double base,
   S->eos_priv = calloc(1, eos->priv_size);
   cJSON *o = cJSON_Parse(options);
   sd_error e = {0};
+  sd_test_take_kernel(&S->sim, o);
   assert_int_equal(sd_options_apply(S->st->options, o, "t", NULL, S->priv, &e),
                    0);
   cJSON_Delete(o);
@@ -268,6 +269,7 @@ static void tank_walls_reproduce_linear_field(void **state) {
     S.eos_priv = calloc(1, eos->priv_size);
     cJSON *o = cJSON_Parse("{\"kernel\":\"wendland\",\"on\":\"walls\"}");
     sd_error e = {0};
+    sd_test_take_kernel(&S.sim, o);
     assert_int_equal(sd_options_apply(S.st->options, o, "t", NULL, S.priv, &e),
                      0);
     cJSON_Delete(o);

@@ -110,6 +110,7 @@ static void build_named(scene *S, int one_side, double lift,
   S->priv = calloc(1, S->st->priv_size);
   cJSON *o = cJSON_Parse(options);
   sd_error e = {0};
+  sd_test_take_kernel(&S->sim, o);
   assert_int_equal(sd_options_apply(S->st->options, o, "t", NULL, S->priv, &e),
                    0);
   cJSON_Delete(o);

@@ -143,6 +143,7 @@ static void momentum_is_conserved(void **state) {
                                 : "{\"kernel\":\"cubic\",\"alpha\":0.1,"
                                   "\"xsph\":0.5}");
     sd_error e = {0};
+    sd_test_take_kernel(&sim, o);
     assert_int_equal(sd_options_apply(st->options, o, "t", NULL, priv, &e), 0);
     cJSON_Delete(o);
     assert_int_equal(st->init(&sim, priv, &e), SD_OK);

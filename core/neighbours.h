@@ -1,0 +1,152 @@
+/**
+ * @file neighbours.h
+ * @brief The core's one neighbour iterator: every particle of the store
+ * within a radius of a point, each stage supplying only the body of the
+ * pair (SWIFT's pattern, as a macro: the body is inlined, never called).
+ *
+ * SD_FOR_NEAR(G, XS, P, R2MAX, SELF, WHICH, J, R2, body) runs `body` for
+ * each particle J (size_t) of the sorted store with squared distance R2
+ * (double) to the point P (double[3]) below R2MAX, in increasing J: the
+ * order every sum of the project has always used, so moving a stage onto
+ * it changes no bit.  P may be a particle's position (the pair loops), a
+ * ghost node or wall point (mDBC, dry walls) or a probe's point.
+ *   SELF  SD_NEAR_NOT_SELF: leave out R2 <= 1e-24 R2MAX (the particle at P
+ *         itself, whose pair terms are 0/0); SD_NEAR_WITH_SELF: keep it
+ *         (Shepard's self term, a probe at a lattice point).
+ *   WHICH SD_NEAR_ALL: fluid and boundary particles; SD_NEAR_FLUID: fluid
+ *         only (the first part of each cell, core/grid.h).
+ * `continue` in the body moves to the next pair.
+ *
+ * How it finds them.  sd_near_rows() lists the rows of cells along x that
+ * the sphere of radius sqrt(R2MAX) about P touches, each trimmed to the
+ * cells its chord spans: a row at distance d (in y and z) from P needs
+ * only the cells within sqrt(R^2 - d^2) of P in x, and a row with
+ * d >= R none.  With cells of half the radius this leaves about 60 % of
+ * the 5 x 5 x 5 block of candidates (measured: docs/benchmarks.md).  The
+ * trimming is made conservative by a relative margin of 1e-9 on R^2, far
+ * above the round-off of the distances (1e-16), so it never drops a pair
+ * the filter would keep.  Each range is then filtered a chunk at a time
+ * (core/grid_filter.h: distances and a compaction, eight candidates per
+ * instruction with AVX-512) and the body runs on the hits only.
+ */
+#ifndef SD_NEIGHBOURS_H
+#define SD_NEIGHBOURS_H
+
+#include <math.h>
+#include <stddef.h>
+#include <stdint.h>
+
+#include "grid.h"
+#include "grid_filter.h"
+
+enum { SD_NEAR_NOT_SELF = 0, SD_NEAR_WITH_SELF = 1 };
+enum { SD_NEAR_ALL = 0, SD_NEAR_FLUID = 1 };
+
+/** Most rows sd_near_rows() returns for a radius up to the grid's: a
+ *  sphere of radius reach cells touches at most 2 reach + 2 cells per axis
+ *  (2 reach + 1, and one more where the margin crosses a face). */
+#define SD_NEAR_MAX_ROWS ((2 * SD_GRID_REACH + 2) * (2 * SD_GRID_REACH + 2))
+
+/** Lower and upper face of cell k of an axis with n cells; the first and
+ *  last cells are open outwards (the sort clamps round-off at the top). */
+static inline void sd_near_slab(double origin, double cell, int k, int n,
+                                double *a, double *b) {
+  *a = k == 0 ? -INFINITY : origin + k * cell;
+  *b = k == n - 1 ? INFINITY : origin + (k + 1) * cell;
+}
+
+/** Distance from v to the interval [a, b] (0 inside). */
+static inline double sd_near_gap(double v, double a, double b) {
+  return v < a ? a - v : (v > b ? v - b : 0.0);
+}
+
+/** First and last cell index on axis d that [v - w, v + w] touches,
+ *  clamped to the grid, with the arithmetic of the sort (grid.c) so that a
+ *  particle within the span is in a returned cell.  0 when none. */
+static inline int sd_near_span(const sd_grid *g, int d, double v, double w,
+                               int *k0, int *k1) {
+  const double inv = 1.0 / g->cell, n = g->nc[d];
+  const double f0 = (v - w - g->origin[d]) * inv,
+               f1 = (v + w - g->origin[d]) * inv;
+  if (!(f1 >= 0) || !(f0 < n))
+    return 0; /* off the grid (or not finite) */
+  *k0 = f0 <= 0 ? 0 : (int)f0;
+  *k1 = f1 >= n - 1 ? g->nc[d] - 1 : (int)f1;
+  return 1;
+}
+
+/**
+ * The rows of cells touched by the sphere about P of squared radius r2max
+ * (at most the grid's radius squared), each as its first and last cell,
+ * in increasing order.  Returns the count (0: none).
+ */
+static inline int sd_near_rows(const sd_grid *g, const double P[3],
+                               double r2max, size_t first[SD_NEAR_MAX_ROWS],
+                               size_t last[SD_NEAR_MAX_ROWS]) {
+  const double R2 = r2max * (1.0 + 1e-9), R = sqrt(R2);
+  int z0, z1, y0, y1, x0, x1;
+  if (!sd_near_span(g, 2, P[2], R, &z0, &z1) ||
+      !sd_near_span(g, 1, P[1], R, &y0, &y1) ||
+      !sd_near_span(g, 0, P[0], R, &x0, &x1))
+    return 0;
+  const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
+  int k = 0;
+  for (int z = z0; z <= z1; z++) {
+    double a, b;
+    sd_near_slab(g->origin[2], g->cell, z, nz, &a, &b);
+    const double dz = sd_near_gap(P[2], a, b);
+    for (int y = y0; y <= y1; y++) {
+      sd_near_slab(g->origin[1], g->cell, y, ny, &a, &b);
+      const double dy = sd_near_gap(P[1], a, b), d2 = dz * dz + dy * dy;
+      int c0, c1;
+      if (d2 >= R2 || k == SD_NEAR_MAX_ROWS ||
+          !sd_near_span(g, 0, P[0], sqrt(R2 - d2), &c0, &c1))
+        continue;
+      c0 = c0 < x0 ? x0 : c0;
+      c1 = c1 > x1 ? x1 : c1;
+      const size_t row = ((size_t)z * ny + y) * nx;
+      first[k] = row + (size_t)c0;
+      last[k] = row + (size_t)c1;
+      k++;
+    }
+  }
+  return k;
+}
+
+/* The iterator (see the top of the file).  Names ending in _ are its own. */
+#define SD_FOR_NEAR(G, XS, P, R2MAX, SELF, WHICH, J, R2, ...)                  \
+  do {                                                                         \
+    size_t sd_rf_[SD_NEAR_MAX_ROWS], sd_rl_[SD_NEAR_MAX_ROWS];                 \
+    const double sd_r2max_ = (R2MAX);                                          \
+    const double sd_r2min_ =                                                   \
+        (SELF) == SD_NEAR_WITH_SELF ? -1.0 : 1e-24 * sd_r2max_;                \
+    const int sd_nr_ = sd_near_rows((G), (P), sd_r2max_, sd_rf_, sd_rl_);      \
+    for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++)                               \
+      for (size_t sd_c_ = sd_rf_[sd_q_]; sd_c_ <= sd_rl_[sd_q_]; sd_c_++) {    \
+        /* fluid only: each cell's first part; all: the whole row at once */   \
+        const size_t sd_j0_ = sd_grid_begin((G), sd_c_);                       \
+        const size_t sd_j1_ = (WHICH) == SD_NEAR_FLUID                         \
+                                  ? sd_grid_fluid_end((G), sd_c_)              \
+                                  : sd_grid_end((G), sd_rl_[sd_q_]);           \
+        if ((WHICH) != SD_NEAR_FLUID)                                          \
+          sd_c_ = sd_rl_[sd_q_];                                               \
+        for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_;                          \
+             sd_jc_ += SD_NEAR_CHUNK) {                                        \
+          int32_t sd_off_[SD_NEAR_CAP];                                        \
+          double sd_r2_[SD_NEAR_CAP];                                          \
+          const int sd_nh_ = sd_near_filter(                                   \
+              (XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1], (P)[2], sd_r2max_,    \
+              sd_r2min_, sd_jc_,                                               \
+              (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_          \
+                                                    : SD_NEAR_CHUNK),          \
+              sd_off_, sd_r2_);                                                \
+          for (int sd_u_ = 0; sd_u_ < sd_nh_; sd_u_++) {                       \
+            const size_t J = sd_jc_ + (size_t)sd_off_[sd_u_];                  \
+            const double R2 = sd_r2_[sd_u_];                                   \
+            __VA_ARGS__                                                        \
+          }                                                                    \
+        }                                                                      \
+      }                                                                        \
+  } while (0)
+
+#endif
