@@ -163,3 +163,37 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
   g->built = 1;
   return 0;
 }
+
+/* One pass of the dilation: out[c] = max of in[] over the cells within R
+ * of c along the axis of stride `stride` and length n (a running count of
+ * the wet cells in the window keeps it O(ncells) whatever R). */
+static void dilate(const uint8_t *in, uint8_t *out, size_t ncells,
+                   size_t stride, int n, int R) {
+#pragma omp parallel for schedule(static)
+  for (size_t base = 0; base < ncells; base++) {
+    if ((base / stride) % (size_t)n != 0)
+      continue; /* one line of the axis per start cell */
+    int cnt = 0;
+    for (int k = 0; k <= R && k < n; k++)
+      cnt += in[base + (size_t)k * stride];
+    for (int k = 0; k < n; k++) {
+      out[base + (size_t)k * stride] = cnt > 0;
+      if (k + R + 1 < n)
+        cnt += in[base + (size_t)(k + R + 1) * stride];
+      if (k - R >= 0)
+        cnt -= in[base + (size_t)(k - R) * stride];
+    }
+  }
+}
+
+void sd_grid_wet(const sd_grid *g, uint8_t *wet, uint8_t *scratch) {
+  const size_t nc = g->ncells;
+#pragma omp parallel for schedule(static)
+  for (size_t c = 0; c < nc; c++)
+    wet[c] = sd_grid_fluid_end(g, c) > sd_grid_begin(g, c);
+  const size_t nx = (size_t)g->nc[0], nxy = nx * (size_t)g->nc[1];
+  dilate(wet, scratch, nc, 1, g->nc[0], g->reach);
+  dilate(scratch, wet, nc, nx, g->nc[1], g->reach);
+  dilate(wet, scratch, nc, nxy, g->nc[2], g->reach);
+  memcpy(wet, scratch, nc);
+}

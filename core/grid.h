@@ -102,6 +102,14 @@ static inline int sd_grid_rows(const sd_grid *g, size_t c,
   return k;
 }
 
+/**
+ * wet[c] = 1 where a cell within `reach` cells of c (along each axis)
+ * holds fluid, else 0: a boundary particle of a dry cell has no fluid
+ * neighbour, so pair loops over boundary particles skip it without a
+ * search.  wet has g->ncells entries; scratch, ncells more.
+ */
+void sd_grid_wet(const sd_grid *g, uint8_t *wet, uint8_t *scratch);
+
 /** Cell holding point x, clamped to the grid (probes at any point). */
 static inline size_t sd_grid_cell_of_point(const sd_grid *g,
                                            const double x[3]) {

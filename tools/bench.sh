@@ -30,31 +30,51 @@ if git cat-file -e "$BASE^{commit}" 2>/dev/null; then
     basebin=out/bench/base/build/sphdem
   fi
 fi
-echo "dam break 3D (cases/bench_dambreak3d.json, dp = 0.02 m, to t = 0.5 s, 2 threads), median of 3"
+# Side by side with the peer (../shared/peers/dualsphysics, DualSPHysics 5.4's
+# CPU solver on its own CaseDambreak): three pairs, alternated, medians.
+PEER=${PEER:-../shared/peers/dualsphysics}
+echo "dam break 3D beside the peer (DualSPHysics 5.4 CPU, CaseDambreak): dp = 0.02 m to t = 0.5 s, 2 threads, 3 pairs alternated"
+$PY tools/bench_peer.py "$BUILD/sphdem" "$PEER" out/bench/peer 3 0.02 0.5 2 | tee "$tmp.peer"
+peer_json=$(tail -n 1 "$tmp.peer")
+# The same case on 1 thread: the speed-up from 1 to 2 threads.
+"$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1
+w1=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_t1/summary.json)
+echo "  sphdem on 1 thread: $w1 s wall"
+# The no-body cost: the core at commit BASE (before DEM and coupling),
+# alternated with the current one.
+echo "dam break 3D against the core at $BASE (before the bodies), 2 threads, median of 3"
 for k in 1 2 3; do
   if [ -n "$basebin" ]; then
-    $basebin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
+    $basebin run out/bench/base/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
     sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/base_$k/summary.json >>"$tmp.base"
     echo "  base ($BASE) run $k: $(tail -n 1 "$tmp.base") s wall"
+    "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k
+    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_$k/summary.json >>"$tmp.db"
+    echo "  current run $k: $(tail -n 1 "$tmp.db") s wall"
   fi
-  cmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k"
-  $cmd
-  s=out/bench/dambreak3d_$k/summary.json
-  w=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' $s)
-  st=$(sed -n 's/.*"steps":[[:space:]]*\([0-9]*\).*/\1/p' $s)
-  ps=$(sed -n 's/.*"particle_steps_per_s":[[:space:]]*\([0-9.e+]*\).*/\1/p' $s)
-  n=$(awk -F: '/"n_fluid"|"n_boundary"/{gsub(/[ ,]/,"",$2); s+=$2} END{print s}' $s)
-  echo "  run $k: $w s wall, $st steps, $n particles, $ps particle-steps/s"
-  echo "$w $st $n $ps" >>"$tmp.db"
 done
-dbcmd="$BUILD/sphdem run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out DIR"
-db_med=$(sort -n "$tmp.db" | sed -n 2p)
 base_med=""
+db_med=""
 if [ -f "$tmp.base" ]; then
   base_med=$(sort -n "$tmp.base" | sed -n 2p)
+  db_med=$(sort -n "$tmp.db" | sed -n 2p)
   git worktree remove --force out/bench/base >/dev/null 2>&1 || true
 fi
-rm -f "$tmp.db" "$tmp.base"
+# DEM at rest: the stack of three cubes for 10 s (dem.bodies' broad phase).
+stackcmd="$BUILD/sphdem run cases/dem/stack3_rest.json --threads 2 --quiet --out out/bench/stack3_rest"
+$stackcmd
+stack_w=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/stack3_rest/summary.json)
+stack_drift=$($PY tools/dem_check.py rest out/bench/stack3_rest 1e-4 0.01 | sed -n 's/.*drift \([0-9.e+-]*\) m.*/\1/p' | sort -g | tail -n 1)
+echo "stack3_rest (10 s, 2 threads): $stack_w s wall, largest drift $stack_drift m"
+# Hardware counters, where the machine gives them.
+if perf stat -e instructions true >/dev/null 2>&1 && ! perf stat -e instructions true 2>&1 | grep -q "not supported"; then
+  perf stat -e cycles,instructions,cache-misses -x, -o "$tmp.perf" "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.1 --threads 2 --quiet --out out/bench/perf
+  perf_line=$(awk -F, '{printf "%s %s; ", $3, $1}' "$tmp.perf")
+else
+  perf_line="not supported on this machine (perf stat -e instructions says so): no hardware counters"
+fi
+echo "perf stat: $perf_line"
+rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
 {
   echo "# Benchmarks"
   echo
@@ -78,29 +98,30 @@ rm -f "$tmp.db" "$tmp.base"
     p=$(printf '%s' "$line" | sed 's/.*"ordered_pairs": \([0-9]*\).*/\1/')
     echo "| $t | $b | $v | $s | $p | \`$cmd\` |"
   done <"$tmp"
-  set -- $db_med
   echo
-  echo "## Dam break 3D (the DualSPHysics comparison case)"
-  echo
-  echo "\`cases/bench_dambreak3d.json\`: tank 1.6 x 0.67 x 0.4 m, water 0.4 x 0.67 x 0.3 m, a square"
-  echo "column; cubic spline, h = sqrt(3) dp, CFL 0.2, alpha 0.1, Fourtakas delta 0.1, Verlet 40, DBC"
-  echo "with one wall layer; dp = 0.02 m to t = 0.5 s on 2 threads. Median of 3 runs (by wall time)."
-  echo "For scale (issue text, not measured here): DualSPHysics 5.0 takes about 100 s on a 2-core"
-  echo "machine (about 0.44 M particle-steps/s); the target is at most 50 s."
-  echo
-  echo "| wall (s) | steps | particles | particle-steps/s | command |"
-  echo "|---|---|---|---|---|"
-  echo "| $(printf '%.1f' "$1") | $2 | $3 | $(printf '%.3g' "$4") | \`$dbcmd\` |"
+  $PY tools/bench_peer.py --page "$peer_json" "$w1"
   echo
   echo "## A case without bodies costs what it did before the bodies"
   echo
   if [ -n "$base_med" ]; then
-    echo "The same runs, alternated with the core at commit $BASE (before DEM and coupling): median"
-    echo "$(printf '%.1f' "$base_med") s there against $(printf '%.1f' "$1") s now, ratio $(awk "BEGIN{printf \"%.3f\", $1 / $base_med}") (1 = the same cost;"
-    echo "below 1 where the fluid's pair loop has been made faster since that commit)."
+    echo "bench_dambreak3d (dp = 0.02 m to t = 0.5 s, 2 threads), alternated with the core at commit $BASE"
+    echo "(before DEM and coupling): median $(printf '%.1f' "$base_med") s there against $(printf '%.1f' "$db_med") s now, ratio"
+    echo "$(awk "BEGIN{printf \"%.3f\", $db_med / $base_med}") (1 = the same cost; below 1 where the fluid's pair loop has been made faster since)."
   else
     echo "Not measured (commit $BASE not available)."
   fi
+  echo
+  echo "## DEM at rest: a stack of three cubes"
+  echo
+  echo "\`$stackcmd\`: the paper's three 0.15 m cubes stacked on a steel floor for 10 s, sub-stepped"
+  echo "at t_H/50. $(printf '%.1f' "$stack_w") s wall (target: at most 20 s); the largest drift of a cube"
+  echo "$stack_drift m (bound 1e-4 m, tools/dem_check.py rest). The broad phase keeps candidate lists"
+  echo "(sphere pairs and sphere-wall pairs within reach plus a skin of r/5) and makes them again only"
+  echo "when two bodies together may have closed the skin; a sub-step places only the listed spheres."
+  echo
+  echo "## Hardware counters"
+  echo
+  echo "perf stat (cycles, instructions, cache misses) of bench_dambreak3d to t = 0.1 s: $perf_line."
   echo
   echo "## Long runs: canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s"
   echo

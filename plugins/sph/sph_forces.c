@@ -43,6 +43,8 @@ typedef struct sph_forces {
   double cfl;
   sd_kernel k;
   int f_prho2, f_vol, f_xsph;
+  uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
+  size_t wet_cap;
 } sph_forces;
 
 /* clang-format off */
@@ -225,6 +227,7 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
   double *restrict xsy = xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL;
   double *restrict xsz = xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL;
   const double *const pos[3] = {x, y, z};
+  const uint8_t *restrict wet = f->wet;
   const pair_k pk = {h,  alpha_k, inv_h, inv_h2,  eta2, c0, dcoef,    hyd, h1,
                      h2, h3,      alpha, alpha_b, beta, xs, diffusion};
   double amax2 = 0, vmax2 = 0, visc_max = 0;
@@ -250,7 +253,8 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
           const double pi2 = prho2[i];
           double D = 0, fx = 0, fy = 0, fz = 0;
           const double X[3] = {xi, yi, zi};
-          if (body_i || !walls_set)
+          /* a dry cell's boundary particles have no fluid neighbour */
+          if ((body_i || !walls_set) && wet[c])
             SD_FOR_NEAR(
                 g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
                   const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
@@ -342,6 +346,13 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     prho2[i] = p[i] * ir * ir;
     vol[i] = m[i] * ir;
   }
+  const size_t nc = sim->grid.ncells;
+  if (nc > f->wet_cap) {
+    f->wet_cap = nc + nc / 4;
+    f->wet = sd_realloc(f->wet, f->wet_cap);
+    f->wet_tmp = sd_realloc(f->wet_tmp, f->wet_cap);
+  }
+  sd_grid_wet(&sim->grid, f->wet, f->wet_tmp);
   loop_out o;
   if (f->k.type == SD_KERNEL_CUBIC)
     forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
@@ -359,6 +370,13 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
   return SD_OK;
 }
 
+static void sph_forces_uninit(sd_sim *sim, void *priv) {
+  (void)sim;
+  sph_forces *f = priv;
+  free(f->wet);
+  free(f->wet_tmp);
+}
+
 const sd_stage sd_stage_sph_forces = {
     .version = SD_STAGE_V1,
     .name = "sph.forces",
@@ -370,4 +388,5 @@ const sd_stage sd_stage_sph_forces = {
     .phases = 1u << SD_PHASE_RATES,
     .init = sph_forces_init,
     .run = sph_forces_run,
+    .uninit = sph_forces_uninit,
 };
