@@ -3,6 +3,7 @@
 # docs/benchmarks.md from them (never edit that file by hand).
 set -eu
 BUILD=${BUILD:-build}
+CC_BENCH=${CC:-gcc}
 PY=${PY:-/usr/bin/python3}
 REPS=${REPS:-5}
 N=${N:-1000000}
@@ -74,6 +75,21 @@ else
   perf_line="not supported on this machine (perf stat -e instructions says so): no hardware counters"
 fi
 echo "perf stat: $perf_line"
+# The compiler's vectorisation report of sph.forces' pair loops: the tile
+# loop (fluid_tile) for AVX2 (x86-64-v3) and AVX-512 (x86-64-v4), and for
+# this machine (-march=native).
+vec_report=""
+tile_line=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | head -n 1 | cut -d: -f1)
+for arch in x86-64-v3 x86-64-v4 native; do
+  v=$($CC_BENCH -std=c11 -D_GNU_SOURCE -O3 -march=$arch -fopenmp -fno-math-errno -Icore \
+    $(pkg-config --cflags hdf5 libcjson gsl 2>/dev/null) -c plugins/sph/sph_forces.c -o /dev/null \
+    -fopt-info-vec-optimized 2>&1 | sed -n "s/.*sph_forces.c:$tile_line:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
+    sort -n | tail -n 1)
+  vec_report="$vec_report| $arch | ${v:-not vectorised} |
+"
+done
+echo "vectorisation of the tile loop (line $tile_line):"
+printf '%s' "$vec_report"
 rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
 {
   echo "# Benchmarks"
@@ -118,6 +134,15 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
   echo "$stack_drift m (bound 1e-4 m, tools/dem_check.py rest). The broad phase keeps candidate lists"
   echo "(sphere pairs and sphere-wall pairs within reach plus a skin of r/5) and makes them again only"
   echo "when two bodies together may have closed the skin; a sub-step places only the listed spheres."
+  echo
+  echo "## Vectorisation of the pair loop"
+  echo
+  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' tile loop (plugins/sph/sph_forces.c line"
+  echo "$tile_line, \`#pragma omp simd\`): the widest vectors it was vectorised with, per target."
+  echo
+  echo "| -march | vector width (bytes) |"
+  echo "|---|---|"
+  printf '%s' "$vec_report"
   echo
   echo "## Hardware counters"
   echo

@@ -12,6 +12,7 @@ PEER_DIR/run.sh is missing it says so and runs sphdem alone.
        bench_peer.py --page JSON_LINE WALL_1_THREAD
 writes the section of docs/benchmarks.md those figures make (tools/bench.sh).
 """
+import functools
 import json
 import os
 import re
@@ -19,6 +20,9 @@ import statistics
 import subprocess
 import sys
 import time
+
+
+print = functools.partial(print, flush=True)  # lines as they come, through tee
 
 
 def vmhwm_kib(pid):
