@@ -44,4 +44,31 @@ static inline long sd_bins_index(const sd_bins *b, int x, int y, int z) {
   return ((long)z * b->n[1] + y) * b->n[0] + x;
 }
 
+/**
+ * Run `body` for every point K (size_t, the index given to sd_bins_build)
+ * in the 27 cells around the point X (double[3]) of the bins B, cell by
+ * cell in increasing index, each cell's points in their original order:
+ * with cells at least the search radius, a superset of the points within
+ * it (the body tests the distance).  The search of a body's points (the
+ * DEM's sphere pairs, the contact potential, the film's patch), written
+ * once; the particle store has its own, core/neighbours.h.
+ */
+#define SD_FOR_BINS_NEAR(B, X, K, ...)                                         \
+  do {                                                                         \
+    int sd_bc_[3];                                                             \
+    sd_bins_coords((B), (X), sd_bc_);                                          \
+    for (int sd_bz_ = sd_bc_[2] - 1; sd_bz_ <= sd_bc_[2] + 1; sd_bz_++)        \
+      for (int sd_by_ = sd_bc_[1] - 1; sd_by_ <= sd_bc_[1] + 1; sd_by_++)      \
+        for (int sd_bx_ = sd_bc_[0] - 1; sd_bx_ <= sd_bc_[0] + 1; sd_bx_++) {  \
+          const long sd_bq_ = sd_bins_index((B), sd_bx_, sd_by_, sd_bz_);      \
+          if (sd_bq_ < 0)                                                      \
+            continue;                                                          \
+          for (size_t sd_bs_ = (B)->start[sd_bq_];                             \
+               sd_bs_ < (B)->start[sd_bq_ + 1]; sd_bs_++) {                    \
+            const size_t K = (B)->order[sd_bs_];                               \
+            __VA_ARGS__                                                        \
+          }                                                                    \
+        }                                                                      \
+  } while (0)
+
 #endif

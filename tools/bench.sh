@@ -37,6 +37,9 @@ PEER=${PEER:-../shared/peers/dualsphysics}
 echo "dam break 3D beside the peer (DualSPHysics 5.4 CPU, CaseDambreak): dp = 0.02 m to t = 0.5 s, 2 threads, 3 pairs alternated"
 $PY tools/bench_peer.py "$BUILD/sphdem" "$PEER" out/bench/peer 3 0.02 0.5 2 | tee "$tmp.peer"
 peer_json=$(tail -n 1 "$tmp.peer")
+# Per-particle storage: peak RSS of both at two resolutions (short runs).
+mem_json=$($PY tools/bench_peer.py --memory "$BUILD/sphdem" "$PEER" out/bench/peer 0.02 0.012 0.01)
+echo "memory: $mem_json"
 # The same case on 1 thread: the speed-up from 1 to 2 threads.
 "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1
 w1=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_t1/summary.json)
@@ -115,7 +118,7 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
     echo "| $t | $b | $v | $s | $p | \`$cmd\` |"
   done <"$tmp"
   echo
-  $PY tools/bench_peer.py --page "$peer_json" "$w1"
+  $PY tools/bench_peer.py --page "$peer_json" "$w1" "$mem_json"
   echo
   echo "## A case without bodies costs what it did before the bodies"
   echo

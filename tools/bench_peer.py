@@ -9,7 +9,11 @@ so the last sample is the peak) and divided by its particles.
 usage: bench_peer.py SPHDEM PEER_DIR OUT_DIR PAIRS DP TMAX THREADS
 Prints one line per run and, last, one JSON line with the medians; when
 PEER_DIR/run.sh is missing it says so and runs sphdem alone.
-       bench_peer.py --page JSON_LINE WALL_1_THREAD
+       bench_peer.py --memory SPHDEM PEER_DIR OUT_DIR DP1 DP2 TMAX
+prints one JSON line: each solver's peak RSS at two resolutions and the
+slope, bytes per added particle (the per-particle storage, the fixed part
+of the process taken out);
+       bench_peer.py --page JSON_LINE WALL_1_THREAD [MEMORY_JSON_LINE]
 writes the section of docs/benchmarks.md those figures make (tools/bench.sh).
 """
 import functools
@@ -123,7 +127,33 @@ def main():
     print(json.dumps(res))
 
 
-def page(res, w1):
+def memory(sd, peer, out, dp1, dp2, tmax):
+    """Peak RSS of short runs of both solvers at two dp: the slope."""
+    res = {}
+    run_sh = os.path.join(peer, "run.sh")
+    for dp in (dp1, dp2):
+        d = os.path.join(out, "mem_sphdem_%s" % dp)
+        rc, text, kib = watch([sd, "run", "cases/bench_dambreak3d.json", "--set", "dp=" + dp, "--set",
+                               "time.end=" + tmax, "--quiet", "--out", d])
+        s = json.load(open(os.path.join(d, "summary.json")))
+        res.setdefault("sphdem", []).append((s["n_fluid"] + s["n_boundary"], 1024.0 * kib))
+        if os.path.isfile(run_sh):
+            d = os.path.abspath(os.path.join(out, "mem_peer_%s" % dp))
+            rc, text, kib = watch(["sh", run_sh, os.path.join(peer, "CaseDambreak_Def.xml"), dp, tmax,
+                                   "2", d], name_re=r"DualSPHysics5\.4CPU")
+            m = re.search(r"particles=(\d+)", text)
+            if not rc and m:
+                res.setdefault("peer", []).append((int(m.group(1)), 1024.0 * kib))
+    out_res = {"dp": [dp1, dp2]}
+    for who, pts in res.items():
+        if len(pts) == 2:
+            (n1, b1), (n2, b2) = pts
+            out_res[who] = {"particles": [n1, n2], "peak_bytes": [b1, b2],
+                            "bytes_per_added_particle": (b2 - b1) / (n2 - n1)}
+    print(json.dumps(out_res))
+
+
+def page(res, w1, mem=None):
     sd = res["sphdem"]
     w = print
     w("## Dam break 3D beside the peer")
@@ -151,6 +181,20 @@ def page(res, w1):
     else:
         w("The peer was not found (../shared/peers/dualsphysics): no ratio.")
     w()
+    if mem:
+        w("Per-particle storage: the slope of peak resident memory between dp = %s and %s m (short runs"
+          % tuple(mem["dp"]))
+        w("of the same cases, to the same time), bytes per added particle:")
+        w()
+        w("| solver | particles | peak RSS (MiB) | bytes per added particle |")
+        w("|---|---|---|---|")
+        for who, name in (("sphdem", "sphdem"), ("peer", "DualSPHysics 5.4 CPU")):
+            if who in mem:
+                r = mem[who]
+                w("| %s | %d, %d | %.1f, %.1f | %.0f |" % (
+                    name, r["particles"][0], r["particles"][1], r["peak_bytes"][0] / 2**20,
+                    r["peak_bytes"][1] / 2**20, r["bytes_per_added_particle"]))
+        w()
     w("1 to 2 threads: %.1f s on 1 thread against %.1f s (median) on 2: speed-up %.2f (target 1.85)."
       % (w1, sd["wall_s"], w1 / sd["wall_s"]))
     w()
@@ -161,6 +205,9 @@ def page(res, w1):
 
 if __name__ == "__main__":
     if sys.argv[1] == "--page":
-        page(json.loads(sys.argv[2]), float(sys.argv[3]))
+        page(json.loads(sys.argv[2]), float(sys.argv[3]),
+             json.loads(sys.argv[4]) if len(sys.argv) > 4 else None)
+    elif sys.argv[1] == "--memory":
+        memory(*sys.argv[2:8])
     else:
         main()

@@ -257,32 +257,24 @@ static void pair_candidates(dem_state *D, const sd_sim *sim, size_t i,
   const size_t first = D->ncand;
   for (size_t ka = ba->pt0; ka < ba->pt0 + ba->npts; ka++) {
     const double *ca = sw + 3 * ka;
-    int in = 1, ci[3];
+    int in = 1;
     for (int d = 0; d < 3 && in; d++)
       in = ca[d] >= lo[d] && ca[d] < hi[d];
     if (!in)
       continue;
-    sd_bins_coords(&bins, ca, ci);
-    for (int z = ci[2] - 1; z <= ci[2] + 1; z++)
-      for (int y = ci[1] - 1; y <= ci[1] + 1; y++)
-        for (int x = ci[0] - 1; x <= ci[0] + 1; x++) {
-          const long c = sd_bins_index(&bins, x, y, z);
-          if (c < 0)
-            continue;
-          for (size_t s = bins.start[c]; s < bins.start[c + 1]; s++) {
-            const size_t kb = bb->pt0 + bins.order[s];
-            const double *cb = sw + 3 * kb;
-            const double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
-            if (dot(dv, dv) >= cell * cell)
-              continue;
-            if (D->ncand == D->cap_cand) {
-              D->cap_cand = D->cap_cand ? 2 * D->cap_cand : 256;
-              D->cand = sd_realloc(D->cand, D->cap_cand * sizeof *D->cand);
-            }
-            D->cand[D->ncand++] = (dem_cand){(uint32_t)i, (uint32_t)j,
-                                             (uint32_t)ka, (uint32_t)kb};
-          }
-        }
+    SD_FOR_BINS_NEAR(&bins, ca, s, {
+      const size_t kb = bb->pt0 + s;
+      const double *cb = sw + 3 * kb;
+      const double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
+      if (dot(dv, dv) >= cell * cell)
+        continue;
+      if (D->ncand == D->cap_cand) {
+        D->cap_cand = D->cap_cand ? 2 * D->cap_cand : 256;
+        D->cand = sd_realloc(D->cand, D->cap_cand * sizeof *D->cand);
+      }
+      D->cand[D->ncand++] =
+          (dem_cand){(uint32_t)i, (uint32_t)j, (uint32_t)ka, (uint32_t)kb};
+    });
   }
   sd_bins_free(&bins);
   qsort(D->cand + first, D->ncand - first, sizeof *D->cand, cand_order);

@@ -150,43 +150,31 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
       const double xi[3] = {x[0][i], x[1][i], x[2][i]};
       double *r6 = c->react + 6 * l;
       memset(r6, 0, 6 * sizeof *r6);
-      int id[3];
-      sd_bins_coords(&bins, xi, id);
       const double Vi = m[i] / rho[i];
       double f[3] = {0, 0, 0};
-      for (int zz = id[2] - 1; zz <= id[2] + 1; zz++)
-        for (int yy = id[1] - 1; yy <= id[1] + 1; yy++)
-          for (int xx = id[0] - 1; xx <= id[0] + 1; xx++) {
-            const long q = sd_bins_index(&bins, xx, yy, zz);
-            if (q < 0)
-              continue;
-            for (size_t s = bins.start[q]; s < bins.start[q + 1]; s++) {
-              const double *xj = pw + 3 * bins.order[s];
-              const double dx[3] = {xi[0] - xj[0], xi[1] - xj[1],
-                                    xi[2] - xj[2]};
-              const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
-              if (r2 >= reach2 || r2 == 0)
-                continue;
-              const double r = sqrt(r2), re = r - shift;
-              if (re <= 0 || re >= sup)
-                continue;
-              const double W = sd_kernel_w(&c->k, re),
-                           F = sd_kernel_f(&c->k, re);
-              /* -K Vi Vj (W/W0)^(n-1) grad_i W / W0 at the distance re along
-               * dx: grad_i W = F re dx / r */
-              const double s0 =
-                  -K * Vi * Vj * pow(W * iW0, nm1) * iW0 * F * (re / r);
-              const double fij[3] = {s0 * dx[0], s0 * dx[1], s0 * dx[2]};
-              const double rj[3] = {xj[0] - X[0], xj[1] - X[1], xj[2] - X[2]};
-              for (int d = 0; d < 3; d++) {
-                f[d] += fij[d];
-                r6[d] -= fij[d];
-              }
-              r6[3] -= rj[1] * fij[2] - rj[2] * fij[1];
-              r6[4] -= rj[2] * fij[0] - rj[0] * fij[2];
-              r6[5] -= rj[0] * fij[1] - rj[1] * fij[0];
-            }
-          }
+      SD_FOR_BINS_NEAR(&bins, xi, k, {
+        const double *xj = pw + 3 * k;
+        const double dx[3] = {xi[0] - xj[0], xi[1] - xj[1], xi[2] - xj[2]};
+        const double r2 = dx[0] * dx[0] + dx[1] * dx[1] + dx[2] * dx[2];
+        if (r2 >= reach2 || r2 == 0)
+          continue;
+        const double r = sqrt(r2), re = r - shift;
+        if (re <= 0 || re >= sup)
+          continue;
+        const double W = sd_kernel_w(&c->k, re), F = sd_kernel_f(&c->k, re);
+        /* -K Vi Vj (W/W0)^(n-1) grad_i W / W0 at the distance re along
+         * dx: grad_i W = F re dx / r */
+        const double s0 = -K * Vi * Vj * pow(W * iW0, nm1) * iW0 * F * (re / r);
+        const double fij[3] = {s0 * dx[0], s0 * dx[1], s0 * dx[2]};
+        const double rj[3] = {xj[0] - X[0], xj[1] - X[1], xj[2] - X[2]};
+        for (int d = 0; d < 3; d++) {
+          f[d] += fij[d];
+          r6[d] -= fij[d];
+        }
+        r6[3] -= rj[1] * fij[2] - rj[2] * fij[1];
+        r6[4] -= rj[2] * fij[0] - rj[0] * fij[2];
+        r6[5] -= rj[0] * fij[1] - rj[1] * fij[0];
+      });
       const double ai[3] = {f[0] / m[i], f[1] / m[i], f[2] / m[i]};
       for (int d = 0; d < 3; d++)
         a[d][i] += ai[d];

@@ -180,18 +180,11 @@ static void face_point(const double c[3], double r, const double n[3],
  * out, at most cap of them; returns how many. */
 static size_t near_spheres(const sd_bins *bins, const double x[3], size_t *out,
                            size_t cap) {
-  int id[3];
   size_t n = 0;
-  sd_bins_coords(bins, x, id);
-  for (int z = id[2] - 1; z <= id[2] + 1; z++)
-    for (int y = id[1] - 1; y <= id[1] + 1; y++)
-      for (int xx = id[0] - 1; xx <= id[0] + 1; xx++) {
-        const long q = sd_bins_index(bins, xx, y, z);
-        if (q < 0)
-          continue;
-        for (size_t t = bins->start[q]; t < bins->start[q + 1] && n < cap; t++)
-          out[n++] = bins->order[t];
-      }
+  SD_FOR_BINS_NEAR(bins, x, k, {
+    if (n < cap)
+      out[n++] = k;
+  });
   return n;
 }
 
