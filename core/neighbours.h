@@ -60,19 +60,24 @@ static inline double sd_near_gap(double v, double a, double b) {
   return v < a ? a - v : (v > b ? v - b : 0.0);
 }
 
-/** First and last cell index on axis d that [v - w, v + w] touches,
- *  clamped to the grid, with the arithmetic of the sort (grid.c) so that a
- *  particle within the span is in a returned cell.  0 when none. */
-static inline int sd_near_span(const sd_grid *g, int d, double v, double w,
-                               int *k0, int *k1) {
+/** First and last cell index on axis d that [a, b] touches, clamped to
+ *  the grid, with the arithmetic of the sort (grid.c) so that a particle
+ *  within the span is in a returned cell.  0 when none. */
+static inline int sd_near_cells(const sd_grid *g, int d, double a, double b,
+                                int *k0, int *k1) {
   const double inv = 1.0 / g->cell, n = g->nc[d];
-  const double f0 = (v - w - g->origin[d]) * inv,
-               f1 = (v + w - g->origin[d]) * inv;
+  const double f0 = (a - g->origin[d]) * inv, f1 = (b - g->origin[d]) * inv;
   if (!(f1 >= 0) || !(f0 < n))
     return 0; /* off the grid (or not finite) */
   *k0 = f0 <= 0 ? 0 : (int)f0;
   *k1 = f1 >= n - 1 ? g->nc[d] - 1 : (int)f1;
   return 1;
+}
+
+/** The same for [v - w, v + w]. */
+static inline int sd_near_span(const sd_grid *g, int d, double v, double w,
+                               int *k0, int *k1) {
+  return sd_near_cells(g, d, v - w, v + w, k0, k1);
 }
 
 /**
@@ -147,6 +152,28 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
           }                                                                    \
         }                                                                      \
       }                                                                        \
+  } while (0)
+
+/* Run the body for every fluid particle I (size_t) of the cells that the
+ * box [LO, HI] (double[3] each) overlaps, in store order: the particles
+ * near a body, which a stage then tests against the body's own points
+ * (fsi.contact_potential).  A box off the grid has none. */
+#define SD_FOR_FLUID_IN_BOX(G, LO, HI, I, ...)                                 \
+  do {                                                                         \
+    int sd_b0_[3], sd_b1_[3], sd_in_ = 1;                                      \
+    for (int sd_d_ = 0; sd_d_ < 3 && sd_in_; sd_d_++)                          \
+      sd_in_ = sd_near_cells((G), sd_d_, (LO)[sd_d_], (HI)[sd_d_],             \
+                             &sd_b0_[sd_d_], &sd_b1_[sd_d_]);                  \
+    for (int sd_z_ = sd_b0_[2]; sd_in_ && sd_z_ <= sd_b1_[2]; sd_z_++)         \
+      for (int sd_y_ = sd_b0_[1]; sd_y_ <= sd_b1_[1]; sd_y_++)                 \
+        for (int sd_x_ = sd_b0_[0]; sd_x_ <= sd_b1_[0]; sd_x_++) {             \
+          const size_t sd_cc_ =                                                \
+              ((size_t)sd_z_ * (G)->nc[1] + sd_y_) * (G)->nc[0] + sd_x_;       \
+          for (size_t I = sd_grid_begin((G), sd_cc_);                          \
+               I < sd_grid_fluid_end((G), sd_cc_); I++) {                      \
+            __VA_ARGS__                                                        \
+          }                                                                    \
+        }                                                                      \
   } while (0)
 
 #endif

@@ -43,6 +43,7 @@
 
 #include "../../core/bins.h"
 #include "../../core/kernel.h"
+#include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
 typedef struct fsi_cp {
@@ -117,28 +118,15 @@ static int fsi_cp_run(sd_sim *sim, void *priv) {
         hi[d] = fmax(hi[d], pw[3 * k + d] + reach);
       }
     /* Fluid particles in the cells that overlap the box. */
-    const size_t c0 = sd_grid_cell_of_point(g, lo),
-                 c1 = sd_grid_cell_of_point(g, hi);
-    const int nx = g->nc[0], ny = g->nc[1];
-    const int i0 = (int)(c0 % nx), j0 = (int)((c0 / nx) % ny),
-              k0 = (int)(c0 / ((size_t)nx * ny));
-    const int i1 = (int)(c1 % nx), j1 = (int)((c1 / nx) % ny),
-              k1 = (int)(c1 / ((size_t)nx * ny));
     size_t nl = 0;
-    for (int kz = k0; kz <= k1; kz++)
-      for (int jy = j0; jy <= j1; jy++)
-        for (int ix = i0; ix <= i1; ix++) {
-          const size_t cc = ((size_t)kz * ny + jy) * nx + ix;
-          for (size_t i = sd_grid_begin(g, cc); i < sd_grid_fluid_end(g, cc);
-               i++) {
-            if (nl == c->cap) {
-              c->cap = c->cap ? 2 * c->cap : 1024;
-              c->list = sd_realloc(c->list, c->cap * sizeof *c->list);
-              c->react = sd_realloc(c->react, 6 * c->cap * sizeof *c->react);
-            }
-            c->list[nl++] = i;
-          }
-        }
+    SD_FOR_FLUID_IN_BOX(g, lo, hi, i, {
+      if (nl == c->cap) {
+        c->cap = c->cap ? 2 * c->cap : 1024;
+        c->list = sd_realloc(c->list, c->cap * sizeof *c->list);
+        c->react = sd_realloc(c->react, 6 * c->cap * sizeof *c->react);
+      }
+      c->list[nl++] = i;
+    });
     /* The body's spheres binned in cells of the support over its box. */
     sd_bins bins;
     sd_bins_build(&bins, pw, np, lo, hi, reach);

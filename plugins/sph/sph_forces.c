@@ -279,8 +279,7 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
           ax[i] += fx;
           ay[i] += fy;
           az[i] += fz;
-          if (xsx) /* xsx, xsy, xsz: one field's three components */
-            // NOLINTNEXTLINE(clang-analyzer-core.NullDereference)
+          if (xsx && xsy && xsz) /* one field's three components */
             xsx[i] = xsy[i] = xsz[i] = 0;
           continue;
         }
@@ -318,7 +317,7 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
         const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
         amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
         vmax2 = v2 > vmax2 ? v2 : vmax2;
-        if (xsx) {
+        if (xsx && xsy && xsz) { /* one field's three components */
           xsx[i] = xs * sx;
           xsy[i] = xs * sy;
           xsz[i] = xs * sz;

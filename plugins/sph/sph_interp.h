@@ -37,7 +37,10 @@ static inline void sph_point_sums(const sd_sim *sim, const sd_kernel *k,
   double s0 = 0, sp = 0, sx[3] = {0, 0, 0};
   if (g->built && P->n) {
     const double r2max = k->support * k->support;
-    /* with the particle at X, if any: X may be a lattice point */
+    /* with the particle at X, if any: X may be a lattice point.  The
+     * filter writes the offsets it returns; the analyzer does not follow
+     * its compaction */
+    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
     SD_FOR_NEAR(g, xs, X, r2max, SD_NEAR_WITH_SELF, SD_NEAR_FLUID, j, r2, {
       const double vw = m[j] / rho[j] * sd_kernel_w(k, sqrt(r2));
       s0 += vw;
