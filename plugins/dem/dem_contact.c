@@ -277,7 +277,8 @@ static void pair_candidates(dem_state *D, const sd_sim *sim, size_t i,
     });
   }
   sd_bins_free(&bins);
-  qsort(D->cand + first, D->ncand - first, sizeof *D->cand, cand_order);
+  if (D->ncand > first) /* (the list may be NULL while it is empty) */
+    qsort(D->cand + first, D->ncand - first, sizeof *D->cand, cand_order);
 }
 
 /* Spheres of body i within r + skin of wall w (none when the whole body is

@@ -164,6 +164,8 @@ static void momentum_is_conserved(void **state) {
       if (fabs(sum) > 1e-12 * mag)
         fail_msg("type %d axis %d: sum m a = %g of %g", type, d, sum, mag);
     }
+    if (st->uninit)
+      st->uninit(&sim, priv);
     free(priv);
   }
   sd_grid_free(&sim.grid);
