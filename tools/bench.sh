@@ -31,6 +31,18 @@ if git cat-file -e "$BASE^{commit}" 2>/dev/null; then
     basebin=out/bench/base/build/sphdem
   fi
 fi
+# The pair loop as issue 35 found it (commit BEFORE): the same case, alternated
+# with the base and current runs below, for the speed-up of that work and the
+# stage shares before and after.
+BEFORE=${BEFORE:-a11fc5d}
+beforebin=""
+if git cat-file -e "$BEFORE^{commit}" 2>/dev/null; then
+  rm -rf out/bench/before && mkdir -p out/bench
+  if git worktree add -f --detach out/bench/before "$BEFORE" >/dev/null 2>&1 &&
+    make -C out/bench/before build/sphdem >/dev/null 2>&1; then
+    beforebin=out/bench/before/build/sphdem
+  fi
+fi
 # Side by side with the peer (../shared/peers/dualsphysics, DualSPHysics 5.4's
 # CPU solver on its own CaseDambreak): three pairs, alternated, medians.
 PEER=${PEER:-../shared/peers/dualsphysics}
@@ -56,7 +68,21 @@ for k in 1 2 3; do
     sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_$k/summary.json >>"$tmp.db"
     echo "  current run $k: $(tail -n 1 "$tmp.db") s wall"
   fi
+  if [ -n "$beforebin" ]; then
+    $beforebin run out/bench/before/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/before_$k
+    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/before_$k/summary.json >>"$tmp.before"
+    echo "  before ($BEFORE) run $k: $(tail -n 1 "$tmp.before") s wall"
+  fi
 done
+before_med=""
+before_shares=""
+now_shares=""
+if [ -f "$tmp.before" ]; then
+  before_med=$(sort -n "$tmp.before" | sed -n 2p)
+  before_shares=$($PY tools/bench_peer.py --shares out/bench/before_1 out/bench/before_2 out/bench/before_3)
+  now_shares=$($PY tools/bench_peer.py --shares out/bench/dambreak3d_1 out/bench/dambreak3d_2 out/bench/dambreak3d_3)
+  git worktree remove --force out/bench/before >/dev/null 2>&1 || true
+fi
 base_med=""
 db_med=""
 if [ -f "$tmp.base" ]; then
@@ -93,7 +119,7 @@ for arch in x86-64-v3 x86-64-v4 native; do
 done
 echo "vectorisation of the tile loop (line $tile_line):"
 printf '%s' "$vec_report"
-rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
+rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
 {
   echo "# Benchmarks"
   echo
@@ -128,6 +154,17 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf"
     echo "$(awk "BEGIN{printf \"%.3f\", $db_med / $base_med}") (1 = the same cost; below 1 where the fluid's pair loop has been made faster since)."
   else
     echo "Not measured (commit $BASE not available)."
+  fi
+  echo
+  echo "## Before and after the pair loop's work (issue 35)"
+  echo
+  if [ -n "$before_med" ] && [ -n "$db_med" ]; then
+    echo "bench_dambreak3d (dp = 0.02 m to t = 0.5 s, 2 threads) with the core at commit $BEFORE (the pair loop as"
+    echo "issue 35 found it), alternated with the runs above: median $(printf '%.1f' "$before_med") s there against $(printf '%.1f' "$db_med") s now,"
+    echo "speed-up $(awk "BEGIN{printf \"%.2f\", $before_med / $db_med}"). Each stage's share of the median run, before: $before_shares;"
+    echo "now: $now_shares."
+  else
+    echo "Not measured (commit $BEFORE not available)."
   fi
   echo
   echo "## DEM at rest: a stack of three cubes"

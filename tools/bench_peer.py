@@ -13,6 +13,8 @@ PEER_DIR/run.sh is missing it says so and runs sphdem alone.
 prints one JSON line: each solver's peak RSS at two resolutions and the
 slope, bytes per added particle (the per-particle storage, the fixed part
 of the process taken out);
+       bench_peer.py --shares RUN_DIR...
+prints the stage shares of the median (by wall time) of those runs;
        bench_peer.py --page JSON_LINE WALL_1_THREAD [MEMORY_JSON_LINE]
 writes the section of docs/benchmarks.md those figures make (tools/bench.sh).
 """
@@ -207,6 +209,11 @@ if __name__ == "__main__":
     if sys.argv[1] == "--page":
         page(json.loads(sys.argv[2]), float(sys.argv[3]),
              json.loads(sys.argv[4]) if len(sys.argv) > 4 else None)
+    elif sys.argv[1] == "--shares":  # the stage shares of the median of some runs
+        ss = [json.load(open(os.path.join(d, "summary.json"))) for d in sys.argv[2:]]
+        med = sorted(ss, key=lambda s: s["wall_s"])[len(ss) // 2]
+        print(", ".join("%s %.1f %%" % (k, 100 * v) for k, v in
+                        sorted(stage_shares(med).items(), key=lambda kv: -kv[1]) if v >= 0.001))
     elif sys.argv[1] == "--memory":
         memory(*sys.argv[2:8])
     else:
