@@ -166,13 +166,15 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
 
 /* One pass of the dilation: out[c] = max of in[] over the cells within R
  * of c along the axis of stride `stride` and length n (a running count of
- * the wet cells in the window keeps it O(ncells) whatever R). */
+ * the wet cells in the window keeps it O(ncells) whatever R).  Line l of
+ * the axis starts at the cell with that axis' index 0 and the other two
+ * indices of l: (l / stride) * stride * n + l % stride. */
 static void dilate(const uint8_t *in, uint8_t *out, size_t ncells,
                    size_t stride, int n, int R) {
+  const size_t lines = ncells / (size_t)n;
 #pragma omp parallel for schedule(static)
-  for (size_t base = 0; base < ncells; base++) {
-    if ((base / stride) % (size_t)n != 0)
-      continue; /* one line of the axis per start cell */
+  for (size_t l = 0; l < lines; l++) {
+    const size_t base = l / stride * stride * (size_t)n + l % stride;
     int cnt = 0;
     for (int k = 0; k <= R && k < n; k++)
       cnt += in[base + (size_t)k * stride];

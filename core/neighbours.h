@@ -89,10 +89,9 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
                                double r2max, size_t first[SD_NEAR_MAX_ROWS],
                                size_t last[SD_NEAR_MAX_ROWS]) {
   const double R2 = r2max * (1.0 + 1e-9), R = sqrt(R2);
-  int z0, z1, y0, y1, x0, x1;
+  int z0, z1, y0, y1;
   if (!sd_near_span(g, 2, P[2], R, &z0, &z1) ||
-      !sd_near_span(g, 1, P[1], R, &y0, &y1) ||
-      !sd_near_span(g, 0, P[0], R, &x0, &x1))
+      !sd_near_span(g, 1, P[1], R, &y0, &y1))
     return 0;
   const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
   int k = 0;
@@ -103,12 +102,11 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
     for (int y = y0; y <= y1; y++) {
       sd_near_slab(g->origin[1], g->cell, y, ny, &a, &b);
       const double dy = sd_near_gap(P[1], a, b), d2 = dz * dz + dy * dy;
-      int c0, c1;
+      int c0, c1; /* the chord's cells: within P[0] -+ R, the spans being
+                     monotone in their half-width */
       if (d2 >= R2 || k == SD_NEAR_MAX_ROWS ||
           !sd_near_span(g, 0, P[0], sqrt(R2 - d2), &c0, &c1))
         continue;
-      c0 = c0 < x0 ? x0 : c0;
-      c1 = c1 > x1 ? x1 : c1;
       const size_t row = ((size_t)z * ny + y) * nx;
       first[k] = row + (size_t)c0;
       last[k] = row + (size_t)c1;
@@ -160,7 +158,7 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
  * (fsi.contact_potential).  A box off the grid has none. */
 #define SD_FOR_FLUID_IN_BOX(G, LO, HI, I, ...)                                 \
   do {                                                                         \
-    int sd_b0_[3], sd_b1_[3], sd_in_ = 1;                                      \
+    int sd_b0_[3] = {0, 0, 0}, sd_b1_[3] = {-1, -1, -1}, sd_in_ = 1;           \
     for (int sd_d_ = 0; sd_d_ < 3 && sd_in_; sd_d_++)                          \
       sd_in_ = sd_near_cells((G), sd_d_, (LO)[sd_d_], (HI)[sd_d_],             \
                              &sd_b0_[sd_d_], &sd_b1_[sd_d_]);                  \

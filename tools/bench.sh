@@ -22,27 +22,25 @@ done
 # came (commit BASE, built in a worktree): a case without bodies must cost
 # the same.  Runs alternate (base, current) so that drift of the shared
 # machine hits both alike.
-BASE=${BASE:-0ca60d3}
-basebin=""
-if git cat-file -e "$BASE^{commit}" 2>/dev/null; then
-  rm -rf out/bench/base && mkdir -p out/bench
-  if git worktree add -f --detach out/bench/base "$BASE" >/dev/null 2>&1 &&
-    make -C out/bench/base build/sphdem >/dev/null 2>&1; then
-    basebin=out/bench/base/build/sphdem
+# worktree_bin COMMIT DIR: sphdem built at COMMIT in the worktree DIR (its
+# path printed), or nothing when the commit or the build is missing.
+worktree_bin() {
+  git cat-file -e "$1^{commit}" 2>/dev/null || return 0
+  rm -rf "$2" && mkdir -p "$(dirname "$2")"
+  if git worktree add -f --detach "$2" "$1" >/dev/null 2>&1 &&
+    make -C "$2" build/sphdem >/dev/null 2>&1; then
+    echo "$2/build/sphdem"
   fi
-fi
+}
+# wall DIR: a run's wall time from its summary.json
+wall() { sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' "$1/summary.json"; }
+BASE=${BASE:-0ca60d3}
+basebin=$(worktree_bin "$BASE" out/bench/base)
 # The pair loop as issue 35 found it (commit BEFORE): the same case, alternated
 # with the base and current runs below, for the speed-up of that work and the
 # stage shares before and after.
 BEFORE=${BEFORE:-a11fc5d}
-beforebin=""
-if git cat-file -e "$BEFORE^{commit}" 2>/dev/null; then
-  rm -rf out/bench/before && mkdir -p out/bench
-  if git worktree add -f --detach out/bench/before "$BEFORE" >/dev/null 2>&1 &&
-    make -C out/bench/before build/sphdem >/dev/null 2>&1; then
-    beforebin=out/bench/before/build/sphdem
-  fi
-fi
+beforebin=$(worktree_bin "$BEFORE" out/bench/before)
 # Side by side with the peer (../shared/peers/dualsphysics, DualSPHysics 5.4's
 # CPU solver on its own CaseDambreak): three pairs, alternated, medians.
 PEER=${PEER:-../shared/peers/dualsphysics}
@@ -54,7 +52,7 @@ mem_json=$($PY tools/bench_peer.py --memory "$BUILD/sphdem" "$PEER" out/bench/pe
 echo "memory: $mem_json"
 # The same case on 1 thread: the speed-up from 1 to 2 threads.
 "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1
-w1=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_t1/summary.json)
+w1=$(wall out/bench/dambreak3d_t1)
 echo "  sphdem on 1 thread: $w1 s wall"
 # The no-body cost: the core at commit BASE (before DEM and coupling),
 # alternated with the current one.
@@ -62,15 +60,15 @@ echo "dam break 3D against the core at $BASE (before the bodies), 2 threads, med
 for k in 1 2 3; do
   if [ -n "$basebin" ]; then
     $basebin run out/bench/base/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
-    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/base_$k/summary.json >>"$tmp.base"
+    wall out/bench/base_$k >>"$tmp.base"
     echo "  base ($BASE) run $k: $(tail -n 1 "$tmp.base") s wall"
     "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k
-    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/dambreak3d_$k/summary.json >>"$tmp.db"
+    wall out/bench/dambreak3d_$k >>"$tmp.db"
     echo "  current run $k: $(tail -n 1 "$tmp.db") s wall"
   fi
   if [ -n "$beforebin" ]; then
     $beforebin run out/bench/before/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/before_$k
-    sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/before_$k/summary.json >>"$tmp.before"
+    wall out/bench/before_$k >>"$tmp.before"
     echo "  before ($BEFORE) run $k: $(tail -n 1 "$tmp.before") s wall"
   fi
 done
@@ -93,7 +91,7 @@ fi
 # DEM at rest: the stack of three cubes for 10 s (dem.bodies' broad phase).
 stackcmd="$BUILD/sphdem run cases/dem/stack3_rest.json --threads 2 --quiet --out out/bench/stack3_rest"
 $stackcmd
-stack_w=$(sed -n 's/^[[:space:]]"wall_s":[[:space:]]*\([0-9.]*\).*/\1/p' out/bench/stack3_rest/summary.json)
+stack_w=$(wall out/bench/stack3_rest)
 stack_drift=$($PY tools/dem_check.py rest out/bench/stack3_rest 1e-4 0.01 | sed -n 's/.*drift \([0-9.e+-]*\) m.*/\1/p' | sort -g | tail -n 1)
 echo "stack3_rest (10 s, 2 threads): $stack_w s wall, largest drift $stack_drift m"
 # Hardware counters, where the machine gives them.

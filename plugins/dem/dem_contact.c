@@ -84,6 +84,15 @@ static uint64_t key_wall(size_t a, int w) {
 
 /* ---- Placement ---- */
 
+/* World position of sphere k of body sb, whose rotation matrix is R. */
+static inline void place_sphere(const double R[3][3], const sd_body *sb,
+                                const double *body, double *world, size_t k) {
+  double w[3];
+  mat_vec(R, body + 3 * k, w);
+  for (int d = 0; d < 3; d++)
+    world[3 * k + d] = sb->x[d] + w[d];
+}
+
 void dem_place(dem_state *D, const sd_sim *sim) {
   for (size_t i = 0; i < D->nb; i++) {
     dem_body *b = &D->b[i];
@@ -97,10 +106,8 @@ void dem_place(dem_state *D, const sd_sim *sim) {
     const double *body = sim->bodies.pts, r = sb->pt_radius;
     double *world = sim->bodies.pts_world;
     for (size_t k = sb->pt0; k < sb->pt0 + sb->npts; k++) {
-      double w[3];
-      mat_vec(R, body + 3 * k, w);
+      place_sphere(R, sb, body, world, k);
       for (int d = 0; d < 3; d++) {
-        world[3 * k + d] = sb->x[d] + w[d];
         const double lo = world[3 * k + d] - r, hi = world[3 * k + d] + r;
         b->lo[d] = lo < b->lo[d] ? lo : b->lo[d]; /* fmin is a libm call */
         b->hi[d] = hi > b->hi[d] ? hi : b->hi[d];
@@ -114,7 +121,7 @@ void dem_place_substep(dem_state *D, const sd_sim *sim) {
     dem_place(D, sim);
     return;
   }
-  /* dem_place's arithmetic on the listed spheres only: the same values */
+  /* dem_place's placement of the listed spheres only: the same values */
   const double *body = sim->bodies.pts;
   double *world = sim->bodies.pts_world;
   double R[3][3];
@@ -123,10 +130,7 @@ void dem_place_substep(dem_state *D, const sd_sim *sim) {
     const sd_body *sb = &sim->bodies.b[i];
     if (a == 0 || i != D->active[2 * a - 2])
       q_to_mat(sb->q, R);
-    double w[3];
-    mat_vec(R, body + 3 * (size_t)k, w);
-    for (int d = 0; d < 3; d++)
-      world[3 * (size_t)k + d] = sb->x[d] + w[d];
+    place_sphere(R, sb, body, world, k);
   }
 }
 
