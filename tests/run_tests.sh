@@ -116,7 +116,10 @@ run "restart/bitwise equal" "$PY" tests/compare_runs.py "$TMP/ref" "$TMP/rs"
 run "restart/1 vs 2 threads equal" sh -c "'$SD' run '$REP' --set '$PSET' --out '$TMP/t1' --threads 1 --quiet && '$PY' tests/compare_runs.py '$TMP/ref' '$TMP/t1'"
 
 echo "== SIGINT writes a checkpoint that restarts to the same result"
-BIGDOM="--set domain.min=[-60,-60,-60] --set domain.max=[60,60,60]"
+# The run must outlast the wait below on any machine: 5000 short steps
+# (about 2 s here), not the case's 1000 (0.4 s on a fast spell: it ended
+# before the signal came).
+BIGDOM="--set domain.min=[-60,-60,-60] --set domain.max=[60,60,60] --set time.dt_max=0.0004"
 "$SD" run "$REP" --set "$PSET" --set time.end=2 --set 'pipeline.output[0].every=0.5' $BIGDOM \
   --out "$TMP/sig" --quiet >"$TMP/sig.log" 2>&1 &
 pid=$!
