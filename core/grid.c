@@ -83,7 +83,7 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
     g->key = sd_realloc(g->key, g->cap_n * sizeof *g->key);
     g->perm = sd_realloc(g->perm, g->cap_n * sizeof *g->perm);
   }
-  /* Keys: 2 per cell, fluid (even) before the other kinds (odd). */
+  /* Keys: the fluid of cell c is c, the other kinds of it ncells + c. */
   const size_t nkeys = 2 * g->ncells;
   if (nkeys + 1 > g->cap_cells) {
     g->cap_cells = nkeys + 1;
@@ -127,7 +127,7 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
       iy = iy < ny ? iy : ny - 1;
       iz = iz < nz ? iz : nz - 1;
       size_t c = ((size_t)iz * ny + iy) * nx + ix;
-      uint32_t k = (uint32_t)(2 * c + (kind[i] != SD_KIND_FLUID));
+      uint32_t k = (uint32_t)(c + (kind[i] != SD_KIND_FLUID) * g->ncells);
       key[i] = k;
       h[k]++;
     }
@@ -153,13 +153,14 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
   }
 
   sd_particles_permute(p, perm);
-  /* Sorted: cell c owns [start[2c], start[2c+2]). */
+  /* Sorted: key k owns [start[k], start[k + 1]). */
   uint32_t *restrict cell_of = g->cell_of;
   const size_t nc = g->ncells;
 #pragma omp parallel for schedule(static)
-  for (size_t c = 0; c < nc; c++)
-    for (size_t i = g->start[2 * c]; i < g->start[2 * c + 2]; i++)
-      cell_of[i] = (uint32_t)c;
+  for (size_t k = 0; k < nkeys; k++)
+    for (size_t i = g->start[k]; i < g->start[k + 1]; i++)
+      cell_of[i] = (uint32_t)(k < nc ? k : k - nc);
+  g->nfluid = g->start[nc];
   g->built = 1;
   return 0;
 }
@@ -192,7 +193,8 @@ void sd_grid_wet(const sd_grid *g, uint8_t *wet, uint8_t *scratch) {
   const size_t nc = g->ncells;
 #pragma omp parallel for schedule(static)
   for (size_t c = 0; c < nc; c++)
-    wet[c] = sd_grid_fluid_end(g, c) > sd_grid_begin(g, c);
+    wet[c] = sd_grid_start(g, SD_GRID_FLUID, c + 1) >
+             sd_grid_start(g, SD_GRID_FLUID, c);
   const size_t nx = (size_t)g->nc[0], nxy = nx * (size_t)g->nc[1];
   dilate(wet, scratch, nc, 1, g->nc[0], g->reach);
   dilate(scratch, wet, nc, nx, g->nc[1], g->reach);

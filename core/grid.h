@@ -3,17 +3,20 @@
  * @brief Uniform cell grid with a stable, OpenMP-parallel counting sort.
  *
  * sd_grid_build() bins the particles into cubic cells of side radius/reach
- * and reorders the whole particle store by (cell, fluid first), so that
- *   cell c, fluid particles:     [start[2c],     start[2c + 1])
- *   cell c, all other kinds:     [start[2c + 1], start[2c + 2])
- * Every neighbour within `radius` of a particle in cell c lies in the
- * cells within `reach` cells of c along each axis.  Those cells form rows
- * along x whose particles are contiguous in memory: sd_grid_rows() gives
- * each row's first and last cell, so a pair loop runs over at most
- * (2 reach + 1)^2 contiguous ranges.  With reach 2 (cells of half the
- * radius) a particle tests 125 h^3 of candidates instead of 216 h^3 for
- * cells of the full radius.  Keeping fluid first in each cell lets a
- * boundary particle, which only sees fluid, skip its boundary neighbours.
+ * and reorders the whole particle store by (part, cell): all fluid
+ * particles first, by cell, then all the others (walls, bodies) by cell:
+ *   cell c, fluid particles:     [start[c],          start[c + 1])
+ *   cell c, all other kinds:     [start[ncells + c], start[ncells + c + 1])
+ * (sd_grid_start()).  Every neighbour within `radius` of a particle in
+ * cell c lies in the cells within `reach` cells of c along each axis.
+ * Those cells form rows along x whose particles of one part are contiguous
+ * in memory: sd_grid_rows() gives each row's first and last cell, so a
+ * pair loop runs over at most 2 (2 reach + 1)^2 contiguous ranges.  With
+ * reach 2 (cells of half the radius) a particle tests 125 h^3 of
+ * candidates instead of 216 h^3 for cells of the full radius.  The parts
+ * let a boundary particle, which only sees fluid, skip its boundary
+ * neighbours, and a fluid particle take its fluid neighbours after itself
+ * in one range per row (sph.forces' pairs evaluated once).
  *
  * The sort is stable, so a run is reproducible for any thread count
  * (restart equivalence rests on this).  In 2D (x-z) the y extent is one
@@ -39,6 +42,7 @@ typedef struct sd_grid {
   int nc[3];        /**< cells per axis */
   size_t ncells;
   size_t *start;     /**< 2 ncells + 1 offsets into the sorted store */
+  size_t nfluid;     /**< fluid particles: [0, nfluid) of the store */
   uint32_t *cell_of; /**< cell index of each particle (sorted order) */
   size_t *perm;      /**< scratch: the permutation of the last sort */
   size_t *hist;      /**< scratch: per-thread histograms */
@@ -51,22 +55,21 @@ void sd_grid_init(sd_grid *g);
 void sd_grid_free(sd_grid *g);
 
 /**
- * Sort the store by cell (fluid first in each) for neighbours within
+ * Sort the store by part and cell (fluid first) for neighbours within
  * `radius`, with cells of side radius/reach over the particles' bounding
  * box.  Reorders every field of p.  Returns 0, or -1 when a position is
  * not finite.
  */
 int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach);
 
-/** Particles of cell c: all kinds, or fluid only. */
-static inline size_t sd_grid_begin(const sd_grid *g, size_t c) {
-  return g->start[2 * c];
-}
-static inline size_t sd_grid_end(const sd_grid *g, size_t c) {
-  return g->start[2 * c + 2];
-}
-static inline size_t sd_grid_fluid_end(const sd_grid *g, size_t c) {
-  return g->start[2 * c + 1];
+/** The two parts of the store. */
+enum { SD_GRID_FLUID = 0, SD_GRID_OTHER = 1 };
+
+/** First particle of part `part` in cell c, for c up to ncells: the
+ *  part's particles in cells c0..c1 (a row, or one cell) are
+ *  [sd_grid_start(g, part, c0), sd_grid_start(g, part, c1 + 1)). */
+static inline size_t sd_grid_start(const sd_grid *g, int part, size_t c) {
+  return g->start[(size_t)part * g->ncells + c];
 }
 
 /** Most rows sd_grid_rows() can return (reach up to 4). */
@@ -74,8 +77,9 @@ static inline size_t sd_grid_fluid_end(const sd_grid *g, size_t c) {
 
 /**
  * The rows of cells within reach of cell c, as first[k]..last[k] (cell
- * indices, contiguous in x), in increasing order.  The particles of row k
- * are [sd_grid_begin(first[k]), sd_grid_end(last[k])).  Returns the count.
+ * indices, contiguous in x), in increasing order.  The particles of one
+ * part of row k are [sd_grid_start(part, first[k]),
+ * sd_grid_start(part, last[k] + 1)).  Returns the count.
  */
 static inline int sd_grid_rows(const sd_grid *g, size_t c,
                                size_t first[SD_GRID_MAX_ROWS],

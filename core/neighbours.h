@@ -14,7 +14,8 @@
  *         itself, whose pair terms are 0/0); SD_NEAR_WITH_SELF: keep it
  *         (Shepard's self term, a probe at a lattice point).
  *   WHICH SD_NEAR_ALL: fluid and boundary particles; SD_NEAR_FLUID: fluid
- *         only (the first part of each cell, core/grid.h).
+ *         only; SD_NEAR_OTHER: boundary only (the parts of the store,
+ *         core/grid.h).
  * `continue` in the body moves to the next pair.
  *
  * How it finds them.  sd_near_rows() lists the rows of cells along x that
@@ -40,7 +41,7 @@
 #include "grid_filter.h"
 
 enum { SD_NEAR_NOT_SELF = 0, SD_NEAR_WITH_SELF = 1 };
-enum { SD_NEAR_ALL = 0, SD_NEAR_FLUID = 1 };
+enum { SD_NEAR_ALL = 0, SD_NEAR_FLUID = 1, SD_NEAR_OTHER = 2 };
 
 /** Most rows sd_near_rows() returns for a radius up to the grid's: a
  *  sphere of radius reach cells touches at most 2 reach + 2 cells per axis
@@ -116,41 +117,95 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
   return k;
 }
 
-/* The iterator (see the top of the file).  Names ending in _ are its own. */
-#define SD_FOR_NEAR(G, XS, P, R2MAX, SELF, WHICH, J, R2, ...)                  \
+/** One chunk's hits: the candidates j0 + off[u] (u < n, increasing) with
+ *  r2[u], and with AVX-512 the same as one hit mask per eight candidates,
+ *  which sd_near_take() uses to copy fields without per-hit loads. */
+typedef struct sd_near_hits {
+  size_t j0;
+  int n;
+  int32_t off[SD_NEAR_CAP];
+  double r2[SD_NEAR_CAP];
+  uint8_t mask[SD_NEAR_CHUNK / 8];
+} sd_near_hits;
+
+/**
+ * dst[u] = src[H->j0 + H->off[u]] for the chunk's hits.  dst needs room
+ * for H->n + 8 values: the AVX-512 path stores whole vectors (compressed
+ * in registers from contiguous loads of the hits' lanes only).  Both paths
+ * copy the same values.
+ */
+static inline __attribute__((always_inline)) void
+sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
+             double *restrict dst) {
+#ifdef SD_NEAR_AVX512
+  const double *restrict s = src + H->j0;
+  int k = 0;
+  for (int b = 0; k < H->n; b++) {
+    const __mmask8 in = H->mask[b];
+    _mm512_storeu_pd(dst + k, _mm512_maskz_compress_pd(
+                                  in, _mm512_maskz_loadu_pd(in, s + 8 * b)));
+    k += __builtin_popcount((unsigned)in);
+  }
+#else
+  /* off[0..n) are set by the filter (the analyser cannot follow its
+   * branch-free compaction) */
+  for (int u = 0; u < H->n; u++)
+    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
+    dst[u] = src[H->j0 + (size_t)H->off[u]];
+#endif
+}
+
+/* The iterator one chunk at a time (see the top of the file): `body` runs
+ * with H (const sd_near_hits *) for every chunk that has hits, the chunks
+ * in increasing order, leaving out the particles below JMIN (0: none; a
+ * particle's index + 1: only those after it in the store, the half of
+ * the pairs that a loop evaluating each pair once takes).  SD_FOR_NEAR below
+ * runs over each chunk's hits; a pair loop that copies its neighbours' fields
+ * into a tile (sph.forces) takes whole chunks with sd_near_take().  Names
+ * ending in _ are its own. */
+#define SD_FOR_NEAR_HITS(G, XS, P, R2MAX, SELF, WHICH, JMIN, H, ...)           \
   do {                                                                         \
     size_t sd_rf_[SD_NEAR_MAX_ROWS], sd_rl_[SD_NEAR_MAX_ROWS];                 \
     const double sd_r2max_ = (R2MAX);                                          \
     const double sd_r2min_ =                                                   \
         (SELF) == SD_NEAR_WITH_SELF ? -1.0 : 1e-24 * sd_r2max_;                \
+    const size_t sd_jmin_ = (JMIN);                                            \
     const int sd_nr_ = sd_near_rows((G), (P), sd_r2max_, sd_rf_, sd_rl_);      \
-    for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++)                               \
-      for (size_t sd_c_ = sd_rf_[sd_q_]; sd_c_ <= sd_rl_[sd_q_]; sd_c_++) {    \
-        /* fluid only: each cell's first part; all: the whole row at once */   \
-        const size_t sd_j0_ = sd_grid_begin((G), sd_c_);                       \
-        const size_t sd_j1_ = (WHICH) == SD_NEAR_FLUID                         \
-                                  ? sd_grid_fluid_end((G), sd_c_)              \
-                                  : sd_grid_end((G), sd_rl_[sd_q_]);           \
-        if ((WHICH) != SD_NEAR_FLUID)                                          \
-          sd_c_ = sd_rl_[sd_q_];                                               \
+    sd_near_hits sd_h_;                                                        \
+    /* the fluid part's rows, then the other part's: J increases */            \
+    for (int sd_p_ = (WHICH) == SD_NEAR_OTHER ? SD_GRID_OTHER : SD_GRID_FLUID; \
+         sd_p_ <= ((WHICH) == SD_NEAR_FLUID ? SD_GRID_FLUID : SD_GRID_OTHER);  \
+         sd_p_++)                                                              \
+      for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++) {                           \
+        const size_t sd_a_ = sd_grid_start((G), sd_p_, sd_rf_[sd_q_]);         \
+        const size_t sd_j0_ = sd_a_ > sd_jmin_ ? sd_a_ : sd_jmin_;             \
+        const size_t sd_j1_ = sd_grid_start((G), sd_p_, sd_rl_[sd_q_] + 1);    \
         for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_;                          \
              sd_jc_ += SD_NEAR_CHUNK) {                                        \
-          int32_t sd_off_[SD_NEAR_CAP];                                        \
-          double sd_r2_[SD_NEAR_CAP];                                          \
-          const int sd_nh_ = sd_near_filter(                                   \
-              (XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1], (P)[2], sd_r2max_,    \
-              sd_r2min_, sd_jc_,                                               \
-              (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_          \
-                                                    : SD_NEAR_CHUNK),          \
-              sd_off_, sd_r2_);                                                \
-          for (int sd_u_ = 0; sd_u_ < sd_nh_; sd_u_++) {                       \
-            const size_t J = sd_jc_ + (size_t)sd_off_[sd_u_];                  \
-            const double R2 = sd_r2_[sd_u_];                                   \
-            __VA_ARGS__                                                        \
-          }                                                                    \
+          sd_h_.j0 = sd_jc_;                                                   \
+          sd_h_.n = sd_near_filter((XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1],  \
+                                   (P)[2], sd_r2max_, sd_r2min_, sd_jc_,       \
+                                   (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK       \
+                                             ? sd_j1_ - sd_jc_                 \
+                                             : SD_NEAR_CHUNK),                 \
+                                   sd_h_.off, sd_h_.r2, sd_h_.mask);           \
+          if (sd_h_.n == 0)                                                    \
+            continue;                                                          \
+          const sd_near_hits *const H = &sd_h_;                                \
+          __VA_ARGS__                                                          \
         }                                                                      \
       }                                                                        \
   } while (0)
+
+/* The iterator pair by pair (see the top of the file). */
+#define SD_FOR_NEAR(G, XS, P, R2MAX, SELF, WHICH, J, R2, ...)                  \
+  SD_FOR_NEAR_HITS(G, XS, P, R2MAX, SELF, WHICH, 0, sd_hp_, {                  \
+    for (int sd_u_ = 0; sd_u_ < sd_hp_->n; sd_u_++) {                          \
+      const size_t J = sd_hp_->j0 + (size_t)sd_hp_->off[sd_u_];                \
+      const double R2 = sd_hp_->r2[sd_u_];                                     \
+      __VA_ARGS__                                                              \
+    }                                                                          \
+  })
 
 /* Run the body for every fluid particle I (size_t) of the cells that the
  * box [LO, HI] (double[3] each) overlaps, in store order: the particles
@@ -163,15 +218,17 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
       sd_in_ = sd_near_cells((G), sd_d_, (LO)[sd_d_], (HI)[sd_d_],             \
                              &sd_b0_[sd_d_], &sd_b1_[sd_d_]);                  \
     for (int sd_z_ = sd_b0_[2]; sd_in_ && sd_z_ <= sd_b1_[2]; sd_z_++)         \
-      for (int sd_y_ = sd_b0_[1]; sd_y_ <= sd_b1_[1]; sd_y_++)                 \
-        for (int sd_x_ = sd_b0_[0]; sd_x_ <= sd_b1_[0]; sd_x_++) {             \
-          const size_t sd_cc_ =                                                \
-              ((size_t)sd_z_ * (G)->nc[1] + sd_y_) * (G)->nc[0] + sd_x_;       \
-          for (size_t I = sd_grid_begin((G), sd_cc_);                          \
-               I < sd_grid_fluid_end((G), sd_cc_); I++) {                      \
-            __VA_ARGS__                                                        \
-          }                                                                    \
+      for (int sd_y_ = sd_b0_[1]; sd_y_ <= sd_b1_[1]; sd_y_++) {               \
+        const size_t sd_row_ =                                                 \
+            ((size_t)sd_z_ * (G)->nc[1] + sd_y_) * (G)->nc[0];                 \
+        const size_t sd_e_ =                                                   \
+            sd_grid_start((G), SD_GRID_FLUID, sd_row_ + sd_b1_[0] + 1);        \
+        for (size_t I =                                                        \
+                 sd_grid_start((G), SD_GRID_FLUID, sd_row_ + sd_b0_[0]);       \
+             I < sd_e_; I++) {                                                 \
+          __VA_ARGS__                                                          \
         }                                                                      \
+      }                                                                        \
   } while (0)
 
 #endif

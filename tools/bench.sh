@@ -102,20 +102,25 @@ else
   perf_line="not supported on this machine (perf stat -e instructions says so): no hardware counters"
 fi
 echo "perf stat: $perf_line"
-# The compiler's vectorisation report of sph.forces' pair loops: the tile
-# loop (fluid_tile) for AVX2 (x86-64-v3) and AVX-512 (x86-64-v4), and for
-# this machine (-march=native).
+# The compiler's vectorisation report of sph.forces' pair loops (the
+# `omp simd` loops: fluid_pairs, then wall_pairs) for AVX2 (x86-64-v3),
+# AVX-512 (x86-64-v4) and this machine (-march=native).
 vec_report=""
-tile_line=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | head -n 1 | cut -d: -f1)
+simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | cut -d: -f1 | tr '\n' ' ')
 for arch in x86-64-v3 x86-64-v4 native; do
-  v=$($CC_BENCH -std=c11 -D_GNU_SOURCE -O3 -march=$arch -fopenmp -fno-math-errno -Icore \
+  rep=$($CC_BENCH -std=c11 -D_GNU_SOURCE -O3 -march=$arch -fopenmp -fno-math-errno -Icore \
     $(pkg-config --cflags hdf5 libcjson gsl 2>/dev/null) -c plugins/sph/sph_forces.c -o /dev/null \
-    -fopt-info-vec-optimized 2>&1 | sed -n "s/.*sph_forces.c:$tile_line:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
-    sort -n | tail -n 1)
-  vec_report="$vec_report| $arch | ${v:-not vectorised} |
+    -fopt-info-vec-optimized 2>&1)
+  row="| $arch |"
+  for l in $simd_lines; do
+    v=$(printf '%s\n' "$rep" | sed -n "s/.*sph_forces.c:$l:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
+      sort -n | tail -n 1)
+    row="$row ${v:-not vectorised} |"
+  done
+  vec_report="$vec_report$row
 "
 done
-echo "vectorisation of the tile loop (line $tile_line):"
+echo "vectorisation of the pair loops (lines $simd_lines):"
 printf '%s' "$vec_report"
 rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
 {
@@ -129,7 +134,7 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
   echo
   echo "$N particles uniformly at random in the unit cube (dp = N^(-1/3)), radius 2h with"
   echo "h = sqrt(3) dp (about 168 neighbours each), cells of half the radius (reach 2, as the solver uses). *Build*: bounding box, binning, stable"
-  echo "counting sort (fluid first in each cell) and reordering of every core field. *Visit*: every particle loops over"
+  echo "counting sort (all fluid first, then the other kinds, each part by cell) and reordering of every core field. *Visit*: every particle loops over"
   echo "the 25 contiguous rows of the 5x5x5 cells around it and tests each candidate, as an SPH pair stage does."
   echo
   echo "| threads | build (s) | visit (s) | build + visit (s) | ordered pairs | command |"
@@ -175,11 +180,15 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
   echo
   echo "## Vectorisation of the pair loop"
   echo
-  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' tile loop (plugins/sph/sph_forces.c line"
-  echo "$tile_line, \`#pragma omp simd\`): the widest vectors it was vectorised with, per target."
+  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loops (plugins/sph/sph_forces.c,"
+  echo "the \`#pragma omp simd\` loops at lines $simd_lines: fluid_pairs, each fluid pair once, and"
+  echo "wall_pairs): the widest vectors each was vectorised with, per target. Each loop is instantiated"
+  echo "per kernel and per diffusion/XSPH variant: a version with those as run-time branches inside the"
+  echo "loop GCC 12 reported vectorised, yet the run took its scalar copy (seen in a profile,"
+  echo "\`perf record -e cpu-clock\`), so a width here is necessary, not sufficient."
   echo
-  echo "| -march | vector width (bytes) |"
-  echo "|---|---|"
+  echo "| -march | fluid_pairs (bytes) | wall_pairs (bytes) |"
+  echo "|---|---|---|"
   printf '%s' "$vec_report"
   echo
   echo "## Hardware counters"

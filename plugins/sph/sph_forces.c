@@ -21,19 +21,27 @@
  * Time step (DualSPHysics' variable dt): CFL min(sqrt(h/|a|max),
  * h/(max(c0, 10 v_max) + h max|v.r/(r^2+eta^2)|)).
  *
- * The loop is written once (forces_loop) and instantiated per kernel;
- * each particle is updated by the one thread that owns its cell, so no
- * atomics are needed and the sums are in a fixed order.
+ * The loop is written once (forces_loop) and instantiated per kernel.
+ * Each fluid-fluid pair is evaluated once (Newton's third law): fluid i
+ * takes its fluid neighbours after it in the store and adds each one's
+ * share to it; blocks of cells in eight colours keep two threads off the
+ * same particle, so no atomics are needed and every sum is in an order
+ * fixed by the grid (the same bits for any thread count).  Fluid-boundary
+ * pairs are evaluated from both sides, as DBC's boundary particles take
+ * only their own continuity sum (and a body's particle its mirror force).
  */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "../../core/kernel.h"
 #include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
 enum { DIFF_NONE, DIFF_MOLTENI, DIFF_FOURTAKAS };
+
+#define COLOURS 8 /* of the blocks of cells that keep threads apart */
 
 typedef struct sph_forces {
   double alpha, beta, visc_boundary;
@@ -42,9 +50,11 @@ typedef struct sph_forces {
   double xsph;
   double cfl;
   sd_kernel k;
-  int f_prho2, f_vol, f_xsph;
+  int f_prho2, f_vol, f_pacc, f_xsph;
   uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
   size_t wet_cap;
+  struct block_load *plan; /* plan_blocks(): each colour's blocks */
+  size_t plan_start[COLOURS + 1], plan_cap;
 } sph_forces;
 
 /* clang-format off */
@@ -75,10 +85,13 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
                                       SD_FIELD_SCRATCH);
   f->f_vol = sd_particles_add_field(&sim->P, "sph.volume", SD_F64, 1,
                                     SD_FIELD_SCRATCH);
+  f->f_pacc = sd_particles_add_field(&sim->P, "sph.pair_acceleration", SD_F64,
+                                     3, SD_FIELD_SCRATCH);
   f->f_xsph = f->xsph > 0
                   ? sd_particles_add_field(&sim->P, "xsph.dv", SD_F64, 3, 0)
                   : -1;
-  if (f->f_prho2 < 0 || f->f_vol < 0 || (f->xsph > 0 && f->f_xsph < 0))
+  if (f->f_prho2 < 0 || f->f_vol < 0 || f->f_pacc < 0 ||
+      (f->xsph > 0 && f->f_xsph < 0))
     return sd_error_set(err, SD_ERR_FAIL, "sph.forces: cannot add fields");
   if (!(sim->c0 > 0))
     return sd_error_set(err, SD_ERR_INPUT,
@@ -99,82 +112,107 @@ typedef struct loop_out {
   double amax2, vmax2, visc_max;
 } loop_out;
 
-/* The fluid neighbours of one fluid particle, copied side by side so that
- * the pair terms run as one vector loop with contiguous loads (gathers of
- * eight doubles cost more than the scalar loads and stores of this copy on
- * the processors measured: docs/benchmarks.md). */
+/* The neighbours of one fluid particle, copied side by side so that the
+ * pair terms run as one vector loop with contiguous loads: a chunk of hits
+ * at a time (sd_near_take: with AVX-512 compressed from contiguous loads;
+ * gathers of eight doubles cost more on the processors measured,
+ * docs/benchmarks.md).  For fluid neighbours the loop also leaves each
+ * neighbour's share of the pair (o*), which a scalar pass then adds to it.
+ * Room for 8 past TILE: the copies store whole vectors. */
 #define TILE 256
 typedef struct tile {
-  double dx[TILE], dy[TILE], dz[TILE], r2[TILE];
-  double vx[TILE], vy[TILE], vz[TILE];
-  double rho[TILE], prho2[TILE], m[TILE], vol[TILE];
-  double fluid[TILE]; /* 1 for a fluid neighbour, 0 for a boundary one */
+  double x[TILE + 8], y[TILE + 8], z[TILE + 8], r2[TILE + 8];
+  double vx[TILE + 8], vy[TILE + 8], vz[TILE + 8];
+  double rho[TILE + 8], prho2[TILE + 8], m[TILE + 8], vol[TILE + 8];
+  double ofx[TILE + 8], ofy[TILE + 8], ofz[TILE + 8], oD[TILE + 8];
+  double osx[TILE + 8], osy[TILE + 8], osz[TILE + 8];
+  size_t j[TILE + 8];
 } tile;
 
 /* Constants of a call's pair terms. */
 typedef struct pair_k {
-  double h, alpha_k, inv_h, inv_h2, eta2, c0, dcoef, hyd, h1, h2, h3;
+  double h, alpha_k, inv_h, inv_h2, r2max, eta2, c0, dcoef, hyd, h1, h2, h3;
   double alpha, alpha_b, beta, xs;
   int diffusion;
 } pair_k;
 
-/* Sums of fluid particle i over its neighbours. */
+/* Fluid particle i as the pair terms see it, and its sums. */
+typedef struct pair_i {
+  double x[3], v[3], rho, prho2, m, vol;
+} pair_i;
 typedef struct pair_sums {
   double D, fx, fy, fz, sx, sy, sz, visc_max;
 } pair_sums;
 
-/* Eqs. (2.3)-(2.5) for the n neighbours in t of fluid particle i (velocity
- * vi, density rhoi, p_i/rho_i^2 pi2), added to o.  Branch-free: a boundary
- * neighbour's diffusion and XSPH terms are multiplied by 0, the viscosity
- * of a receding pair by v.r clamped to 0. */
+/* Fourtakas' hydrostatic density difference for x = rho0 |g| dz / B, as
+ * its series to third order (see forces_loop). */
+static inline double hydro_drho(const pair_k *k, double x) {
+  return x * (k->h1 + x * (k->h2 + x * k->h3));
+}
+
+/* Eqs. (2.3)-(2.5) for fluid particle i and the n fluid neighbours in t,
+ * each pair once (Newton's third law): i's terms are added to o, each
+ * neighbour's to t->o*[u].  With dx = x_i - x_j and the common factor
+ * c = (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) F, grad_j W_ji = -grad_i W_ij
+ * gives a_i = -m_j c dx and a_j = +m_i c dx; D_i = m_j v_ij.dx F and
+ * D_j = m_i v_ij.dx F; XSPH and the diffusion flip sign with v_ij and
+ * rho_i - rho_j, Fourtakas' hydrostatic part with dz. */
 static inline __attribute__((always_inline)) void
-fluid_tile(const tile *restrict t, int n, const pair_k *restrict k,
-           const int KT, const double vi[3], double rhoi, double pi2,
-           pair_sums *restrict o) {
+fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
+            const int DIFF, const int XS, const pair_i *restrict pi,
+            pair_sums *restrict o) {
   double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0, vmax = 0;
   const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
                inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0, dcoef = k->dcoef,
-               hyd = k->hyd, h1 = k->h1, h2 = k->h2, h3 = k->h3,
-               alpha = k->alpha, alpha_b = k->alpha_b, beta = k->beta,
-               xs = k->xs;
-  const int diffusion = k->diffusion;
+               hyd = k->hyd, alpha = k->alpha, beta = k->beta;
+  const double xi = pi->x[0], yi = pi->x[1], zi = pi->x[2], vxi = pi->v[0],
+               vyi = pi->v[1], vzi = pi->v[2], rhoi = pi->rho, pi2 = pi->prho2,
+               mi = pi->m, voli = pi->vol;
 #pragma omp simd reduction(+ : D, fx, fy, fz, sx, sy, sz) reduction(max : vmax)
   for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = t->dx[u], dy = t->dy[u], dz = t->dz[u];
-    const double fl = t->fluid[u];
+    const double r2 = t->r2[u], dx = xi - t->x[u], dy = yi - t->y[u],
+                 dz = zi - t->z[u];
     /* Divisions are the dear part: one for 1/r, one for 1/(r^2 + eta^2),
      * volumes m/rho precomputed. */
     const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
     const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-    const double dvx = vi[0] - t->vx[u], dvy = vi[1] - t->vy[u],
-                 dvz = vi[2] - t->vz[u];
+    const double dvx = vxi - t->vx[u], dvy = vyi - t->vy[u],
+                 dvz = vzi - t->vz[u];
     const double vr = dvx * dx + dvy * dy + dvz * dz;
     const double mj = t->m[u], rhoj = t->rho[u], ieta = 1.0 / (r2 + eta2);
     /* Monaghan's viscosity for approaching pairs only (v.r < 0) */
     const double vn = vr < 0.0 ? vr : 0.0;
-    const double Pi = monaghan_pi(h * vn * ieta, fl > 0.0 ? alpha : alpha_b,
-                                  beta, c0, rhoi + rhoj);
+    const double Pi = monaghan_pi(h * vn * ieta, alpha, beta, c0, rhoi + rhoj);
     vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double s = -mj * (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
-    fx += s * dx;
-    fy += s * dy;
-    fz += s * dz;
-    double Dj = mj * vr * F;      /* eq. (2.3) */
-    if (diffusion != DIFF_NONE) { /* over fluid pairs only */
-      double drh = rhoi - rhoj;
-      if (diffusion == DIFF_FOURTAKAS) { /* + rho^H_ji */
-        const double xh = hyd * dz;
-        drh += xh * (h1 + xh * (h2 + xh * h3));
+    const double c = (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
+    fx -= mj * c * dx;
+    fy -= mj * c * dy;
+    fz -= mj * c * dz;
+    t->ofx[u] = mi * c * dx;
+    t->ofy[u] = mi * c * dy;
+    t->ofz[u] = mi * c * dz;
+    const double vrF = vr * F; /* eq. (2.3) */
+    double Di = mj * vrF, Dj = mi * vrF;
+    if (DIFF != DIFF_NONE) {
+      const double g = dcoef * F * r2 * ieta, drh = rhoi - rhoj;
+      double di = drh, dj = -drh;
+      if (DIFF == DIFF_FOURTAKAS) { /* + rho^H_ij, rho^H_ji */
+        di += hydro_drho(k, hyd * dz);
+        dj += hydro_drho(k, -hyd * dz);
       }
-      Dj += fl * dcoef * drh * t->vol[u] * F * r2 * ieta;
+      Di += di * t->vol[u] * g;
+      Dj += dj * voli * g;
     }
-    D += Dj;
-    if (xs > 0) { /* eq. (2.5), fluid neighbours only */
-      const double w =
-          fl * sd_kernel_w_t(KT, alpha_k, q) * mj / (0.5 * (rhoi + rhoj));
-      sx -= w * dvx;
-      sy -= w * dvy;
-      sz -= w * dvz;
+    D += Di;
+    t->oD[u] = Dj;
+    if (XS) { /* eq. (2.5) */
+      const double w = sd_kernel_w_t(KT, alpha_k, q) / (0.5 * (rhoi + rhoj));
+      sx -= mj * w * dvx;
+      sy -= mj * w * dvy;
+      sz -= mj * w * dvz;
+      t->osx[u] = mi * w * dvx;
+      t->osy[u] = mi * w * dvy;
+      t->osz[u] = mi * w * dvz;
     }
   }
   o->D += D;
@@ -187,9 +225,287 @@ fluid_tile(const tile *restrict t, int n, const pair_k *restrict k,
   o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
 }
 
+/* The boundary neighbours in t of fluid particle i: continuity and
+ * momentum with alpha x visc_boundary, no diffusion, no XSPH; i's side
+ * only (a boundary particle takes its own side in its own pass). */
 static inline __attribute__((always_inline)) void
-forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
-  const sd_particles *P = &sim->P;
+wall_pairs(const tile *restrict t, int n, const pair_k *restrict k,
+           const int KT, const pair_i *restrict pi, pair_sums *restrict o) {
+  double D = 0, fx = 0, fy = 0, fz = 0, vmax = 0;
+  const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
+               inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0,
+               alpha_b = k->alpha_b, beta = k->beta;
+  const double xi = pi->x[0], yi = pi->x[1], zi = pi->x[2], vxi = pi->v[0],
+               vyi = pi->v[1], vzi = pi->v[2], rhoi = pi->rho, pi2 = pi->prho2;
+#pragma omp simd reduction(+ : D, fx, fy, fz) reduction(max : vmax)
+  for (int u = 0; u < n; u++) {
+    const double r2 = t->r2[u], dx = xi - t->x[u], dy = yi - t->y[u],
+                 dz = zi - t->z[u];
+    const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
+    const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
+    const double vr =
+        (vxi - t->vx[u]) * dx + (vyi - t->vy[u]) * dy + (vzi - t->vz[u]) * dz;
+    const double mj = t->m[u], ieta = 1.0 / (r2 + eta2);
+    const double vn = vr < 0.0 ? vr : 0.0;
+    const double Pi =
+        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhoi + t->rho[u]);
+    vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
+    const double s = -mj * (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
+    fx += s * dx;
+    fy += s * dy;
+    fz += s * dz;
+    D += mj * vr * F; /* eq. (2.3) */
+  }
+  o->D += D;
+  o->fx += fx;
+  o->fy += fy;
+  o->fz += fz;
+  o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
+}
+
+/* The core's fields the loop reads and writes. */
+typedef struct forces_io {
+  const double *x, *y, *z, *vx, *vy, *vz, *rho, *m, *prho2, *vol;
+  double *pax, *pay, *paz, *drho, *xsx, *xsy, *xsz;
+} forces_io;
+
+/* Evaluate the tile's n pairs of fluid particle i (fluid neighbours, or
+ * boundary ones) and add each fluid neighbour's share to it. */
+static inline __attribute__((always_inline)) void
+flush_tile(tile *restrict t, int n, int walls, int once,
+           const pair_k *restrict k, const int KT, const pair_i *restrict pi,
+           pair_sums *restrict o, const forces_io *restrict io) {
+  /* Pad to whole vectors of eight with neighbours that add nothing (no
+   * mass, no volume, at rest relative to i, at the kernel's edge, F = 0):
+   * the vector loop then has no scalar remainder, which cost as much as
+   * the vector part for the few dozen pairs of a tile. */
+  const int npad = (n + 7) & ~7;
+  for (int u = n; u < npad; u++) {
+    t->x[u] = pi->x[0];
+    t->y[u] = pi->x[1];
+    t->z[u] = pi->x[2];
+    t->r2[u] = k->r2max;
+    t->vx[u] = pi->v[0];
+    t->vy[u] = pi->v[1];
+    t->vz[u] = pi->v[2];
+    t->rho[u] = pi->rho;
+    t->prho2[u] = t->m[u] = t->vol[u] = 0;
+  }
+  if (walls) {
+    wall_pairs(t, npad, k, KT, pi, o);
+    return;
+  }
+  /* each variant its own vector loop: the compiler leaves a loop with
+   * branches on these unvectorised (seen with GCC 12) */
+#define FLUID_PAIRS(D, X)                                                      \
+  case D * 2 + X:                                                              \
+    fluid_pairs(t, npad, k, KT, D, X, pi, o);                                  \
+    break
+  switch (k->diffusion * 2 + (k->xs > 0)) {
+    FLUID_PAIRS(DIFF_NONE, 0);
+    FLUID_PAIRS(DIFF_NONE, 1);
+    FLUID_PAIRS(DIFF_MOLTENI, 0);
+    FLUID_PAIRS(DIFF_MOLTENI, 1);
+    FLUID_PAIRS(DIFF_FOURTAKAS, 0);
+    FLUID_PAIRS(DIFF_FOURTAKAS, 1);
+  default:
+    break;
+  }
+#undef FLUID_PAIRS
+  if (!once) /* each neighbour takes its own side in its own turn */
+    return;
+  double *restrict pax = io->pax, *restrict pay = io->pay,
+                   *restrict paz = io->paz, *restrict drho = io->drho;
+  for (int u = 0; u < n; u++) { /* distinct j: no two lanes collide */
+    const size_t j = t->j[u];
+    pax[j] += t->ofx[u];
+    pay[j] += t->ofy[u];
+    paz[j] += t->ofz[u];
+    drho[j] += t->oD[u];
+  }
+  if (io->xsx && io->xsy && io->xsz) {
+    double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
+                     *restrict xsz = io->xsz;
+    for (int u = 0; u < n; u++) {
+      const size_t j = t->j[u];
+      xsx[j] += t->osx[u];
+      xsy[j] += t->osy[u];
+      xsz[j] += t->osz[u];
+    }
+  }
+}
+
+/* The pairs of fluid particle i with its boundary neighbours and, with
+ * `once`, with its fluid neighbours after it in the store, each such pair
+ * evaluated once (the others took their pair with i when their turn
+ * came); without, with all its fluid neighbours, its own side only. */
+static inline __attribute__((always_inline)) void
+fluid_particle(size_t i, int once, const sd_grid *g, const double *const pos[3],
+               double r2max, tile *restrict tb, const pair_k *restrict pk,
+               const int KT, const forces_io *restrict io,
+               double *restrict visc_max) {
+  const pair_i pi = {{io->x[i], io->y[i], io->z[i]},
+                     {io->vx[i], io->vy[i], io->vz[i]},
+                     io->rho[i],
+                     io->prho2[i],
+                     io->m[i],
+                     io->vol[i]};
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  int nt = 0, walls = 0;
+  const size_t nfluid = g->nfluid;
+  /* chunks come fluid first: the tile holds one part at a time */
+  SD_FOR_NEAR_HITS(g, pos, pi.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_ALL,
+                   once ? i + 1 : 0, H, {
+                     const int w = H->j0 >= nfluid;
+                     if (nt + H->n > TILE || w != walls) {
+                       flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
+                       nt = 0;
+                       walls = w;
+                     }
+                     sd_near_take(io->x, H, tb->x + nt);
+                     sd_near_take(io->y, H, tb->y + nt);
+                     sd_near_take(io->z, H, tb->z + nt);
+                     sd_near_take(io->vx, H, tb->vx + nt);
+                     sd_near_take(io->vy, H, tb->vy + nt);
+                     sd_near_take(io->vz, H, tb->vz + nt);
+                     sd_near_take(io->rho, H, tb->rho + nt);
+                     sd_near_take(io->prho2, H, tb->prho2 + nt);
+                     sd_near_take(io->m, H, tb->m + nt);
+                     if (!w)
+                       sd_near_take(io->vol, H, tb->vol + nt);
+                     /* off[0..n) are set by the filter (the analyser
+                      * cannot follow its branch-free compaction) */
+                     for (int u = 0; u < H->n; u++)
+                       // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
+                       tb->j[nt + u] = H->j0 + (size_t)H->off[u];
+                     memcpy(tb->r2 + nt, H->r2, (size_t)H->n * sizeof *H->r2);
+                     nt += H->n;
+                   });
+  flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
+  *visc_max = o.visc_max;
+  io->pax[i] += o.fx;
+  io->pay[i] += o.fy;
+  io->paz[i] += o.fz;
+  io->drho[i] += o.D;
+  if (io->xsx && io->xsy && io->xsz) {
+    io->xsx[i] += o.sx;
+    io->xsy[i] += o.sy;
+    io->xsz[i] += o.sz;
+  }
+}
+
+/* Blocks of 2R x 2R x R cells (R = reach): a fluid particle's pairs with
+ * the particles after it reach R cells either way in x and y and up to R
+ * cells up in z, so they touch its own block and the ones beside it (in
+ * z, the one above).  Blocks of the same parity along every axis (a
+ * colour) therefore run side by side, the eight colours one after the
+ * other; within a block the particles go in store order.  Every sum is
+ * thus in an order fixed by the grid, whatever the thread count.  (Blocks
+ * of R x R x R in 18 colours balance better but ran slower, measured on
+ * bench_dambreak3d: docs/benchmarks.md.) */
+typedef struct blocks {
+  int side[3];   /* cells per block along each axis */
+  int per[3][2]; /* blocks of parity 0 and 1 along each axis */
+} blocks;
+
+static blocks blocks_of(const sd_grid *g) {
+  const int R = g->reach;
+  blocks B = {{2 * R, 2 * R, R}, {{0}}};
+  for (int d = 0; d < 3; d++) {
+    const int nb = (g->nc[d] + B.side[d] - 1) / B.side[d];
+    B.per[d][0] = (nb + 1) / 2;
+    B.per[d][1] = nb / 2;
+  }
+  return B;
+}
+
+static int blocks_in_colour(const blocks *B, int colour) {
+  return B->per[0][colour & 1] * B->per[1][colour >> 1 & 1] *
+         B->per[2][colour >> 2];
+}
+
+/* Cells [lo, hi) of block b of a colour. */
+static void block_box(const sd_grid *g, const blocks *B, int colour, int b,
+                      int lo[3], int hi[3]) {
+  for (int d = 0; d < 3; d++) {
+    const int p = colour >> d & 1, n = B->per[d][p];
+    const int k = 2 * (b % n) + p;
+    b /= n;
+    lo[d] = B->side[d] * k;
+    hi[d] = lo[d] + B->side[d] < g->nc[d] ? lo[d] + B->side[d] : g->nc[d];
+  }
+}
+
+/* The fluid of row (z, y) of a block: [*i0, *i1). */
+static inline void block_row(const sd_grid *g, const int lo[3], const int hi[3],
+                             int z, int y, size_t *i0, size_t *i1) {
+  const size_t row = ((size_t)z * g->nc[1] + y) * g->nc[0];
+  *i0 = sd_grid_start(g, SD_GRID_FLUID, row + lo[0]);
+  *i1 = sd_grid_start(g, SD_GRID_FLUID, row + hi[0]);
+}
+
+/* Least number of blocks holding fluid in a colour that has any: with
+ * fewer the threads would wait on one another colour by colour, and each
+ * fluid pair is better evaluated from both sides, in parallel over the
+ * particles (measured on bench_dambreak3d and floating_box,
+ * docs/benchmarks.md).  A fact of the grid, so the choice (and every bit
+ * of the run) is the same for any thread count. */
+#define ONCE_MIN_BLOCKS 4
+
+typedef struct block_load {
+  int b;
+  size_t n; /* fluid particles */
+} block_load;
+
+static int heavier_first(const void *pa, const void *pb) {
+  const block_load *a = pa, *b = pb;
+  if (a->n != b->n)
+    return a->n < b->n ? 1 : -1;
+  return (a->b > b->b) - (a->b < b->b);
+}
+
+/* The blocks of each colour that hold fluid, the heaviest first (the
+ * threads then finish a colour together; the order within a colour
+ * changes no sum, its blocks writing to disjoint particles), into
+ * f->plan; returns whether evaluating each pair once pays. */
+static int plan_blocks(sph_forces *f, const sd_grid *g, const blocks *B) {
+  size_t total = 0;
+  for (int c = 0; c < COLOURS; c++)
+    total += (size_t)blocks_in_colour(B, c);
+  if (total > f->plan_cap) {
+    f->plan_cap = total + total / 4;
+    f->plan = sd_realloc(f->plan, f->plan_cap * sizeof *f->plan);
+  }
+  int once = 1;
+  size_t k = 0;
+  for (int c = 0; c < COLOURS; c++) {
+    const size_t k0 = k;
+    const int nb = blocks_in_colour(B, c);
+    for (int b = 0; b < nb; b++) {
+      int lo[3], hi[3];
+      size_t n = 0;
+      block_box(g, B, c, b, lo, hi);
+      for (int z = lo[2]; z < hi[2]; z++)
+        for (int y = lo[1]; y < hi[1]; y++) {
+          size_t i0, i1;
+          block_row(g, lo, hi, z, y, &i0, &i1);
+          n += i1 - i0;
+        }
+      if (n)
+        f->plan[k++] = (block_load){b, n};
+    }
+    f->plan_start[c] = k0;
+    if (k > k0 && k - k0 < ONCE_MIN_BLOCKS)
+      once = 0;
+    qsort(f->plan + k0, k - k0, sizeof *f->plan, heavier_first);
+  }
+  f->plan_start[COLOURS] = k;
+  return once;
+}
+
+static inline __attribute__((always_inline)) void
+forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
+  sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const double h = f->k.h, alpha_k = f->k.alpha, inv_h = f->k.inv_h;
   const double inv_h2 = inv_h * inv_h, r2max = 4.0 * h * h;
@@ -208,123 +524,131 @@ forces_loop(sd_sim *sim, const sph_forces *f, const int KT, loop_out *out) {
                alpha_b = f->alpha * f->visc_boundary;
   /* walls whose density a stage sets itself (mDBC): no continuity sum */
   const int walls_set = (sim->density_by_stage >> SD_KIND_WALL) & 1u;
-  const double *restrict x = sd_f64(P, SD_POS, 0),
-                         *restrict y = sd_f64(P, SD_POS, 1),
-                         *restrict z = sd_f64(P, SD_POS, 2);
-  const double *restrict vx = sd_f64(P, SD_VEL, 0),
-                         *restrict vy = sd_f64(P, SD_VEL, 1),
-                         *restrict vz = sd_f64(P, SD_VEL, 2);
-  const double *restrict rho = sd_f64(P, SD_RHO, 0), *restrict m =
-                                                         sd_f64(P, SD_MASS, 0);
-  const double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
-  const double *restrict vol = sd_f64(P, f->f_vol, 0);
+  const forces_io io = {sd_f64(P, SD_POS, 0),
+                        sd_f64(P, SD_POS, 1),
+                        sd_f64(P, SD_POS, 2),
+                        sd_f64(P, SD_VEL, 0),
+                        sd_f64(P, SD_VEL, 1),
+                        sd_f64(P, SD_VEL, 2),
+                        sd_f64(P, SD_RHO, 0),
+                        sd_f64(P, SD_MASS, 0),
+                        sd_f64(P, f->f_prho2, 0),
+                        sd_f64(P, f->f_vol, 0),
+                        sd_f64(P, f->f_pacc, 0),
+                        sd_f64(P, f->f_pacc, 1),
+                        sd_f64(P, f->f_pacc, 2),
+                        sd_f64(P, SD_DRHO, 0),
+                        xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
+                        xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
+                        xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  const double *restrict x = io.x, *restrict y = io.y, *restrict z = io.z;
+  const double *restrict vx = io.vx, *restrict vy = io.vy, *restrict vz = io.vz;
+  const double *restrict rho = io.rho, *restrict m = io.m,
+                         *restrict prho2 = io.prho2;
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double *restrict ax = sd_f64(P, SD_ACC, 0),
                    *restrict ay = sd_f64(P, SD_ACC, 1),
-                   *restrict az = sd_f64(P, SD_ACC, 2),
-                   *restrict drho = sd_f64(P, SD_DRHO, 0);
-  double *restrict xsx = xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL;
-  double *restrict xsy = xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL;
-  double *restrict xsz = xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL;
+                   *restrict az = sd_f64(P, SD_ACC, 2);
   const double *const pos[3] = {x, y, z};
   const uint8_t *restrict wet = f->wet;
-  const pair_k pk = {h,  alpha_k, inv_h, inv_h2,  eta2, c0, dcoef,    hyd, h1,
-                     h2, h3,      alpha, alpha_b, beta, xs, diffusion};
+  const pair_k pk = {h,     alpha_k, inv_h, inv_h2, r2max,    eta2,
+                     c0,    dcoef,   hyd,   h1,     h2,       h3,
+                     alpha, alpha_b, beta,  xs,     diffusion};
+  const size_t n = P->n, nfluid = g->nfluid;
+  const blocks B = blocks_of(g);
+  const int once = plan_blocks(f, g, &B);
+  const block_load *plan = f->plan;
+  const size_t *plan_start = f->plan_start;
   double amax2 = 0, vmax2 = 0, visc_max = 0;
 
 #pragma omp parallel reduction(max : amax2, vmax2, visc_max)
   {
+#pragma omp for schedule(static)
+    for (size_t i = 0; i < nfluid; i++) {
+      io.pax[i] = io.pay[i] = io.paz[i] = 0;
+      if (io.xsx && io.xsy && io.xsz)
+        io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
+    }
     tile *tb = sd_malloc(sizeof *tb); /* one per thread */
-#pragma omp for schedule(dynamic, 16)
-    for (size_t c = 0; c < g->ncells; c++) {
-      if (sd_grid_begin(g, c) == sd_grid_end(g, c))
-        continue;
-      for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
-        const double xi = x[i], yi = y[i], zi = z[i];
-        const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
-        if (kind[i] != SD_KIND_FLUID) {
-          /* DBC: a boundary particle's density follows continuity over its
-           * fluid neighbours only (the first part of each cell).  A body's
-           * particle also takes the mirror of each fluid neighbour's
-           * momentum term (NOTES.md sec. 6b): m_b a_b = -m_f a_f pair by
-           * pair, so the fluid's force on the body is sum m_b a_b
-           * (fsi.boundary_particles) and Newton's third law holds. */
-          const int body_i = kind[i] == SD_KIND_BODY;
-          const double pi2 = prho2[i];
-          double D = 0, fx = 0, fy = 0, fz = 0;
-          const double X[3] = {xi, yi, zi};
-          /* a dry cell's boundary particles have no fluid neighbour */
-          if ((body_i || !walls_set) && wet[c])
-            SD_FOR_NEAR(
-                g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
-                  const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-                  const double F =
-                      sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
-                  const double vr = (vxi - vx[j]) * dx + (vyi - vy[j]) * dy +
-                                    (vzi - vz[j]) * dz;
-                  D += m[j] * F * vr;
-                  if (!body_i)
-                    continue;
-                  /* the fluid side's viscosity: alpha_b, the same term */
-                  const double Pi =
-                      vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
-                                             beta, c0, rhoi + rho[j])
-                               : 0.0;
-                  const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
-                  fx += s * dx;
-                  fy += s * dy;
-                  fz += s * dz;
-                });
-          drho[i] += D; /* eq. (2.3) */
-          ax[i] += fx;
-          ay[i] += fy;
-          az[i] += fz;
-          if (xsx && xsy && xsz) /* one field's three components */
-            xsx[i] = xsy[i] = xsz[i] = 0;
-          continue;
-        }
-        const double X[3] = {xi, yi, zi}, vi[3] = {vxi, vyi, vzi};
-        const double pi2 = prho2[i];
-        pair_sums o = {0, 0, 0, 0, 0, 0, 0, visc_max};
-        int nt = 0;
-        SD_FOR_NEAR(g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_ALL, j, r2, {
-          tb->dx[nt] = xi - x[j];
-          tb->dy[nt] = yi - y[j];
-          tb->dz[nt] = zi - z[j];
-          tb->r2[nt] = r2;
-          tb->vx[nt] = vx[j];
-          tb->vy[nt] = vy[j];
-          tb->vz[nt] = vz[j];
-          tb->rho[nt] = rho[j];
-          tb->prho2[nt] = prho2[j];
-          tb->m[nt] = m[j];
-          tb->vol[nt] = vol[j];
-          tb->fluid[nt] = kind[j] == SD_KIND_FLUID;
-          if (++nt == TILE) {
-            fluid_tile(tb, nt, &pk, KT, vi, rhoi, pi2, &o);
-            nt = 0;
-          }
-        });
-        fluid_tile(tb, nt, &pk, KT, vi, rhoi, pi2, &o);
-        visc_max = o.visc_max;
-        const double D = o.D, fx = o.fx, fy = o.fy, fz = o.fz, sx = o.sx,
-                     sy = o.sy, sz = o.sz;
-        drho[i] += D;
-        ax[i] += fx;
-        ay[i] += fy;
-        az[i] += fz;
-        const double a2 = fx * fx + fy * fy + fz * fz;
-        const double v2 = vxi * vxi + vyi * vyi + vzi * vzi;
-        amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
-        vmax2 = v2 > vmax2 ? v2 : vmax2;
-        if (xsx && xsy && xsz) { /* one field's three components */
-          xsx[i] = xs * sx;
-          xsy[i] = xs * sy;
-          xsz[i] = xs * sz;
+    if (once)
+      for (int colour = 0; colour < COLOURS; colour++) {
+#pragma omp for schedule(dynamic, 1)
+        for (size_t q = plan_start[colour]; q < plan_start[colour + 1]; q++) {
+          int lo[3], hi[3];
+          block_box(g, &B, colour, plan[q].b, lo, hi);
+          for (int z = lo[2]; z < hi[2]; z++)
+            for (int y = lo[1]; y < hi[1]; y++) {
+              size_t i0, i1;
+              block_row(g, lo, hi, z, y, &i0, &i1);
+              for (size_t i = i0; i < i1; i++)
+                fluid_particle(i, 1, g, pos, r2max, tb, &pk, KT, &io,
+                               &visc_max);
+            }
         }
       }
+    else {
+#pragma omp for schedule(dynamic, 64)
+      for (size_t i = 0; i < nfluid; i++)
+        fluid_particle(i, 0, g, pos, r2max, tb, &pk, KT, &io, &visc_max);
     }
     free(tb);
+    /* DBC: a boundary particle's density follows continuity over its
+     * fluid neighbours only.  A body's particle also takes the mirror of
+     * each fluid neighbour's momentum term (NOTES.md sec. 6b): m_b a_b =
+     * -m_f a_f pair by pair, so the fluid's force on the body is sum m_b
+     * a_b (fsi.boundary_particles) and Newton's third law holds. */
+#pragma omp for schedule(dynamic, 64) nowait
+    for (size_t i = nfluid; i < n; i++) {
+      const int body_i = kind[i] == SD_KIND_BODY;
+      if (io.xsx && io.xsy && io.xsz)
+        io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
+      /* a dry cell's boundary particles have no fluid neighbour */
+      if (!(body_i || !walls_set) || !wet[g->cell_of[i]])
+        continue;
+      const double xi = x[i], yi = y[i], zi = z[i];
+      const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
+      const double pi2 = prho2[i];
+      double D = 0, fx = 0, fy = 0, fz = 0;
+      const double X[3] = {xi, yi, zi};
+      SD_FOR_NEAR(g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
+        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
+        const double F = sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
+        const double vr =
+            (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
+        D += m[j] * F * vr;
+        if (!body_i)
+          continue;
+        /* the fluid side's viscosity: alpha_b, the same term */
+        const double Pi = vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
+                                                 beta, c0, rhoi + rho[j])
+                                   : 0.0;
+        const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
+        fx += s * dx;
+        fy += s * dy;
+        fz += s * dz;
+      });
+      io.drho[i] += D; /* eq. (2.3) */
+      ax[i] += fx;
+      ay[i] += fy;
+      az[i] += fz;
+    }
+    /* the fluid's pair accelerations, complete after the colours */
+#pragma omp for schedule(static)
+    for (size_t i = 0; i < nfluid; i++) {
+      const double fx = io.pax[i], fy = io.pay[i], fz = io.paz[i];
+      ax[i] += fx;
+      ay[i] += fy;
+      az[i] += fz;
+      const double a2 = fx * fx + fy * fy + fz * fz;
+      const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
+      amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
+      vmax2 = v2 > vmax2 ? v2 : vmax2;
+      if (io.xsx && io.xsy && io.xsz) {
+        io.xsx[i] *= xs;
+        io.xsy[i] *= xs;
+        io.xsz[i] *= xs;
+      }
+    }
   }
   out->amax2 = amax2;
   out->vmax2 = vmax2;
@@ -374,6 +698,7 @@ static void sph_forces_uninit(sd_sim *sim, void *priv) {
   sph_forces *f = priv;
   free(f->wet);
   free(f->wet_tmp);
+  free(f->plan);
 }
 
 const sd_stage sd_stage_sph_forces = {

@@ -53,19 +53,18 @@ shepard_loop(sd_sim *sim, const sph_shepard *s, const int KT) {
   const double a = s->k.alpha, inv_h = s->k.inv_h, r2max = 4 * s->k.h * s->k.h;
   const int wb = s->with_boundary;
   const double *const xs[3] = {x, y, z};
-#pragma omp parallel for schedule(dynamic, 16)
-  for (size_t c = 0; c < g->ncells; c++)
-    for (size_t i = sd_grid_begin(g, c); i < sd_grid_fluid_end(g, c); i++) {
-      const double X[3] = {x[i], y[i], z[i]};
-      double num = 0, den = 0;
-      SD_FOR_NEAR(g, xs, X, r2max, SD_NEAR_WITH_SELF,
-                  wb ? SD_NEAR_ALL : SD_NEAR_FLUID, j, r2, {
-                    const double w = sd_kernel_w_t(KT, a, sqrt(r2) * inv_h);
-                    num += m[j] * w;
-                    den += m[j] / rho[j] * w;
-                  });
-      out[i] = num / den; /* den > 0: the self term is in it */
-    }
+#pragma omp parallel for schedule(dynamic, 64)
+  for (size_t i = 0; i < g->nfluid; i++) { /* the store's fluid part */
+    const double X[3] = {x[i], y[i], z[i]};
+    double num = 0, den = 0;
+    SD_FOR_NEAR(g, xs, X, r2max, SD_NEAR_WITH_SELF,
+                wb ? SD_NEAR_ALL : SD_NEAR_FLUID, j, r2, {
+                  const double w = sd_kernel_w_t(KT, a, sqrt(r2) * inv_h);
+                  num += m[j] * w;
+                  den += m[j] / rho[j] * w;
+                });
+    out[i] = num / den; /* den > 0: the self term is in it */
+  }
 }
 
 static int sph_shepard_run(sd_sim *sim, void *priv) {

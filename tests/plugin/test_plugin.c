@@ -52,22 +52,22 @@ static int repulsion_run(sd_sim *sim, void *priv) {
   double *restrict ax = sd_f64(P, SD_ACC, 0),
                    *restrict ay = sd_f64(P, SD_ACC, 1),
                    *restrict az = sd_f64(P, SD_ACC, 2);
-  const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double amax = 0;
 #pragma omp parallel for schedule(dynamic, 16) reduction(max : amax)
   for (size_t c = 0; c < g->ncells; c++) {
     size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
     int nr = sd_grid_rows(g, c, rf, rl);
-    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++) {
-      if (kind[i] != SD_KIND_FLUID)
-        continue;
+    /* the fluid of cell c, against the fluid of the rows around it */
+    const int F = SD_GRID_FLUID;
+    for (size_t i = sd_grid_start(g, F, c); i < sd_grid_start(g, F, c + 1);
+         i++) {
       double fx = 0, fy = 0, fz = 0;
       for (int a = 0; a < nr; a++)
-        for (size_t j = sd_grid_begin(g, rf[a]); j < sd_grid_end(g, rl[a]);
-             j++) {
+        for (size_t j = sd_grid_start(g, F, rf[a]);
+             j < sd_grid_start(g, F, rl[a] + 1); j++) {
           double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
           double r2 = dx * dx + dy * dy + dz * dz;
-          if (j == i || r2 >= R2 || kind[j] != SD_KIND_FLUID)
+          if (j == i || r2 >= R2)
             continue;
           double r = sqrt(r2), s = 1.0 - r / R;
           double f = k * m[j] * s * s / r;

@@ -50,16 +50,19 @@ static void with_grid(const sd_grid *g, const sd_particles *p, double r,
   for (size_t c = 0; c < g->ncells; c++) {
     size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
     int nr = sd_grid_rows(g, c, rf, rl);
-    for (size_t i = sd_grid_begin(g, c); i < sd_grid_end(g, c); i++)
-      for (int a = 0; a < nr; a++)
-        for (size_t j = sd_grid_begin(g, rf[a]); j < sd_grid_end(g, rl[a]);
-             j++) {
-          double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-          if (i != j && dx * dx + dy * dy + dz * dz < r * r) {
-            cnt[id[i]]++;
-            sum[id[i]] += id[j];
-          }
-        }
+    for (int pi = 0; pi < 2; pi++) /* both parts of the store */
+      for (size_t i = sd_grid_start(g, pi, c); i < sd_grid_start(g, pi, c + 1);
+           i++)
+        for (int pj = 0; pj < 2; pj++)
+          for (int a = 0; a < nr; a++)
+            for (size_t j = sd_grid_start(g, pj, rf[a]);
+                 j < sd_grid_start(g, pj, rl[a] + 1); j++) {
+              double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+              if (i != j && dx * dx + dy * dy + dz * dz < r * r) {
+                cnt[id[i]]++;
+                sum[id[i]] += id[j];
+              }
+            }
   }
 }
 
@@ -86,9 +89,12 @@ static void compare(int dim, size_t n, double r, int outlier, int reach) {
   /* Every particle lies in its cell's box, and cells are in order. */
   for (size_t i = 0; i < n; i++) {
     size_t c = g.cell_of[i];
-    assert_true(sd_grid_begin(&g, c) <= i && i < sd_grid_end(&g, c));
     int fluid = sd_i8(&p, SD_KINDF)[i] == SD_KIND_FLUID;
-    assert_int_equal(fluid, i < sd_grid_fluid_end(&g, c));
+    const int part = fluid ? SD_GRID_FLUID : SD_GRID_OTHER;
+    /* in its cell's range of its part; the fluid part first */
+    assert_true(sd_grid_start(&g, part, c) <= i &&
+                i < sd_grid_start(&g, part, c + 1));
+    assert_int_equal(fluid, i < g.nfluid);
     int ix = (int)(c % g.nc[0]);
     double x = sd_f64(&p, SD_POS, 0)[i];
     assert_true(x >= g.origin[0] + ix * g.cell - 1e-12);
@@ -142,9 +148,11 @@ static void sort_is_stable_and_thread_independent(void **state) {
     assert_int_equal(sd_grid_build(&g, &p, 0.1, 2), 0);
     order[t] = malloc(n * sizeof(int64_t));
     memcpy(order[t], sd_i64(&p, SD_ID), n * sizeof(int64_t));
-    for (size_t c = 0; c < g.ncells; c++)
-      for (size_t i = sd_grid_begin(&g, c) + 1; i < sd_grid_end(&g, c); i++)
-        assert_true(order[t][i - 1] < order[t][i]);
+    for (int part = 0; part < 2; part++)
+      for (size_t c = 0; c < g.ncells; c++)
+        for (size_t i = sd_grid_start(&g, part, c) + 1;
+             i < sd_grid_start(&g, part, c + 1); i++)
+          assert_true(order[t][i - 1] < order[t][i]);
     sd_grid_free(&g);
     sd_particles_free(&p);
   }
@@ -239,8 +247,15 @@ static void near_filter_matches_plain_loop(void **state) {
           w2[nw++] = d2;
         }
       }
+      sd_near_hits H;
       const int n1 = sd_near_filter(x, y, z, xi, yi, zi, r2max, 1e-24 * r2max,
-                                    j0, nc, o1, r1);
+                                    j0, nc, o1, r1, H.mask);
+      /* sd_near_take copies the hits' values of a field, whichever path */
+      H.j0 = j0;
+      H.n = n1;
+      memcpy(H.off, o1, (size_t)n1 * sizeof *o1);
+      double took[SD_NEAR_CAP + 8];
+      sd_near_take(z, &H, took);
       const int n2 = sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max,
                                            1e-24 * r2max, j0, nc, o2, r2);
       assert_int_equal(n1, nw);
@@ -248,6 +263,7 @@ static void near_filter_matches_plain_loop(void **state) {
       for (int u = 0; u < nw; u++) {
         assert_int_equal(o1[u], want[u]);
         assert_int_equal(o2[u], want[u]);
+        assert_true(took[u] == z[j0 + (size_t)want[u]]);
         assert_true(fabs(r1[u] - w2[u]) <= 1e-15 * r2max);
         assert_true(r2[u] == w2[u]);
       }
@@ -256,8 +272,9 @@ static void near_filter_matches_plain_loop(void **state) {
 
 /* SD_FOR_NEAR, the core's one neighbour iterator, against a loop over the
  * whole sorted store: for particles and for arbitrary points (also outside
- * the grid), 2D and 3D, all kinds or fluid only, with and without the
- * point itself, the same J in the same (increasing) order and the same
+ * the grid), 2D and 3D, all kinds, fluid only or boundary only, with and
+ * without the point itself, from the start of the store or after a given
+ * particle, the same J in the same (increasing) order and the same
  * r^2 up to the contraction into fused multiply-adds.  Points on a lattice (the
  * shipped cases' starts) put neighbours exactly at cell faces and at the
  * radius. */
@@ -290,16 +307,21 @@ static void near_iterator_matches_plain_rows(void **state) {
       uint64_t seed = 5;
       for (int t = 0; t < 400; t++) {
         double X[3];
-        if (t % 2 == 0) { /* a particle */
+        size_t after = N / 2; /* JMIN of the half modes */
+        if (t % 2 == 0) {     /* a particle */
           const size_t i = (size_t)t * 7 % N;
           for (int d = 0; d < 3; d++)
             X[d] = xs[d][i];
-        } else /* anywhere round the grid, some points outside it */
+          after = i + 1; /* the pairs a particle evaluates once */
+        } else           /* anywhere round the grid, some points outside it */
           for (int d = 0; d < 3; d++)
             X[d] = (dim == 2 && d == 1) ? 0 : 2.4 * sd_test_rand(&seed) - 0.6;
-        for (int mode = 0; mode < 4; mode++) {
+        static const int whiches[3] = {SD_NEAR_ALL, SD_NEAR_FLUID,
+                                       SD_NEAR_OTHER};
+        for (int mode = 0; mode < 12; mode++) {
           const int self = mode & 1 ? SD_NEAR_WITH_SELF : SD_NEAR_NOT_SELF;
-          const int which = mode & 2 ? SD_NEAR_FLUID : SD_NEAR_ALL;
+          const int which = whiches[(mode >> 1) % 3];
+          const size_t jmin = mode >= 6 ? after : 0;
           const double r2max = r * r, r2min = self ? -1.0 : 1e-24 * r2max;
           size_t want[MAXJ], got[MAXJ];
           double w2[MAXJ], g2[MAXJ];
@@ -308,17 +330,27 @@ static void near_iterator_matches_plain_rows(void **state) {
             const double dx = X[0] - xs[0][j], dy = X[1] - xs[1][j],
                          dz = X[2] - xs[2][j];
             const double d2 = dx * dx + dy * dy + dz * dz;
-            if (d2 < r2max && d2 > r2min &&
-                (which == SD_NEAR_ALL || kind[j] == SD_KIND_FLUID)) {
+            const int fl = kind[j] == SD_KIND_FLUID;
+            if (d2 < r2max && d2 > r2min && j >= jmin &&
+                (which == SD_NEAR_ALL || fl == (which == SD_NEAR_FLUID))) {
               want[nw] = j;
               w2[nw++] = d2;
             }
           }
-          SD_FOR_NEAR(&g, xs, X, r2max, self, which, j, d2, {
-            assert_true(ng < MAXJ);
-            got[ng] = j;
-            g2[ng++] = d2;
-          });
+          if (jmin == 0)
+            SD_FOR_NEAR(&g, xs, X, r2max, self, which, j, d2, {
+              assert_true(ng < MAXJ);
+              got[ng] = j;
+              g2[ng++] = d2;
+            });
+          else /* the chunks, from jmin on */
+            SD_FOR_NEAR_HITS(&g, xs, X, r2max, self, which, jmin, H, {
+              for (int u = 0; u < H->n; u++) {
+                assert_true(ng < MAXJ);
+                got[ng] = H->j0 + (size_t)H->off[u];
+                g2[ng++] = H->r2[u];
+              }
+            });
           assert_int_equal(ng, nw);
           for (int u = 0; u < nw; u++) {
             assert_int_equal(got[u], want[u]);

@@ -86,22 +86,25 @@ int main(int argc, char **argv) {
     for (size_t c = 0; c < g.ncells; c++) {
       size_t rf[SD_GRID_MAX_ROWS], rl[SD_GRID_MAX_ROWS];
       const int nr = sd_grid_rows(&g, c, rf, rl);
-      for (size_t i = sd_grid_begin(&g, c); i < sd_grid_end(&g, c); i++) {
-        double w = 0;
-        for (int a = 0; a < nr; a++) {
-          const size_t j1 = sd_grid_end(&g, rl[a]);
-          for (size_t j = sd_grid_begin(&g, rf[a]); j < j1; j++) {
-            double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
-            double q2 = dx * dx + dy * dy + dz * dz;
-            if (q2 < r2 && j != i) {
-              np++;
-              double u = 1.0 - q2 / r2;
-              w += u * u * u;
+      for (int pi = 0; pi < 2; pi++) /* both parts of the store */
+        for (size_t i = sd_grid_start(&g, pi, c);
+             i < sd_grid_start(&g, pi, c + 1); i++) {
+          double w = 0;
+          for (int pj = 0; pj < 2; pj++)
+            for (int a = 0; a < nr; a++) {
+              const size_t j1 = sd_grid_start(&g, pj, rl[a] + 1);
+              for (size_t j = sd_grid_start(&g, pj, rf[a]); j < j1; j++) {
+                double dx = x[i] - x[j], dy = y[i] - y[j], dz = z[i] - z[j];
+                double q2 = dx * dx + dy * dy + dz * dz;
+                if (q2 < r2 && j != i) {
+                  np++;
+                  double u = 1.0 - q2 / r2;
+                  w += u * u * u;
+                }
+              }
             }
-          }
+          acc[i] = w;
         }
-        acc[i] = w;
-      }
     }
     double t2 = now();
     tb[k] = t1 - t0;
