@@ -72,6 +72,24 @@ static inline size_t sd_grid_start(const sd_grid *g, int part, size_t c) {
   return g->start[(size_t)part * g->ncells + c];
 }
 
+/* Run the body for every particle I (size_t) of part PART in the cells
+ * [LO[d], HI[d]) along each axis d (int[3] each, within the grid), in
+ * store order: one contiguous range per row.  Names ending in _ are its
+ * own. */
+#define SD_FOR_CELLS(G, PART, LO, HI, I, ...)                                  \
+  do {                                                                         \
+    for (int sd_z_ = (LO)[2]; sd_z_ < (HI)[2]; sd_z_++)                        \
+      for (int sd_y_ = (LO)[1]; sd_y_ < (HI)[1]; sd_y_++) {                    \
+        const size_t sd_row_ =                                                 \
+            ((size_t)sd_z_ * (G)->nc[1] + sd_y_) * (G)->nc[0];                 \
+        const size_t sd_e_ = sd_grid_start((G), (PART), sd_row_ + (HI)[0]);    \
+        for (size_t I = sd_grid_start((G), (PART), sd_row_ + (LO)[0]);         \
+             I < sd_e_; I++) {                                                 \
+          __VA_ARGS__                                                          \
+        }                                                                      \
+      }                                                                        \
+  } while (0)
+
 /** Most rows sd_grid_rows() can return (reach up to 4). */
 #define SD_GRID_MAX_ROWS 81
 

@@ -84,10 +84,12 @@ static inline int sd_near_span(const sd_grid *g, int d, double v, double w,
 /**
  * The rows of cells touched by the sphere about P of squared radius r2max
  * (at most the grid's radius squared), each as its first and last cell,
- * in increasing order.  Returns the count (0: none).
+ * in increasing order, leaving out the rows (z, y) with z ny + y below
+ * row_min (0: none).  Returns the count (0: none).
  */
 static inline int sd_near_rows(const sd_grid *g, const double P[3],
-                               double r2max, size_t first[SD_NEAR_MAX_ROWS],
+                               double r2max, size_t row_min,
+                               size_t first[SD_NEAR_MAX_ROWS],
                                size_t last[SD_NEAR_MAX_ROWS]) {
   const double R2 = r2max * (1.0 + 1e-9), R = sqrt(R2);
   int z0, z1, y0, y1;
@@ -101,6 +103,8 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
     sd_near_slab(g->origin[2], g->cell, z, nz, &a, &b);
     const double dz = sd_near_gap(P[2], a, b);
     for (int y = y0; y <= y1; y++) {
+      if ((size_t)z * ny + y < row_min)
+        continue;
       sd_near_slab(g->origin[1], g->cell, y, ny, &a, &b);
       const double dy = sd_near_gap(P[1], a, b), d2 = dz * dz + dy * dy;
       int c0, c1; /* the chord's cells: within P[0] -+ R, the spans being
@@ -170,7 +174,14 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
     const double sd_r2min_ =                                                   \
         (SELF) == SD_NEAR_WITH_SELF ? -1.0 : 1e-24 * sd_r2max_;                \
     const size_t sd_jmin_ = (JMIN);                                            \
-    const int sd_nr_ = sd_near_rows((G), (P), sd_r2max_, sd_rf_, sd_rl_);      \
+    /* fluid from a fluid particle on: its cell's row first (the fluid is      \
+     * sorted by cell, z first) */                                             \
+    const size_t sd_row0_ =                                                    \
+        (WHICH) == SD_NEAR_FLUID && sd_jmin_ > 0 && sd_jmin_ <= (G)->nfluid    \
+            ? (G)->cell_of[sd_jmin_ - 1] / (size_t)(G)->nc[0]                  \
+            : 0;                                                               \
+    const int sd_nr_ =                                                         \
+        sd_near_rows((G), (P), sd_r2max_, sd_row0_, sd_rf_, sd_rl_);           \
     sd_near_hits sd_h_;                                                        \
     /* the fluid part's rows, then the other part's: J increases */            \
     for (int sd_p_ = (WHICH) == SD_NEAR_OTHER ? SD_GRID_OTHER : SD_GRID_FLUID; \
@@ -213,22 +224,14 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
  * (fsi.contact_potential).  A box off the grid has none. */
 #define SD_FOR_FLUID_IN_BOX(G, LO, HI, I, ...)                                 \
   do {                                                                         \
-    int sd_b0_[3] = {0, 0, 0}, sd_b1_[3] = {-1, -1, -1}, sd_in_ = 1;           \
-    for (int sd_d_ = 0; sd_d_ < 3 && sd_in_; sd_d_++)                          \
+    int sd_b0_[3] = {0, 0, 0}, sd_b1_[3] = {0, 0, 0}, sd_in_ = 1;              \
+    for (int sd_d_ = 0; sd_d_ < 3 && sd_in_; sd_d_++) {                        \
       sd_in_ = sd_near_cells((G), sd_d_, (LO)[sd_d_], (HI)[sd_d_],             \
                              &sd_b0_[sd_d_], &sd_b1_[sd_d_]);                  \
-    for (int sd_z_ = sd_b0_[2]; sd_in_ && sd_z_ <= sd_b1_[2]; sd_z_++)         \
-      for (int sd_y_ = sd_b0_[1]; sd_y_ <= sd_b1_[1]; sd_y_++) {               \
-        const size_t sd_row_ =                                                 \
-            ((size_t)sd_z_ * (G)->nc[1] + sd_y_) * (G)->nc[0];                 \
-        const size_t sd_e_ =                                                   \
-            sd_grid_start((G), SD_GRID_FLUID, sd_row_ + sd_b1_[0] + 1);        \
-        for (size_t I =                                                        \
-                 sd_grid_start((G), SD_GRID_FLUID, sd_row_ + sd_b0_[0]);       \
-             I < sd_e_; I++) {                                                 \
-          __VA_ARGS__                                                          \
-        }                                                                      \
-      }                                                                        \
+      sd_b1_[sd_d_]++; /* past the last cell */                                \
+    }                                                                          \
+    if (sd_in_)                                                                \
+      SD_FOR_CELLS((G), SD_GRID_FLUID, sd_b0_, sd_b1_, I, __VA_ARGS__);        \
   } while (0)
 
 #endif

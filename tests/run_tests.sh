@@ -397,6 +397,18 @@ FMD='pipeline.rates=["boundary.mdbc",{"stage":"sph.eos","clamp":false},{"stage":
 run "fsi/momentum: mDBC body particles run" "$SD" run $FM --out "$TMP/fmm" --quiet --set "$FMD"
 run "fsi/momentum: mDBC body particles conserved" "$PY" tools/fsi_check.py momentum "$TMP/fmm" 1e-12
 run "fsi/mDBC: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fmm1' --quiet --threads 1 --set '$FMD' && cmp '$TMP/fmm1/bodies.csv' '$TMP/fmm/bodies.csv'"
+# sph.forces with each pair once (Newton's third law, blocks of cells in
+# colours) and from both sides: momentum conserved either way, the once
+# path the same bits on 1 and 2 threads, the two paths the same run up to
+# round-off (8e-14 m/s measured on this run; 1e-9 is far below what any
+# missing or doubled share would change, ~1e-3)
+FMP() { printf 'pipeline.rates=["boundary.mdbc",{"stage":"sph.eos","clamp":false},{"stage":"sph.forces","alpha":0.05,"diffusion":"molteni","delta":0.1,"pairs":"%s"},"fsi.boundary_particles"]' "$1"; }
+run "sph.forces/pairs once: runs" "$SD" run $FM --out "$TMP/fpo" --quiet --set "$(FMP once)"
+run "sph.forces/pairs both: runs" "$SD" run $FM --out "$TMP/fpb" --quiet --set "$(FMP both)"
+run "sph.forces/pairs once: momentum conserved" "$PY" tools/fsi_check.py momentum "$TMP/fpo" 1e-12
+run "sph.forces/pairs both: momentum conserved" "$PY" tools/fsi_check.py momentum "$TMP/fpb" 1e-12
+run "sph.forces/pairs once: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fpo1' --quiet --threads 1 --set '$(FMP once)' && cmp '$TMP/fpo1/bodies.csv' '$TMP/fpo/bodies.csv'"
+run "sph.forces/pairs once vs both: round-off apart" "$PY" tests/compare_csv.py "$TMP/fpo/bodies.csv" "$TMP/fpb/bodies.csv" 1e-9
 run "fsi/1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fm1' --quiet --threads 1 && cmp '$TMP/fm1/bodies.csv' '$TMP/fmb/bodies.csv'"
 stop_continue "fsi/restart" "$TMP/fmr" 60 $FM
 run "fsi/restart: bodies.csv equal" cmp "$TMP/fmr/bodies.csv" "$TMP/fmb/bodies.csv"

@@ -103,7 +103,7 @@ else
 fi
 echo "perf stat: $perf_line"
 # The compiler's vectorisation report of sph.forces' pair loops (the
-# `omp simd` loops: fluid_pairs, then wall_pairs) for AVX2 (x86-64-v3),
+# `omp simd` loops: fluid_pairs, then mixed_pairs) for AVX2 (x86-64-v3),
 # AVX-512 (x86-64-v4) and this machine (-march=native).
 vec_report=""
 simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | cut -d: -f1 | tr '\n' ' ')
@@ -182,12 +182,12 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
   echo
   echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loops (plugins/sph/sph_forces.c,"
   echo "the \`#pragma omp simd\` loops at lines $simd_lines: fluid_pairs, each fluid pair once, and"
-  echo "wall_pairs): the widest vectors each was vectorised with, per target. Each loop is instantiated"
+  echo "mixed_pairs, fluid-boundary pairs): the widest vectors each was vectorised with, per target. Each loop is instantiated"
   echo "per kernel and per diffusion/XSPH variant: a version with those as run-time branches inside the"
   echo "loop GCC 12 reported vectorised, yet the run took its scalar copy (seen in a profile,"
   echo "\`perf record -e cpu-clock\`), so a width here is necessary, not sufficient."
   echo
-  echo "| -march | fluid_pairs (bytes) | wall_pairs (bytes) |"
+  echo "| -march | fluid_pairs (bytes) | mixed_pairs (bytes) |"
   echo "|---|---|---|"
   printf '%s' "$vec_report"
   echo

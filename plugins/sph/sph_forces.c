@@ -22,26 +22,27 @@
  * h/(max(c0, 10 v_max) + h max|v.r/(r^2+eta^2)|)).
  *
  * The loop is written once (forces_loop) and instantiated per kernel.
- * Each fluid-fluid pair is evaluated once (Newton's third law): fluid i
- * takes its fluid neighbours after it in the store and adds each one's
- * share to it; blocks of cells in eight colours keep two threads off the
- * same particle, so no atomics are needed and every sum is in an order
- * fixed by the grid (the same bits for any thread count).  Fluid-boundary
- * pairs are evaluated from both sides, as DBC's boundary particles take
- * only their own continuity sum (and a body's particle its mirror force).
+ * Each pair is evaluated once (Newton's third law): fluid i takes its
+ * fluid neighbours after it in the store, boundary particle b its fluid
+ * neighbours, and each adds the neighbour's share to it; blocks of cells
+ * in colours (core/blocks.h) keep two threads off the same particle, so
+ * no atomics are needed and every sum is in an order fixed by the grid
+ * (the same bits for any thread count).  Where the grid has too few
+ * blocks for the threads to share (option pairs, auto), each particle
+ * evaluates its pairs itself, its own side only.
  */
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
+#include "../../core/blocks.h"
 #include "../../core/kernel.h"
 #include "../../core/neighbours.h"
 #include "../../core/sim.h"
 
 enum { DIFF_NONE, DIFF_MOLTENI, DIFF_FOURTAKAS };
-
-#define COLOURS 8 /* of the blocks of cells that keep threads apart */
+enum { PAIRS_AUTO, PAIRS_ONCE, PAIRS_BOTH };
 
 typedef struct sph_forces {
   double alpha, beta, visc_boundary;
@@ -49,12 +50,12 @@ typedef struct sph_forces {
   double delta;
   double xsph;
   double cfl;
+  int pairs;
   sd_kernel k;
   int f_prho2, f_vol, f_pacc, f_xsph;
   uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
   size_t wet_cap;
-  struct block_load *plan; /* plan_blocks(): each colour's blocks */
-  size_t plan_start[COLOURS + 1], plan_cap;
+  sd_blocks blocks_fluid, blocks_walls; /* each pass's blocks in colours */
 } sph_forces;
 
 /* clang-format off */
@@ -73,6 +74,10 @@ static const sd_option sph_forces_options[] = {
       1, 0, NULL, {0}},
     {"cfl", "Courant number of the variable time step", "1", SD_OPT_DOUBLE,
       offsetof(sph_forces, cfl), 0.2, 1e-3, 1, 0, NULL, {0}},
+    {"pairs", "each pair evaluated once (Newton's third law, threads kept apart by blocks of cells "
+      "in colours) or from both sides; auto: once where every colour has 4 blocks with particles. "
+      "The same physics, sums in another order (round-off)", "", SD_OPT_CHOICE,
+      offsetof(sph_forces, pairs), 0, 0, 0, 0, "auto|once|both", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -225,36 +230,45 @@ fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
   o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
 }
 
-/* The boundary neighbours in t of fluid particle i: continuity and
- * momentum with alpha x visc_boundary, no diffusion, no XSPH; i's side
- * only (a boundary particle takes its own side in its own pass). */
+/* Fluid-boundary pairs of particle b (either kind) with the n neighbours
+ * of the other kind in t, both sides (DBC, eqs. 2.3-2.4 with alpha x
+ * visc_boundary, no diffusion or XSPH): with dx = x_b - x_f, v.r = (v_b -
+ * v_f).dx and c = (p_b/rho_b^2 + p_f/rho_f^2 + Pi) F, b's side D_b = m_f
+ * v.r F and a_b = -m_f c dx is summed into o (for a body's particle the
+ * mirror force, NOTES.md sec. 6b), each neighbour's, D_f = m_b v.r F and
+ * a_f = +m_b c dx, left in t->o*. */
 static inline __attribute__((always_inline)) void
-wall_pairs(const tile *restrict t, int n, const pair_k *restrict k,
-           const int KT, const pair_i *restrict pi, pair_sums *restrict o) {
+mixed_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
+            const pair_i *restrict pb, pair_sums *restrict o) {
   double D = 0, fx = 0, fy = 0, fz = 0, vmax = 0;
   const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
                inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0,
                alpha_b = k->alpha_b, beta = k->beta;
-  const double xi = pi->x[0], yi = pi->x[1], zi = pi->x[2], vxi = pi->v[0],
-               vyi = pi->v[1], vzi = pi->v[2], rhoi = pi->rho, pi2 = pi->prho2;
+  const double xb = pb->x[0], yb = pb->x[1], zb = pb->x[2], vxb = pb->v[0],
+               vyb = pb->v[1], vzb = pb->v[2], rhob = pb->rho, pb2 = pb->prho2,
+               mb = pb->m;
 #pragma omp simd reduction(+ : D, fx, fy, fz) reduction(max : vmax)
   for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = xi - t->x[u], dy = yi - t->y[u],
-                 dz = zi - t->z[u];
+    const double r2 = t->r2[u], dx = xb - t->x[u], dy = yb - t->y[u],
+                 dz = zb - t->z[u];
     const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
     const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
     const double vr =
-        (vxi - t->vx[u]) * dx + (vyi - t->vy[u]) * dy + (vzi - t->vz[u]) * dz;
-    const double mj = t->m[u], ieta = 1.0 / (r2 + eta2);
+        (vxb - t->vx[u]) * dx + (vyb - t->vy[u]) * dy + (vzb - t->vz[u]) * dz;
+    const double mf = t->m[u], ieta = 1.0 / (r2 + eta2);
     const double vn = vr < 0.0 ? vr : 0.0;
     const double Pi =
-        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhoi + t->rho[u]);
+        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhob + t->rho[u]);
     vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double s = -mj * (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
-    fx += s * dx;
-    fy += s * dy;
-    fz += s * dz;
-    D += mj * vr * F; /* eq. (2.3) */
+    const double c = (pb2 + t->prho2[u] + Pi) * F;
+    fx -= mf * c * dx;
+    fy -= mf * c * dy;
+    fz -= mf * c * dz;
+    t->ofx[u] = mb * c * dx;
+    t->ofy[u] = mb * c * dy;
+    t->ofz[u] = mb * c * dz;
+    D += mf * vr * F;
+    t->oD[u] = mb * vr * F;
   }
   o->D += D;
   o->fx += fx;
@@ -269,37 +283,70 @@ typedef struct forces_io {
   double *pax, *pay, *paz, *drho, *xsx, *xsy, *xsz;
 } forces_io;
 
+/* Pad the tile's n pairs of particle p to whole vectors of eight with
+ * neighbours that add nothing (no mass, no volume, at rest relative to p,
+ * at the kernel's edge, F = 0): the vector loop then has no scalar
+ * remainder, which cost as much as the vector part for the few dozen
+ * pairs of a tile.  Returns the padded count. */
+static inline int pad_tile(tile *restrict t, int n, const pair_k *restrict k,
+                           const pair_i *restrict p) {
+  const int npad = (n + 7) & ~7;
+  for (int u = n; u < npad; u++) {
+    t->x[u] = p->x[0];
+    t->y[u] = p->x[1];
+    t->z[u] = p->x[2];
+    t->r2[u] = k->r2max;
+    t->vx[u] = p->v[0];
+    t->vy[u] = p->v[1];
+    t->vz[u] = p->v[2];
+    t->rho[u] = p->rho;
+    t->prho2[u] = t->m[u] = t->vol[u] = 0;
+  }
+  return npad;
+}
+
+/* Add the shares the pair terms left in t->o* to the tile's n fluid
+ * neighbours (distinct particles: no two lanes collide). */
+static inline void scatter_tile(const tile *restrict t, int n, int with_xsph,
+                                const forces_io *restrict io) {
+  double *restrict pax = io->pax, *restrict pay = io->pay,
+                   *restrict paz = io->paz, *restrict drho = io->drho;
+  for (int u = 0; u < n; u++) {
+    const size_t j = t->j[u];
+    pax[j] += t->ofx[u];
+    pay[j] += t->ofy[u];
+    paz[j] += t->ofz[u];
+    drho[j] += t->oD[u];
+  }
+  if (with_xsph && io->xsx && io->xsy && io->xsz) {
+    double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
+                     *restrict xsz = io->xsz;
+    for (int u = 0; u < n; u++) {
+      const size_t j = t->j[u];
+      xsx[j] += t->osx[u];
+      xsy[j] += t->osy[u];
+      xsz[j] += t->osz[u];
+    }
+  }
+}
+
 /* Evaluate the tile's n pairs of fluid particle i (fluid neighbours, or
- * boundary ones) and add each fluid neighbour's share to it. */
+ * boundary ones) and, with `once`, add each fluid neighbour's share to
+ * it. */
 static inline __attribute__((always_inline)) void
 flush_tile(tile *restrict t, int n, int walls, int once,
            const pair_k *restrict k, const int KT, const pair_i *restrict pi,
            pair_sums *restrict o, const forces_io *restrict io) {
-  /* Pad to whole vectors of eight with neighbours that add nothing (no
-   * mass, no volume, at rest relative to i, at the kernel's edge, F = 0):
-   * the vector loop then has no scalar remainder, which cost as much as
-   * the vector part for the few dozen pairs of a tile. */
-  const int npad = (n + 7) & ~7;
-  for (int u = n; u < npad; u++) {
-    t->x[u] = pi->x[0];
-    t->y[u] = pi->x[1];
-    t->z[u] = pi->x[2];
-    t->r2[u] = k->r2max;
-    t->vx[u] = pi->v[0];
-    t->vy[u] = pi->v[1];
-    t->vz[u] = pi->v[2];
-    t->rho[u] = pi->rho;
-    t->prho2[u] = t->m[u] = t->vol[u] = 0;
-  }
-  if (walls) {
-    wall_pairs(t, npad, k, KT, pi, o);
+  const int npad = pad_tile(t, n, k, pi);
+  if (walls) { /* i's side only: each boundary particle takes its own */
+    mixed_pairs(t, npad, k, KT, pi, o);
     return;
   }
   /* each variant its own vector loop: the compiler leaves a loop with
    * branches on these unvectorised (seen with GCC 12) */
 #define FLUID_PAIRS(D, X)                                                      \
-  case D * 2 + X:                                                              \
-    fluid_pairs(t, npad, k, KT, D, X, pi, o);                                  \
+  case (D)*2 + (X):                                                            \
+    fluid_pairs(t, npad, k, KT, (D), (X), pi, o);                              \
     break
   switch (k->diffusion * 2 + (k->xs > 0)) {
     FLUID_PAIRS(DIFF_NONE, 0);
@@ -312,38 +359,45 @@ flush_tile(tile *restrict t, int n, int walls, int once,
     break;
   }
 #undef FLUID_PAIRS
-  if (!once) /* each neighbour takes its own side in its own turn */
-    return;
-  double *restrict pax = io->pax, *restrict pay = io->pay,
-                   *restrict paz = io->paz, *restrict drho = io->drho;
-  for (int u = 0; u < n; u++) { /* distinct j: no two lanes collide */
-    const size_t j = t->j[u];
-    pax[j] += t->ofx[u];
-    pay[j] += t->ofy[u];
-    paz[j] += t->ofz[u];
-    drho[j] += t->oD[u];
-  }
-  if (io->xsx && io->xsy && io->xsz) {
-    double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
-                     *restrict xsz = io->xsz;
-    for (int u = 0; u < n; u++) {
-      const size_t j = t->j[u];
-      xsx[j] += t->osx[u];
-      xsy[j] += t->osy[u];
-      xsz[j] += t->osz[u];
-    }
-  }
+  if (once) /* else each neighbour takes its own side in its own turn */
+    scatter_tile(t, n, 1, io);
 }
 
-/* The pairs of fluid particle i with its boundary neighbours and, with
- * `once`, with its fluid neighbours after it in the store, each such pair
- * evaluated once (the others took their pair with i when their turn
- * came); without, with all its fluid neighbours, its own side only. */
+/* Copy a chunk of hits into the tile at nt: the fields the pair terms
+ * read (vol for fluid neighbours only) and the neighbours' indices. */
 static inline __attribute__((always_inline)) void
-fluid_particle(size_t i, int once, const sd_grid *g, const double *const pos[3],
-               double r2max, tile *restrict tb, const pair_k *restrict pk,
-               const int KT, const forces_io *restrict io,
-               double *restrict visc_max) {
+take_chunk(tile *restrict tb, int nt, const sd_near_hits *restrict H, int fluid,
+           const forces_io *restrict io) {
+  sd_near_take(io->x, H, tb->x + nt);
+  sd_near_take(io->y, H, tb->y + nt);
+  sd_near_take(io->z, H, tb->z + nt);
+  sd_near_take(io->vx, H, tb->vx + nt);
+  sd_near_take(io->vy, H, tb->vy + nt);
+  sd_near_take(io->vz, H, tb->vz + nt);
+  sd_near_take(io->rho, H, tb->rho + nt);
+  sd_near_take(io->prho2, H, tb->prho2 + nt);
+  sd_near_take(io->m, H, tb->m + nt);
+  if (fluid)
+    sd_near_take(io->vol, H, tb->vol + nt);
+  /* off[0..n) are set by the filter (the analyser cannot follow its
+   * branch-free compaction) */
+  for (int u = 0; u < H->n; u++)
+    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
+    tb->j[nt + u] = H->j0 + (size_t)H->off[u];
+  memcpy(tb->r2 + nt, H->r2, (size_t)H->n * sizeof *H->r2);
+}
+
+/* The pairs of fluid particle i.  With `once`, with its fluid neighbours
+ * after it in the store, each pair evaluated once (the others took their
+ * pair with i when their turn came); without, with all its fluid
+ * neighbours, its own side only.  With `walls`, also with its boundary
+ * neighbours, its own side only (else the boundary particles evaluate
+ * those pairs, both sides: boundary_particle). */
+static inline __attribute__((always_inline)) void
+fluid_particle(size_t i, int once, int walls_too, const sd_grid *g,
+               const double *const pos[3], double r2max, tile *restrict tb,
+               const pair_k *restrict pk, const int KT,
+               const forces_io *restrict io, double *restrict visc_max) {
   const pair_i pi = {{io->x[i], io->y[i], io->z[i]},
                      {io->vx[i], io->vy[i], io->vz[i]},
                      io->rho[i],
@@ -354,31 +408,16 @@ fluid_particle(size_t i, int once, const sd_grid *g, const double *const pos[3],
   int nt = 0, walls = 0;
   const size_t nfluid = g->nfluid;
   /* chunks come fluid first: the tile holds one part at a time */
-  SD_FOR_NEAR_HITS(g, pos, pi.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_ALL,
-                   once ? i + 1 : 0, H, {
+  SD_FOR_NEAR_HITS(g, pos, pi.x, r2max, SD_NEAR_NOT_SELF,
+                   walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID, once ? i + 1 : 0, H,
+                   {
                      const int w = H->j0 >= nfluid;
                      if (nt + H->n > TILE || w != walls) {
                        flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
                        nt = 0;
                        walls = w;
                      }
-                     sd_near_take(io->x, H, tb->x + nt);
-                     sd_near_take(io->y, H, tb->y + nt);
-                     sd_near_take(io->z, H, tb->z + nt);
-                     sd_near_take(io->vx, H, tb->vx + nt);
-                     sd_near_take(io->vy, H, tb->vy + nt);
-                     sd_near_take(io->vz, H, tb->vz + nt);
-                     sd_near_take(io->rho, H, tb->rho + nt);
-                     sd_near_take(io->prho2, H, tb->prho2 + nt);
-                     sd_near_take(io->m, H, tb->m + nt);
-                     if (!w)
-                       sd_near_take(io->vol, H, tb->vol + nt);
-                     /* off[0..n) are set by the filter (the analyser
-                      * cannot follow its branch-free compaction) */
-                     for (int u = 0; u < H->n; u++)
-                       // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-                       tb->j[nt + u] = H->j0 + (size_t)H->off[u];
-                     memcpy(tb->r2 + nt, H->r2, (size_t)H->n * sizeof *H->r2);
+                     take_chunk(tb, nt, H, !w, io);
                      nt += H->n;
                    });
   flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
@@ -394,113 +433,60 @@ fluid_particle(size_t i, int once, const sd_grid *g, const double *const pos[3],
   }
 }
 
-/* Blocks of 2R x 2R x R cells (R = reach): a fluid particle's pairs with
- * the particles after it reach R cells either way in x and y and up to R
- * cells up in z, so they touch its own block and the ones beside it (in
- * z, the one above).  Blocks of the same parity along every axis (a
- * colour) therefore run side by side, the eight colours one after the
- * other; within a block the particles go in store order.  Every sum is
- * thus in an order fixed by the grid, whatever the thread count.  (Blocks
- * of R x R x R in 18 colours balance better but ran slower, measured on
- * bench_dambreak3d: docs/benchmarks.md.) */
-typedef struct blocks {
-  int side[3];   /* cells per block along each axis */
-  int per[3][2]; /* blocks of parity 0 and 1 along each axis */
-} blocks;
-
-static blocks blocks_of(const sd_grid *g) {
-  const int R = g->reach;
-  blocks B = {{2 * R, 2 * R, R}, {{0}}};
-  for (int d = 0; d < 3; d++) {
-    const int nb = (g->nc[d] + B.side[d] - 1) / B.side[d];
-    B.per[d][0] = (nb + 1) / 2;
-    B.per[d][1] = nb / 2;
+/* Boundary particle b and its fluid neighbours: both sides of each pair
+ * with `both` (the fluid's passes then leave their boundary neighbours
+ * out), else b's side only.  Its own continuity sum only where `own` (not
+ * walls whose density a stage sets), the mirror force only for a body's
+ * particle. */
+static inline __attribute__((always_inline)) void
+boundary_particle(size_t b, int both, int own, int body, const sd_grid *g,
+                  const double *const pos[3], double r2max, tile *restrict tb,
+                  const pair_k *restrict pk, const int KT,
+                  const forces_io *restrict io, double *restrict acc[3],
+                  double *restrict visc_max) {
+  const pair_i pb = {{io->x[b], io->y[b], io->z[b]},
+                     {io->vx[b], io->vy[b], io->vz[b]},
+                     io->rho[b],
+                     io->prho2[b],
+                     io->m[b],
+                     0};
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  int nt = 0;
+  SD_FOR_NEAR_HITS(g, pos, pb.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, 0, H, {
+    if (nt + H->n > TILE) {
+      mixed_pairs(tb, pad_tile(tb, nt, pk, &pb), pk, KT, &pb, &o);
+      scatter_tile(tb, nt, 0, io);
+      nt = 0;
+    }
+    take_chunk(tb, nt, H, 0, io);
+    nt += H->n;
+  });
+  mixed_pairs(tb, pad_tile(tb, nt, pk, &pb), pk, KT, &pb, &o);
+  if (both)
+    scatter_tile(tb, nt, 0, io);
+  *visc_max = o.visc_max;
+  if (own)
+    io->drho[b] += o.D; /* eq. (2.3) */
+  if (body) {
+    acc[0][b] += o.fx;
+    acc[1][b] += o.fy;
+    acc[2][b] += o.fz;
   }
-  return B;
 }
 
-static int blocks_in_colour(const blocks *B, int colour) {
-  return B->per[0][colour & 1] * B->per[1][colour >> 1 & 1] *
-         B->per[2][colour >> 2];
-}
-
-/* Cells [lo, hi) of block b of a colour. */
-static void block_box(const sd_grid *g, const blocks *B, int colour, int b,
-                      int lo[3], int hi[3]) {
-  for (int d = 0; d < 3; d++) {
-    const int p = colour >> d & 1, n = B->per[d][p];
-    const int k = 2 * (b % n) + p;
-    b /= n;
-    lo[d] = B->side[d] * k;
-    hi[d] = lo[d] + B->side[d] < g->nc[d] ? lo[d] + B->side[d] : g->nc[d];
-  }
-}
-
-/* The fluid of row (z, y) of a block: [*i0, *i1). */
-static inline void block_row(const sd_grid *g, const int lo[3], const int hi[3],
-                             int z, int y, size_t *i0, size_t *i1) {
-  const size_t row = ((size_t)z * g->nc[1] + y) * g->nc[0];
-  *i0 = sd_grid_start(g, SD_GRID_FLUID, row + lo[0]);
-  *i1 = sd_grid_start(g, SD_GRID_FLUID, row + hi[0]);
-}
-
-/* Least number of blocks holding fluid in a colour that has any: with
- * fewer the threads would wait on one another colour by colour, and each
- * fluid pair is better evaluated from both sides, in parallel over the
- * particles (measured on bench_dambreak3d and floating_box,
- * docs/benchmarks.md).  A fact of the grid, so the choice (and every bit
- * of the run) is the same for any thread count. */
+/* Least number of blocks holding particles in a colour that has any for
+ * a pass to evaluate each pair once: with fewer the threads would wait on
+ * one another colour by colour, and each pair is better evaluated from
+ * both sides, in parallel over the particles (measured on
+ * bench_dambreak3d and floating_box, docs/benchmarks.md).  A fact of the
+ * grid, so the choice (and every bit of the run) is the same for any
+ * thread count. */
 #define ONCE_MIN_BLOCKS 4
 
-typedef struct block_load {
-  int b;
-  size_t n; /* fluid particles */
-} block_load;
-
-static int heavier_first(const void *pa, const void *pb) {
-  const block_load *a = pa, *b = pb;
-  if (a->n != b->n)
-    return a->n < b->n ? 1 : -1;
-  return (a->b > b->b) - (a->b < b->b);
-}
-
-/* The blocks of each colour that hold fluid, the heaviest first (the
- * threads then finish a colour together; the order within a colour
- * changes no sum, its blocks writing to disjoint particles), into
- * f->plan; returns whether evaluating each pair once pays. */
-static int plan_blocks(sph_forces *f, const sd_grid *g, const blocks *B) {
-  size_t total = 0;
-  for (int c = 0; c < COLOURS; c++)
-    total += (size_t)blocks_in_colour(B, c);
-  if (total > f->plan_cap) {
-    f->plan_cap = total + total / 4;
-    f->plan = sd_realloc(f->plan, f->plan_cap * sizeof *f->plan);
-  }
-  int once = 1;
-  size_t k = 0;
-  for (int c = 0; c < COLOURS; c++) {
-    const size_t k0 = k;
-    const int nb = blocks_in_colour(B, c);
-    for (int b = 0; b < nb; b++) {
-      int lo[3], hi[3];
-      size_t n = 0;
-      block_box(g, B, c, b, lo, hi);
-      for (int z = lo[2]; z < hi[2]; z++)
-        for (int y = lo[1]; y < hi[1]; y++) {
-          size_t i0, i1;
-          block_row(g, lo, hi, z, y, &i0, &i1);
-          n += i1 - i0;
-        }
-      if (n)
-        f->plan[k++] = (block_load){b, n};
-    }
-    f->plan_start[c] = k0;
-    if (k > k0 && k - k0 < ONCE_MIN_BLOCKS)
-      once = 0;
-    qsort(f->plan + k0, k - k0, sizeof *f->plan, heavier_first);
-  }
-  f->plan_start[COLOURS] = k;
-  return once;
+static int once_pays(const sd_blocks *B, int pairs) {
+  if (pairs != PAIRS_AUTO)
+    return pairs == PAIRS_ONCE;
+  return B->least == 0 || B->least >= ONCE_MIN_BLOCKS;
 }
 
 static inline __attribute__((always_inline)) void
@@ -543,22 +529,26 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
                         xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
   const double *restrict x = io.x, *restrict y = io.y, *restrict z = io.z;
   const double *restrict vx = io.vx, *restrict vy = io.vy, *restrict vz = io.vz;
-  const double *restrict rho = io.rho, *restrict m = io.m,
-                         *restrict prho2 = io.prho2;
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double *restrict ax = sd_f64(P, SD_ACC, 0),
                    *restrict ay = sd_f64(P, SD_ACC, 1),
                    *restrict az = sd_f64(P, SD_ACC, 2);
+  double *acc[3] = {ax, ay, az};
   const double *const pos[3] = {x, y, z};
   const uint8_t *restrict wet = f->wet;
   const pair_k pk = {h,     alpha_k, inv_h, inv_h2, r2max,    eta2,
                      c0,    dcoef,   hyd,   h1,     h2,       h3,
                      alpha, alpha_b, beta,  xs,     diffusion};
   const size_t n = P->n, nfluid = g->nfluid;
-  const blocks B = blocks_of(g);
-  const int once = plan_blocks(f, g, &B);
-  const block_load *plan = f->plan;
-  const size_t *plan_start = f->plan_start;
+  /* Fluid-fluid pairs: each once where the blocks allow it (the particle
+   * earlier in the store takes the pair, so the fluid writes upwards only);
+   * fluid-boundary pairs: each once from the boundary side where its
+   * blocks allow it, else from both. */
+  sd_blocks *BF = &f->blocks_fluid, *BW = &f->blocks_walls;
+  sd_blocks_plan(BF, g, SD_GRID_FLUID, 1);
+  sd_blocks_plan(BW, g, SD_GRID_OTHER, 0);
+  const int once = once_pays(BF, f->pairs),
+            walls_once = once_pays(BW, f->pairs);
   double amax2 = 0, vmax2 = 0, visc_max = 0;
 
 #pragma omp parallel reduction(max : amax2, vmax2, visc_max)
@@ -571,68 +561,48 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
     }
     tile *tb = sd_malloc(sizeof *tb); /* one per thread */
     if (once)
-      for (int colour = 0; colour < COLOURS; colour++) {
+      for (int c = 0; c < SD_BLOCK_COLOURS; c++) {
 #pragma omp for schedule(dynamic, 1)
-        for (size_t q = plan_start[colour]; q < plan_start[colour + 1]; q++) {
-          int lo[3], hi[3];
-          block_box(g, &B, colour, plan[q].b, lo, hi);
-          for (int z = lo[2]; z < hi[2]; z++)
-            for (int y = lo[1]; y < hi[1]; y++) {
-              size_t i0, i1;
-              block_row(g, lo, hi, z, y, &i0, &i1);
-              for (size_t i = i0; i < i1; i++)
-                fluid_particle(i, 1, g, pos, r2max, tb, &pk, KT, &io,
-                               &visc_max);
-            }
-        }
+        for (size_t q = BF->start[c]; q < BF->start[c + 1]; q++)
+          SD_FOR_BLOCK(g, BF, c, q, SD_GRID_FLUID, i, {
+            fluid_particle(i, 1, !walls_once, g, pos, r2max, tb, &pk, KT, &io,
+                           &visc_max);
+          });
       }
     else {
 #pragma omp for schedule(dynamic, 64)
       for (size_t i = 0; i < nfluid; i++)
-        fluid_particle(i, 0, g, pos, r2max, tb, &pk, KT, &io, &visc_max);
+        fluid_particle(i, 0, !walls_once, g, pos, r2max, tb, &pk, KT, &io,
+                       &visc_max);
     }
-    free(tb);
     /* DBC: a boundary particle's density follows continuity over its
      * fluid neighbours only.  A body's particle also takes the mirror of
      * each fluid neighbour's momentum term (NOTES.md sec. 6b): m_b a_b =
      * -m_f a_f pair by pair, so the fluid's force on the body is sum m_b
-     * a_b (fsi.boundary_particles) and Newton's third law holds. */
-#pragma omp for schedule(dynamic, 64) nowait
+     * a_b (fsi.boundary_particles) and Newton's third law holds.  A dry
+     * cell's boundary particles have no fluid neighbour. */
+    if (walls_once)
+      for (int c = 0; c < SD_BLOCK_COLOURS; c++) {
+#pragma omp for schedule(dynamic, 1)
+        for (size_t q = BW->start[c]; q < BW->start[c + 1]; q++)
+          SD_FOR_BLOCK(g, BW, c, q, SD_GRID_OTHER, b, {
+            if (wet[g->cell_of[b]])
+              boundary_particle(b, 1, kind[b] == SD_KIND_BODY || !walls_set,
+                                kind[b] == SD_KIND_BODY, g, pos, r2max, tb, &pk,
+                                KT, &io, acc, &visc_max);
+          });
+      }
+#pragma omp for schedule(dynamic, 64)
     for (size_t i = nfluid; i < n; i++) {
-      const int body_i = kind[i] == SD_KIND_BODY;
       if (io.xsx && io.xsy && io.xsz)
         io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
-      /* a dry cell's boundary particles have no fluid neighbour */
-      if (!(body_i || !walls_set) || !wet[g->cell_of[i]])
-        continue;
-      const double xi = x[i], yi = y[i], zi = z[i];
-      const double vxi = vx[i], vyi = vy[i], vzi = vz[i], rhoi = rho[i];
-      const double pi2 = prho2[i];
-      double D = 0, fx = 0, fy = 0, fz = 0;
-      const double X[3] = {xi, yi, zi};
-      SD_FOR_NEAR(g, pos, X, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, j, r2, {
-        const double dx = xi - x[j], dy = yi - y[j], dz = zi - z[j];
-        const double F = sd_kernel_f_t(KT, alpha_k, inv_h2, sqrt(r2) * inv_h);
-        const double vr =
-            (vxi - vx[j]) * dx + (vyi - vy[j]) * dy + (vzi - vz[j]) * dz;
-        D += m[j] * F * vr;
-        if (!body_i)
-          continue;
-        /* the fluid side's viscosity: alpha_b, the same term */
-        const double Pi = vr < 0.0 ? monaghan_pi(h * vr / (r2 + eta2), alpha_b,
-                                                 beta, c0, rhoi + rho[j])
-                                   : 0.0;
-        const double s = -m[j] * (pi2 + prho2[j] + Pi) * F;
-        fx += s * dx;
-        fy += s * dy;
-        fz += s * dz;
-      });
-      io.drho[i] += D; /* eq. (2.3) */
-      ax[i] += fx;
-      ay[i] += fy;
-      az[i] += fz;
+      const int body = kind[i] == SD_KIND_BODY, own = body || !walls_set;
+      if (!walls_once && own && wet[g->cell_of[i]]) /* else done above */
+        boundary_particle(i, 0, own, body, g, pos, r2max, tb, &pk, KT, &io, acc,
+                          &visc_max);
     }
-    /* the fluid's pair accelerations, complete after the colours */
+    free(tb);
+    /* the fluid's pair accelerations, complete after the passes above */
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
       const double fx = io.pax[i], fy = io.pay[i], fz = io.paz[i];
@@ -698,7 +668,8 @@ static void sph_forces_uninit(sd_sim *sim, void *priv) {
   sph_forces *f = priv;
   free(f->wet);
   free(f->wet_tmp);
-  free(f->plan);
+  sd_blocks_free(&f->blocks_fluid);
+  sd_blocks_free(&f->blocks_walls);
 }
 
 const sd_stage sd_stage_sph_forces = {
