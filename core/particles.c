@@ -166,18 +166,28 @@ size_t sd_particles_compact(sd_particles *p, const unsigned char *keep) {
   return m;
 }
 
-void sd_particles_copy(sd_particles *dst, const sd_particles *src) {
+void sd_particles_copy_kept(sd_particles *dst, const sd_particles *src) {
+  const unsigned ck = SD_FIELD_CHECKPOINT;
   if (dst->nfields != src->nfields || dst->cap < src->n) {
+    /* the same fields, storage for the kept ones only, room to grow as
+     * the source's */
     sd_particles_free(dst);
-    sd_particles_init(dst);
-    for (int f = SD_NCORE; f < src->nfields; f++)
-      sd_particles_add_field(dst, src->field[f].name, src->field[f].type,
-                             src->field[f].ncomp, src->field[f].flags);
-    sd_particles_resize(dst, src->n);
+    dst->nfields = src->nfields;
+    dst->cap = src->cap;
+    for (int f = 0; f < src->nfields; f++) {
+      dst->field[f] = src->field[f];
+      for (int c = 0; c < 3; c++)
+        dst->field[f].comp[c] =
+            (src->field[f].flags & ck) && c < src->field[f].ncomp
+                ? sd_malloc(dst->cap * sd_dtype_size(src->field[f].type))
+                : NULL;
+    }
   }
   dst->n = src->n;
   for (int f = 0; f < src->nfields; f++) {
-    size_t es = sd_dtype_size(src->field[f].type);
+    if (!(src->field[f].flags & ck))
+      continue;
+    const size_t es = sd_dtype_size(src->field[f].type);
     for (int c = 0; c < src->field[f].ncomp; c++)
       memcpy(dst->field[f].comp[c], src->field[f].comp[c], src->n * es);
   }

@@ -94,8 +94,11 @@ void sd_particles_permute(sd_particles *p, const size_t *perm);
 /** Keep only the particles with keep[i] != 0 (order preserved); returns n. */
 size_t sd_particles_compact(sd_particles *p, const unsigned char *keep);
 
-/** Make dst a copy of src (fields, order and values). */
-void sd_particles_copy(sd_particles *dst, const sd_particles *src);
+/** Make dst a copy of what a checkpoint keeps of src (the guard's last
+ *  good state): the same fields, in the same order, with storage and
+ *  values for the SD_FIELD_CHECKPOINT ones only (the others' comp[] are
+ *  NULL: scratch and values recomputed each step need no second copy). */
+void sd_particles_copy_kept(sd_particles *dst, const sd_particles *src);
 
 /** Bytes per particle over all fields registered so far. */
 size_t sd_particles_bytes_per_particle(const sd_particles *p);

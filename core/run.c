@@ -397,7 +397,7 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
 }
 
 static void keep_good(sd_sim *sim) {
-  sd_particles_copy(&sim->good, &sim->P);
+  sd_particles_copy_kept(&sim->good, &sim->P);
   if (sim->bodies.n) {
     if (!sim->good_bodies)
       sim->good_bodies = sd_calloc(sim->bodies.n, sizeof(sd_body));

@@ -75,12 +75,26 @@ static void resize_permute_compact_copy(void **state) {
   }
   sd_particles q;
   memset(&q, 0, sizeof q);
-  sd_particles_copy(&q, &p);
+  sd_particles_copy_kept(&q, &p);
   assert_int_equal(q.n, m);
   assert_int_equal(q.nfields, p.nfields);
-  assert_memory_equal(sd_f32(&q, w, 0), sd_f32(&p, w, 0), m * sizeof(float));
+  /* the checkpointed fields copied, the others without storage */
+  for (int f = 0; f < p.nfields; f++) {
+    assert_string_equal(q.field[f].name, p.field[f].name);
+    const int kept = (p.field[f].flags & SD_FIELD_CHECKPOINT) != 0;
+    for (int c = 0; c < p.field[f].ncomp; c++)
+      if (kept)
+        assert_memory_equal(q.field[f].comp[c], p.field[f].comp[c],
+                            m * sd_dtype_size(p.field[f].type));
+      else
+        assert_null(q.field[f].comp[c]);
+  }
+  assert_null(q.field[w].comp[0]); /* test.w has no checkpoint flag */
   assert_memory_equal(sd_i64(&q, SD_ID), sd_i64(&p, SD_ID),
                       m * sizeof(int64_t));
+  sd_particles_copy_kept(&q, &p); /* again: into the storage it has */
+  assert_memory_equal(sd_f64(&q, SD_POS, 2), sd_f64(&p, SD_POS, 2),
+                      m * sizeof(double));
   /* Growing again zero-fills: no stale values come back, in any field
    * (the sort trades 8-byte arrays with its scratch buffer, whose tail
    * holds old data). */
