@@ -66,6 +66,12 @@ for k in 1 2 3; do
     wall out/bench/dambreak3d_$k >>"$tmp.db"
     echo "  current run $k: $(tail -n 1 "$tmp.db") s wall"
   fi
+  # the same binary with each pair evaluated from both sides: the
+  # Newton's-third-law lever alone (sph.forces' option pairs)
+  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set 'pipeline.rates[2].pairs=both' \
+    --threads 2 --quiet --out out/bench/pairs_both_$k
+  wall out/bench/pairs_both_$k >>"$tmp.both"
+  echo "  pairs both run $k: $(tail -n 1 "$tmp.both") s wall"
   if [ -n "$beforebin" ]; then
     $beforebin run out/bench/before/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/before_$k
     wall out/bench/before_$k >>"$tmp.before"
@@ -81,6 +87,7 @@ if [ -f "$tmp.before" ]; then
   now_shares=$($PY tools/bench_peer.py --shares out/bench/dambreak3d_1 out/bench/dambreak3d_2 out/bench/dambreak3d_3)
   git worktree remove --force out/bench/before >/dev/null 2>&1 || true
 fi
+both_med=$(sort -n "$tmp.both" | sed -n 2p)
 base_med=""
 db_med=""
 if [ -f "$tmp.base" ]; then
@@ -122,7 +129,7 @@ for arch in x86-64-v3 x86-64-v4 native; do
 done
 echo "vectorisation of the pair loops (lines $simd_lines):"
 printf '%s' "$vec_report"
-rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
+rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
 {
   echo "# Benchmarks"
   echo
@@ -168,6 +175,15 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before"
     echo "now: $now_shares."
   else
     echo "Not measured (commit $BEFORE not available)."
+  fi
+  echo
+  echo "## Each pair once (Newton's third law), alone"
+  echo
+  if [ -n "$db_med" ]; then
+    echo "The same build and case with sph.forces' \`pairs\` = both (each pair evaluated by each of its two"
+    echo "particles, in parallel over particles), alternated with the runs above (\`pairs\` = auto, here each"
+    echo "pair once, threads kept apart by blocks of cells in eight colours, core/blocks.h): median"
+    echo "$(printf '%.1f' "$both_med") s against $(printf '%.1f' "$db_med") s, speed-up $(awk "BEGIN{printf \"%.2f\", $both_med / $db_med}")."
   fi
   echo
   echo "## DEM at rest: a stack of three cubes"
