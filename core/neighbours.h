@@ -133,30 +133,44 @@ typedef struct sd_near_hits {
 } sd_near_hits;
 
 /**
- * dst[u] = src[H->j0 + H->off[u]] for the chunk's hits.  dst needs room
- * for H->n + 8 values: the AVX-512 path stores whole vectors (compressed
- * in registers from contiguous loads of the hits' lanes only).  Both paths
- * copy the same values.
+ * For each of nf fields f: dst[f stride + u] = src[f][H->j0 + H->off[u]]
+ * for the chunk's hits, u < H->n.  Each destination needs room for
+ * H->n + 8 values: the AVX-512 path stores whole vectors, compressed in
+ * registers from contiguous loads of the hits' lanes only, all the fields
+ * of one eight candidates together (one mask and count for them all).
+ * Both paths copy the same values.
  */
 static inline __attribute__((always_inline)) void
-sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
-             double *restrict dst) {
+sd_near_take_fields(const double *const src[], const int nf,
+                    const sd_near_hits *restrict H, double *restrict dst,
+                    const size_t stride) {
 #ifdef SD_NEAR_AVX512
-  const double *restrict s = src + H->j0;
   int k = 0;
   for (int b = 0; k < H->n; b++) {
     const __mmask8 in = H->mask[b];
-    _mm512_storeu_pd(dst + k, _mm512_maskz_compress_pd(
-                                  in, _mm512_maskz_loadu_pd(in, s + 8 * b)));
+    const size_t j = H->j0 + 8 * (size_t)b;
+    for (int f = 0; f < nf; f++)
+      _mm512_storeu_pd(
+          dst + f * stride + k,
+          _mm512_maskz_compress_pd(in, _mm512_maskz_loadu_pd(in, src[f] + j)));
     k += __builtin_popcount((unsigned)in);
   }
 #else
-  /* off[0..n) are set by the filter (the analyser cannot follow its
-   * branch-free compaction) */
-  for (int u = 0; u < H->n; u++)
-    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-    dst[u] = src[H->j0 + (size_t)H->off[u]];
+  for (int f = 0; f < nf; f++)
+    for (int u = 0; u < H->n; u++)
+      /* off[0..n) are set by the filter (the analyser cannot follow its
+       * branch-free compaction) */
+      // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
+      dst[f * stride + (size_t)u] = src[f][H->j0 + (size_t)H->off[u]];
 #endif
+}
+
+/** The same for one field. */
+static inline __attribute__((always_inline)) void
+sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
+             double *restrict dst) {
+  const double *const one[1] = {src};
+  sd_near_take_fields(one, 1, H, dst, 0);
 }
 
 /* The iterator one chunk at a time (see the top of the file): `body` runs

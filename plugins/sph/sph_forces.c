@@ -125,10 +125,10 @@ typedef struct loop_out {
  * neighbour's share of the pair (o*), which a scalar pass then adds to it.
  * Room for 8 past TILE: the copies store whole vectors. */
 #define TILE 256
+enum { T_X, T_Y, T_Z, T_VX, T_VY, T_VZ, T_RHO, T_PRHO2, T_M, T_VOL, T_IN };
 typedef struct tile {
-  double x[TILE + 8], y[TILE + 8], z[TILE + 8], r2[TILE + 8];
-  double vx[TILE + 8], vy[TILE + 8], vz[TILE + 8];
-  double rho[TILE + 8], prho2[TILE + 8], m[TILE + 8], vol[TILE + 8];
+  double in[T_IN][TILE + 8]; /* the neighbours' fields (forces_io.in) */
+  double r2[TILE + 8];
   double ofx[TILE + 8], ofy[TILE + 8], ofz[TILE + 8], oD[TILE + 8];
   double osx[TILE + 8], osy[TILE + 8], osz[TILE + 8];
   size_t j[TILE + 8];
@@ -175,21 +175,22 @@ fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
                mi = pi->m, voli = pi->vol;
 #pragma omp simd reduction(+ : D, fx, fy, fz, sx, sy, sz) reduction(max : vmax)
   for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = xi - t->x[u], dy = yi - t->y[u],
-                 dz = zi - t->z[u];
+    const double r2 = t->r2[u], dx = xi - t->in[T_X][u],
+                 dy = yi - t->in[T_Y][u], dz = zi - t->in[T_Z][u];
     /* Divisions are the dear part: one for 1/r, one for 1/(r^2 + eta^2),
      * volumes m/rho precomputed. */
     const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
     const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-    const double dvx = vxi - t->vx[u], dvy = vyi - t->vy[u],
-                 dvz = vzi - t->vz[u];
+    const double dvx = vxi - t->in[T_VX][u], dvy = vyi - t->in[T_VY][u],
+                 dvz = vzi - t->in[T_VZ][u];
     const double vr = dvx * dx + dvy * dy + dvz * dz;
-    const double mj = t->m[u], rhoj = t->rho[u], ieta = 1.0 / (r2 + eta2);
+    const double mj = t->in[T_M][u], rhoj = t->in[T_RHO][u],
+                 ieta = 1.0 / (r2 + eta2);
     /* Monaghan's viscosity for approaching pairs only (v.r < 0) */
     const double vn = vr < 0.0 ? vr : 0.0;
     const double Pi = monaghan_pi(h * vn * ieta, alpha, beta, c0, rhoi + rhoj);
     vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double c = (pi2 + t->prho2[u] + Pi) * F; /* eq. (2.4) */
+    const double c = (pi2 + t->in[T_PRHO2][u] + Pi) * F; /* eq. (2.4) */
     fx -= mj * c * dx;
     fy -= mj * c * dy;
     fz -= mj * c * dz;
@@ -205,7 +206,7 @@ fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
         di += hydro_drho(k, hyd * dz);
         dj += hydro_drho(k, -hyd * dz);
       }
-      Di += di * t->vol[u] * g;
+      Di += di * t->in[T_VOL][u] * g;
       Dj += dj * voli * g;
     }
     D += Di;
@@ -249,18 +250,18 @@ mixed_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
                mb = pb->m;
 #pragma omp simd reduction(+ : D, fx, fy, fz) reduction(max : vmax)
   for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = xb - t->x[u], dy = yb - t->y[u],
-                 dz = zb - t->z[u];
+    const double r2 = t->r2[u], dx = xb - t->in[T_X][u],
+                 dy = yb - t->in[T_Y][u], dz = zb - t->in[T_Z][u];
     const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
     const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-    const double vr =
-        (vxb - t->vx[u]) * dx + (vyb - t->vy[u]) * dy + (vzb - t->vz[u]) * dz;
-    const double mf = t->m[u], ieta = 1.0 / (r2 + eta2);
+    const double vr = (vxb - t->in[T_VX][u]) * dx +
+                      (vyb - t->in[T_VY][u]) * dy + (vzb - t->in[T_VZ][u]) * dz;
+    const double mf = t->in[T_M][u], ieta = 1.0 / (r2 + eta2);
     const double vn = vr < 0.0 ? vr : 0.0;
     const double Pi =
-        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhob + t->rho[u]);
+        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhob + t->in[T_RHO][u]);
     vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double c = (pb2 + t->prho2[u] + Pi) * F;
+    const double c = (pb2 + t->in[T_PRHO2][u] + Pi) * F;
     fx -= mf * c * dx;
     fy -= mf * c * dy;
     fz -= mf * c * dz;
@@ -280,6 +281,7 @@ mixed_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
 /* The core's fields the loop reads and writes. */
 typedef struct forces_io {
   const double *x, *y, *z, *vx, *vy, *vz, *rho, *m, *prho2, *vol;
+  const double *in[T_IN]; /* the same, in the tile's order */
   double *pax, *pay, *paz, *drho, *xsx, *xsy, *xsz;
 } forces_io;
 
@@ -292,15 +294,15 @@ static inline int pad_tile(tile *restrict t, int n, const pair_k *restrict k,
                            const pair_i *restrict p) {
   const int npad = (n + 7) & ~7;
   for (int u = n; u < npad; u++) {
-    t->x[u] = p->x[0];
-    t->y[u] = p->x[1];
-    t->z[u] = p->x[2];
+    t->in[T_X][u] = p->x[0];
+    t->in[T_Y][u] = p->x[1];
+    t->in[T_Z][u] = p->x[2];
     t->r2[u] = k->r2max;
-    t->vx[u] = p->v[0];
-    t->vy[u] = p->v[1];
-    t->vz[u] = p->v[2];
-    t->rho[u] = p->rho;
-    t->prho2[u] = t->m[u] = t->vol[u] = 0;
+    t->in[T_VX][u] = p->v[0];
+    t->in[T_VY][u] = p->v[1];
+    t->in[T_VZ][u] = p->v[2];
+    t->in[T_RHO][u] = p->rho;
+    t->in[T_PRHO2][u] = t->in[T_M][u] = t->in[T_VOL][u] = 0;
   }
   return npad;
 }
@@ -368,17 +370,9 @@ flush_tile(tile *restrict t, int n, int walls, int once,
 static inline __attribute__((always_inline)) void
 take_chunk(tile *restrict tb, int nt, const sd_near_hits *restrict H, int fluid,
            const forces_io *restrict io) {
-  sd_near_take(io->x, H, tb->x + nt);
-  sd_near_take(io->y, H, tb->y + nt);
-  sd_near_take(io->z, H, tb->z + nt);
-  sd_near_take(io->vx, H, tb->vx + nt);
-  sd_near_take(io->vy, H, tb->vy + nt);
-  sd_near_take(io->vz, H, tb->vz + nt);
-  sd_near_take(io->rho, H, tb->rho + nt);
-  sd_near_take(io->prho2, H, tb->prho2 + nt);
-  sd_near_take(io->m, H, tb->m + nt);
-  if (fluid)
-    sd_near_take(io->vol, H, tb->vol + nt);
+  /* a boundary neighbour's volume is not read */
+  sd_near_take_fields(io->in, fluid ? T_IN : T_VOL, H, &tb->in[0][nt],
+                      TILE + 8);
   /* off[0..n) are set by the filter (the analyser cannot follow its
    * branch-free compaction) */
   for (int u = 0; u < H->n; u++)
@@ -510,23 +504,34 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
                alpha_b = f->alpha * f->visc_boundary;
   /* walls whose density a stage sets itself (mDBC): no continuity sum */
   const int walls_set = (sim->density_by_stage >> SD_KIND_WALL) & 1u;
-  const forces_io io = {sd_f64(P, SD_POS, 0),
-                        sd_f64(P, SD_POS, 1),
-                        sd_f64(P, SD_POS, 2),
-                        sd_f64(P, SD_VEL, 0),
-                        sd_f64(P, SD_VEL, 1),
-                        sd_f64(P, SD_VEL, 2),
-                        sd_f64(P, SD_RHO, 0),
-                        sd_f64(P, SD_MASS, 0),
-                        sd_f64(P, f->f_prho2, 0),
-                        sd_f64(P, f->f_vol, 0),
-                        sd_f64(P, f->f_pacc, 0),
-                        sd_f64(P, f->f_pacc, 1),
-                        sd_f64(P, f->f_pacc, 2),
-                        sd_f64(P, SD_DRHO, 0),
-                        xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
-                        xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
-                        xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  forces_io io = {sd_f64(P, SD_POS, 0),
+                  sd_f64(P, SD_POS, 1),
+                  sd_f64(P, SD_POS, 2),
+                  sd_f64(P, SD_VEL, 0),
+                  sd_f64(P, SD_VEL, 1),
+                  sd_f64(P, SD_VEL, 2),
+                  sd_f64(P, SD_RHO, 0),
+                  sd_f64(P, SD_MASS, 0),
+                  sd_f64(P, f->f_prho2, 0),
+                  sd_f64(P, f->f_vol, 0),
+                  {NULL},
+                  sd_f64(P, f->f_pacc, 0),
+                  sd_f64(P, f->f_pacc, 1),
+                  sd_f64(P, f->f_pacc, 2),
+                  sd_f64(P, SD_DRHO, 0),
+                  xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
+                  xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
+                  xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  io.in[T_X] = io.x;
+  io.in[T_Y] = io.y;
+  io.in[T_Z] = io.z;
+  io.in[T_VX] = io.vx;
+  io.in[T_VY] = io.vy;
+  io.in[T_VZ] = io.vz;
+  io.in[T_RHO] = io.rho;
+  io.in[T_PRHO2] = io.prho2;
+  io.in[T_M] = io.m;
+  io.in[T_VOL] = io.vol;
   const double *restrict x = io.x, *restrict y = io.y, *restrict z = io.z;
   const double *restrict vx = io.vx, *restrict vy = io.vy, *restrict vz = io.vz;
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
