@@ -11,6 +11,12 @@ out=docs/benchmarks.md
 tmp=$(mktemp)
 trap 'rm -f "$tmp"' EXIT
 cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
+# which vector path the build takes (core/grid_filter.h, -march=native)
+if grep -m1 '^flags' /proc/cpuinfo | grep -qw avx512vl; then
+  cpu="$cpu (AVX-512 F/VL: the AVX-512 paths)"
+elif grep -m1 '^flags' /proc/cpuinfo | grep -qw avx2; then
+  cpu="$cpu (AVX2, no AVX-512: the portable paths, 32-byte vectors)"
+fi
 echo "neighbour search: $N random particles in 3D, radius 2h = 3.4641 dp, median of $REPS"
 for t in 1 2; do
   cmd="$BUILD/bench_neighbours $N 3.4641 $t $REPS"
@@ -109,6 +115,17 @@ else
   perf_line="not supported on this machine (perf stat -e instructions says so): no hardware counters"
 fi
 echo "perf stat: $perf_line"
+# A sampling profile where the machine gives one (the software clock needs
+# no hardware counters): bench_dambreak3d to t = 0.1 s on 1 thread, the
+# samples by source line, the lines with the most.
+profile=""
+if command -v perf >/dev/null 2>&1 &&
+  perf record -e cpu-clock -q -o "$tmp.prof" "$BUILD/sphdem" run cases/bench_dambreak3d.json \
+    --set time.end=0.1 --threads 1 --quiet --out out/bench/profile >/dev/null 2>&1; then
+  profile=$(perf report -i "$tmp.prof" --no-children --stdio --sort srcline 2>/dev/null |
+    sed -n 's/^ *\([0-9.]*\)%  *\(.*[^ ]\) *$/| \2 | \1 |/p' | head -n 12)
+fi
+rm -f "$tmp.prof"
 # The compiler's vectorisation report of sph.forces' pair loops (the
 # `omp simd` loops: fluid_pairs, then mixed_pairs) for AVX2 (x86-64-v3),
 # AVX-512 (x86-64-v4) and this machine (-march=native).
@@ -210,6 +227,17 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
   echo "## Hardware counters"
   echo
   echo "perf stat (cycles, instructions, cache misses) of bench_dambreak3d to t = 0.1 s: $perf_line."
+  echo
+  if [ -n "$profile" ]; then
+    echo "A sampling profile instead (\`perf record -e cpu-clock\`, software clock) of bench_dambreak3d to"
+    echo "t = 0.1 s on 1 thread: the source lines with the most samples (inlined code counts at its own"
+    echo "line: avx512fintrin.h's are the intrinsics of the filter and of \`sd_near_take_fields\`, the"
+    echo "loads and stores that copy the neighbours' fields into the tile)."
+    echo
+    echo "| source line | samples (%) |"
+    echo "|---|---|"
+    printf '%s\n' "$profile"
+  fi
   echo
   echo "## Long runs: canelas3 and canelas6 at dp = 0.02 m to t = 2.5 s"
   echo
