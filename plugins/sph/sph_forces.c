@@ -52,7 +52,9 @@ typedef struct sph_forces {
   double cfl;
   int pairs;
   sd_kernel k;
-  int f_prho2, f_vol, f_pacc, f_xsph;
+  int f_prho2, f_vol, f_xsph;
+  double *sums;    /* per fluid particle: its pair acceleration and D, */
+  size_t sums_cap; /* side by side (one cache line for a neighbour's share) */
   uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
   size_t wet_cap;
   sd_blocks blocks_fluid, blocks_walls; /* each pass's blocks in colours */
@@ -90,13 +92,10 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
                                       SD_FIELD_SCRATCH);
   f->f_vol = sd_particles_add_field(&sim->P, "sph.volume", SD_F64, 1,
                                     SD_FIELD_SCRATCH);
-  f->f_pacc = sd_particles_add_field(&sim->P, "sph.pair_acceleration", SD_F64,
-                                     3, SD_FIELD_SCRATCH);
   f->f_xsph = f->xsph > 0
                   ? sd_particles_add_field(&sim->P, "xsph.dv", SD_F64, 3, 0)
                   : -1;
-  if (f->f_prho2 < 0 || f->f_vol < 0 || f->f_pacc < 0 ||
-      (f->xsph > 0 && f->f_xsph < 0))
+  if (f->f_prho2 < 0 || f->f_vol < 0 || (f->xsph > 0 && f->f_xsph < 0))
     return sd_error_set(err, SD_ERR_FAIL, "sph.forces: cannot add fields");
   if (!(sim->c0 > 0))
     return sd_error_set(err, SD_ERR_INPUT,
@@ -282,7 +281,8 @@ mixed_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
 typedef struct forces_io {
   const double *x, *y, *z, *vx, *vy, *vz, *rho, *m, *prho2, *vol;
   const double *in[T_IN]; /* the same, in the tile's order */
-  double *pax, *pay, *paz, *drho, *xsx, *xsy, *xsz;
+  double *sums; /* 4 per fluid particle: a_x, a_y, a_z, D (sph_forces) */
+  double *drho, *xsx, *xsy, *xsz;
 } forces_io;
 
 /* Pad the tile's n pairs of particle p to whole vectors of eight with
@@ -311,14 +311,13 @@ static inline int pad_tile(tile *restrict t, int n, const pair_k *restrict k,
  * neighbours (distinct particles: no two lanes collide). */
 static inline void scatter_tile(const tile *restrict t, int n, int with_xsph,
                                 const forces_io *restrict io) {
-  double *restrict pax = io->pax, *restrict pay = io->pay,
-                   *restrict paz = io->paz, *restrict drho = io->drho;
+  double *restrict sums = io->sums;
   for (int u = 0; u < n; u++) {
-    const size_t j = t->j[u];
-    pax[j] += t->ofx[u];
-    pay[j] += t->ofy[u];
-    paz[j] += t->ofz[u];
-    drho[j] += t->oD[u];
+    double *restrict sj = sums + 4 * t->j[u];
+    sj[0] += t->ofx[u];
+    sj[1] += t->ofy[u];
+    sj[2] += t->ofz[u];
+    sj[3] += t->oD[u];
   }
   if (with_xsph && io->xsx && io->xsy && io->xsz) {
     double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
@@ -416,10 +415,11 @@ fluid_particle(size_t i, int once, int walls_too, const sd_grid *g,
                    });
   flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
   *visc_max = o.visc_max;
-  io->pax[i] += o.fx;
-  io->pay[i] += o.fy;
-  io->paz[i] += o.fz;
-  io->drho[i] += o.D;
+  double *restrict si = io->sums + 4 * i;
+  si[0] += o.fx;
+  si[1] += o.fy;
+  si[2] += o.fz;
+  si[3] += o.D;
   if (io->xsx && io->xsy && io->xsz) {
     io->xsx[i] += o.sx;
     io->xsy[i] += o.sy;
@@ -515,9 +515,7 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
                   sd_f64(P, f->f_prho2, 0),
                   sd_f64(P, f->f_vol, 0),
                   {NULL},
-                  sd_f64(P, f->f_pacc, 0),
-                  sd_f64(P, f->f_pacc, 1),
-                  sd_f64(P, f->f_pacc, 2),
+                  f->sums,
                   sd_f64(P, SD_DRHO, 0),
                   xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
                   xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
@@ -560,7 +558,8 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
   {
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
-      io.pax[i] = io.pay[i] = io.paz[i] = 0;
+      io.sums[4 * i] = io.sums[4 * i + 1] = io.sums[4 * i + 2] =
+          io.sums[4 * i + 3] = 0;
       if (io.xsx && io.xsy && io.xsz)
         io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
     }
@@ -610,10 +609,12 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
     /* the fluid's pair accelerations, complete after the passes above */
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
-      const double fx = io.pax[i], fy = io.pay[i], fz = io.paz[i];
+      const double fx = io.sums[4 * i], fy = io.sums[4 * i + 1],
+                   fz = io.sums[4 * i + 2];
       ax[i] += fx;
       ay[i] += fy;
       az[i] += fz;
+      io.drho[i] += io.sums[4 * i + 3];
       const double a2 = fx * fx + fy * fy + fz * fz;
       const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
       amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
@@ -651,6 +652,12 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     f->wet_tmp = sd_realloc(f->wet_tmp, f->wet_cap);
   }
   sd_grid_wet(&sim->grid, f->wet, f->wet_tmp);
+  const size_t nf4 = 4 * (sim->grid.nfluid ? sim->grid.nfluid : 1);
+  if (nf4 > f->sums_cap) {
+    f->sums_cap = nf4 + nf4 / 4;
+    free(f->sums);
+    f->sums = sd_malloc(f->sums_cap * sizeof *f->sums);
+  }
   loop_out o;
   if (f->k.type == SD_KERNEL_CUBIC)
     forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
@@ -673,6 +680,7 @@ static void sph_forces_uninit(sd_sim *sim, void *priv) {
   sph_forces *f = priv;
   free(f->wet);
   free(f->wet_tmp);
+  free(f->sums);
   sd_blocks_free(&f->blocks_fluid);
   sd_blocks_free(&f->blocks_walls);
 }
