@@ -636,9 +636,13 @@ double sd_machine_memory_available(void) {
 double sd_sim_memory_estimate(const sd_sim *sim) {
   /* Per particle: the fields so far, their growth slack (x1.5), the sort
    * scratch (8 B) and grid keys and permutation (12 B), the guard's good
-   * copy of the state, and 96 B for fields the stages register at init. */
-  double field = (double)sd_particles_bytes_per_particle(&sim->P) + 96.0;
-  double per = 1.5 * (field + 8.0 + 12.0) + field;
+   * copy of what a checkpoint keeps, and 96 B for fields the stages
+   * register at init (counted in both: they may be checkpointed). */
+  double field = (double)sd_particles_bytes_per_particle(&sim->P, 0) + 96.0;
+  double kept =
+      (double)sd_particles_bytes_per_particle(&sim->P, SD_FIELD_CHECKPOINT) +
+      96.0;
+  double per = 1.5 * (field + 8.0 + 12.0) + kept;
   return 32e6 + per * (double)sim->n_planned;
 }
 

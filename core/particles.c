@@ -193,9 +193,10 @@ void sd_particles_copy_kept(sd_particles *dst, const sd_particles *src) {
   }
 }
 
-size_t sd_particles_bytes_per_particle(const sd_particles *p) {
+size_t sd_particles_bytes_per_particle(const sd_particles *p, unsigned flags) {
   size_t b = 0;
   for (int f = 0; f < p->nfields; f++)
-    b += sd_dtype_size(p->field[f].type) * (size_t)p->field[f].ncomp;
+    if ((p->field[f].flags & flags) == flags)
+      b += sd_dtype_size(p->field[f].type) * (size_t)p->field[f].ncomp;
   return b;
 }

@@ -100,8 +100,10 @@ size_t sd_particles_compact(sd_particles *p, const unsigned char *keep);
  *  NULL: scratch and values recomputed each step need no second copy). */
 void sd_particles_copy_kept(sd_particles *dst, const sd_particles *src);
 
-/** Bytes per particle over all fields registered so far. */
-size_t sd_particles_bytes_per_particle(const sd_particles *p);
+/** Bytes per particle over the fields registered so far that carry all
+ *  of `flags` (0: every field; SD_FIELD_CHECKPOINT: what a checkpoint and
+ *  the guard's good copy keep). */
+size_t sd_particles_bytes_per_particle(const sd_particles *p, unsigned flags);
 
 static inline double *sd_f64(const sd_particles *p, int f, int c) {
   return (double *)p->field[f].comp[c];

@@ -38,6 +38,13 @@ static void resize_permute_compact_copy(void **state) {
   int w = sd_particles_add_field(&p, "test.w", SD_F32, 1, 0);
   int sc =
       sd_particles_add_field(&p, "test.scratch", SD_F64, 1, SD_FIELD_SCRATCH);
+  /* checkpointed: position, velocity (24 each), density, pressure, mass
+   * (8 each), kind (1), body (4), id (8); besides them acceleration (24),
+   * density_rate (8), test.w (4) and test.scratch (8) */
+  assert_int_equal(sd_particles_bytes_per_particle(&p, SD_FIELD_CHECKPOINT),
+                   85);
+  assert_int_equal(sd_particles_bytes_per_particle(&p, 0), 85 + 44);
+  assert_int_equal(sd_particles_bytes_per_particle(&p, SD_FIELD_SCRATCH), 40);
   const size_t n = 1000;
   sd_particles_resize(&p, n);
   for (size_t i = 0; i < n; i++) {
