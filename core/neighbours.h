@@ -123,7 +123,8 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
 
 /** One chunk's hits: the candidates j0 + off[u] (u < n, increasing) with
  *  r2[u], and with AVX-512 the same as one hit mask per eight candidates,
- *  which sd_near_take() uses to copy fields without per-hit loads. */
+ *  which sd_near_take_fields() uses to copy fields without per-hit
+ *  loads. */
 typedef struct sd_near_hits {
   size_t j0;
   int n;
@@ -179,7 +180,7 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
  * particle's index + 1: only those after it in the store, the half of
  * the pairs that a loop evaluating each pair once takes).  SD_FOR_NEAR below
  * runs over each chunk's hits; a pair loop that copies its neighbours' fields
- * into a tile (sph.forces) takes whole chunks with sd_near_take().  Names
+ * into a tile (sph.forces) takes whole chunks with sd_near_take_fields(). Names
  * ending in _ are its own. */
 #define SD_FOR_NEAR_HITS(G, XS, P, R2MAX, SELF, WHICH, JMIN, H, ...)           \
   do {                                                                         \

@@ -127,7 +127,7 @@ if command -v perf >/dev/null 2>&1 &&
 fi
 rm -f "$tmp.prof"
 # The compiler's vectorisation report of sph.forces' pair loops (the
-# `omp simd` loops: fluid_pairs, then mixed_pairs) for AVX2 (x86-64-v3),
+# `omp simd` loop of pair_terms) for AVX2 (x86-64-v3),
 # AVX-512 (x86-64-v4) and this machine (-march=native).
 vec_report=""
 simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | cut -d: -f1 | tr '\n' ' ')
@@ -213,15 +213,15 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
   echo
   echo "## Vectorisation of the pair loop"
   echo
-  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loops (plugins/sph/sph_forces.c,"
-  echo "the \`#pragma omp simd\` loops at lines $simd_lines: fluid_pairs, each fluid pair once, and"
-  echo "mixed_pairs, fluid-boundary pairs): the widest vectors each was vectorised with, per target. Each loop is instantiated"
+  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loop (plugins/sph/sph_forces.c,"
+  echo "the \`#pragma omp simd\` loop of pair_terms at line $simd_lines, both sides of each pair, fluid-fluid and"
+  echo "fluid-boundary): the widest vectors it was vectorised with, per target. The loop is instantiated"
   echo "per kernel and per diffusion/XSPH variant: a version with those as run-time branches inside the"
   echo "loop GCC 12 reported vectorised, yet the run took its scalar copy (seen in a profile,"
   echo "\`perf record -e cpu-clock\`), so a width here is necessary, not sufficient."
   echo
-  echo "| -march | fluid_pairs (bytes) | mixed_pairs (bytes) |"
-  echo "|---|---|---|"
+  echo "| -march | pair_terms (bytes) |"
+  echo "|---|---|"
   printf '%s' "$vec_report"
   echo
   echo "## Hardware counters"

@@ -118,8 +118,8 @@ typedef struct loop_out {
 
 /* The neighbours of one fluid particle, copied side by side so that the
  * pair terms run as one vector loop with contiguous loads: a chunk of hits
- * at a time (sd_near_take: with AVX-512 compressed from contiguous loads;
- * gathers of eight doubles cost more on the processors measured,
+ * at a time (sd_near_take_fields: with AVX-512 compressed from contiguous
+ * loads; gathers of eight doubles cost more on the processors measured,
  * docs/benchmarks.md).  For fluid neighbours the loop also leaves each
  * neighbour's share of the pair (o*), which a scalar pass then adds to it.
  * Room for 8 past TILE: the copies store whole vectors. */
@@ -154,21 +154,24 @@ static inline double hydro_drho(const pair_k *k, double x) {
   return x * (k->h1 + x * (k->h2 + x * k->h3));
 }
 
-/* Eqs. (2.3)-(2.5) for fluid particle i and the n fluid neighbours in t,
- * each pair once (Newton's third law): i's terms are added to o, each
- * neighbour's to t->o*[u].  With dx = x_i - x_j and the common factor
- * c = (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij) F, grad_j W_ji = -grad_i W_ij
- * gives a_i = -m_j c dx and a_j = +m_i c dx; D_i = m_j v_ij.dx F and
- * D_j = m_i v_ij.dx F; XSPH and the diffusion flip sign with v_ij and
- * rho_i - rho_j, Fourtakas' hydrostatic part with dz. */
+/* Eqs. (2.3)-(2.5) for particle i and the n neighbours in t, each pair
+ * once (Newton's third law): i's terms are added to o, each neighbour's to
+ * t->o*[u].  With dx = x_i - x_j and the common factor c = (p_i/rho_i^2 +
+ * p_j/rho_j^2 + Pi_ij) F, grad_j W_ji = -grad_i W_ij gives a_i = -m_j c dx
+ * and a_j = +m_i c dx; D_i = m_j v_ij.dx F and D_j = m_i v_ij.dx F; XSPH
+ * and the diffusion flip sign with v_ij and rho_i - rho_j, Fourtakas'
+ * hydrostatic part with dz.  Fluid-boundary pairs (DBC) are the same terms
+ * with alpha x visc_boundary, no diffusion and no XSPH (DIFF_NONE, XS 0):
+ * for a body's particle on i's side, a_i is the mirror force (NOTES.md
+ * sec. 6b). */
 static inline __attribute__((always_inline)) void
-fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
-            const int DIFF, const int XS, const pair_i *restrict pi,
-            pair_sums *restrict o) {
+pair_terms(tile *restrict t, int n, const pair_k *restrict k, const int KT,
+           const int DIFF, const int XS, const double alpha,
+           const pair_i *restrict pi, pair_sums *restrict o) {
   double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0, vmax = 0;
   const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
                inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0, dcoef = k->dcoef,
-               hyd = k->hyd, alpha = k->alpha, beta = k->beta;
+               hyd = k->hyd, beta = k->beta;
   const double xi = pi->x[0], yi = pi->x[1], zi = pi->x[2], vxi = pi->v[0],
                vyi = pi->v[1], vzi = pi->v[2], rhoi = pi->rho, pi2 = pi->prho2,
                mi = pi->m, voli = pi->vol;
@@ -230,60 +233,23 @@ fluid_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
   o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
 }
 
-/* Fluid-boundary pairs of particle b (either kind) with the n neighbours
- * of the other kind in t, both sides (DBC, eqs. 2.3-2.4 with alpha x
- * visc_boundary, no diffusion or XSPH): with dx = x_b - x_f, v.r = (v_b -
- * v_f).dx and c = (p_b/rho_b^2 + p_f/rho_f^2 + Pi) F, b's side D_b = m_f
- * v.r F and a_b = -m_f c dx is summed into o (for a body's particle the
- * mirror force, NOTES.md sec. 6b), each neighbour's, D_f = m_b v.r F and
- * a_f = +m_b c dx, left in t->o*. */
-static inline __attribute__((always_inline)) void
-mixed_pairs(tile *restrict t, int n, const pair_k *restrict k, const int KT,
-            const pair_i *restrict pb, pair_sums *restrict o) {
-  double D = 0, fx = 0, fy = 0, fz = 0, vmax = 0;
-  const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
-               inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0,
-               alpha_b = k->alpha_b, beta = k->beta;
-  const double xb = pb->x[0], yb = pb->x[1], zb = pb->x[2], vxb = pb->v[0],
-               vyb = pb->v[1], vzb = pb->v[2], rhob = pb->rho, pb2 = pb->prho2,
-               mb = pb->m;
-#pragma omp simd reduction(+ : D, fx, fy, fz) reduction(max : vmax)
-  for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = xb - t->in[T_X][u],
-                 dy = yb - t->in[T_Y][u], dz = zb - t->in[T_Z][u];
-    const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
-    const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-    const double vr = (vxb - t->in[T_VX][u]) * dx +
-                      (vyb - t->in[T_VY][u]) * dy + (vzb - t->in[T_VZ][u]) * dz;
-    const double mf = t->in[T_M][u], ieta = 1.0 / (r2 + eta2);
-    const double vn = vr < 0.0 ? vr : 0.0;
-    const double Pi =
-        monaghan_pi(h * vn * ieta, alpha_b, beta, c0, rhob + t->in[T_RHO][u]);
-    vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double c = (pb2 + t->in[T_PRHO2][u] + Pi) * F;
-    fx -= mf * c * dx;
-    fy -= mf * c * dy;
-    fz -= mf * c * dz;
-    t->ofx[u] = mb * c * dx;
-    t->ofy[u] = mb * c * dy;
-    t->ofz[u] = mb * c * dz;
-    D += mf * vr * F;
-    t->oD[u] = mb * vr * F;
-  }
-  o->D += D;
-  o->fx += fx;
-  o->fy += fy;
-  o->fz += fz;
-  o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
-}
-
 /* The core's fields the loop reads and writes. */
 typedef struct forces_io {
-  const double *x, *y, *z, *vx, *vy, *vz, *rho, *m, *prho2, *vol;
-  const double *in[T_IN]; /* the same, in the tile's order */
+  const double *in[T_IN]; /* the fields the tile copies, in its order */
   double *sums; /* 4 per fluid particle: a_x, a_y, a_z, D (sph_forces) */
   double *drho, *xsx, *xsy, *xsz;
 } forces_io;
+
+/* Particle i as the pair terms see it. */
+static inline pair_i pair_i_of(const forces_io *restrict io, size_t i) {
+  const double *const *in = io->in;
+  return (pair_i){{in[T_X][i], in[T_Y][i], in[T_Z][i]},
+                  {in[T_VX][i], in[T_VY][i], in[T_VZ][i]},
+                  in[T_RHO][i],
+                  in[T_PRHO2][i],
+                  in[T_M][i],
+                  in[T_VOL][i]};
+}
 
 /* Pad the tile's n pairs of particle p to whole vectors of eight with
  * neighbours that add nothing (no mass, no volume, at rest relative to p,
@@ -340,14 +306,14 @@ flush_tile(tile *restrict t, int n, int walls, int once,
            pair_sums *restrict o, const forces_io *restrict io) {
   const int npad = pad_tile(t, n, k, pi);
   if (walls) { /* i's side only: each boundary particle takes its own */
-    mixed_pairs(t, npad, k, KT, pi, o);
+    pair_terms(t, npad, k, KT, DIFF_NONE, 0, k->alpha_b, pi, o);
     return;
   }
   /* each variant its own vector loop: the compiler leaves a loop with
    * branches on these unvectorised (seen with GCC 12) */
 #define FLUID_PAIRS(D, X)                                                      \
   case (D)*2 + (X):                                                            \
-    fluid_pairs(t, npad, k, KT, (D), (X), pi, o);                              \
+    pair_terms(t, npad, k, KT, (D), (X), k->alpha, pi, o);                     \
     break
   switch (k->diffusion * 2 + (k->xs > 0)) {
     FLUID_PAIRS(DIFF_NONE, 0);
@@ -391,12 +357,7 @@ fluid_particle(size_t i, int once, int walls_too, const sd_grid *g,
                const double *const pos[3], double r2max, tile *restrict tb,
                const pair_k *restrict pk, const int KT,
                const forces_io *restrict io, double *restrict visc_max) {
-  const pair_i pi = {{io->x[i], io->y[i], io->z[i]},
-                     {io->vx[i], io->vy[i], io->vz[i]},
-                     io->rho[i],
-                     io->prho2[i],
-                     io->m[i],
-                     io->vol[i]};
+  const pair_i pi = pair_i_of(io, i);
   pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
   int nt = 0, walls = 0;
   const size_t nfluid = g->nfluid;
@@ -427,6 +388,17 @@ fluid_particle(size_t i, int once, int walls_too, const sd_grid *g,
   }
 }
 
+/* Evaluate the tile's n pairs of boundary particle b with its fluid
+ * neighbours and, with `both`, add each neighbour's share to it. */
+static inline __attribute__((always_inline)) void
+flush_boundary(tile *restrict t, int n, int both, const pair_k *restrict k,
+               const int KT, const pair_i *restrict pb, pair_sums *restrict o,
+               const forces_io *restrict io) {
+  pair_terms(t, pad_tile(t, n, k, pb), k, KT, DIFF_NONE, 0, k->alpha_b, pb, o);
+  if (both)
+    scatter_tile(t, n, 0, io);
+}
+
 /* Boundary particle b and its fluid neighbours: both sides of each pair
  * with `both` (the fluid's passes then leave their boundary neighbours
  * out), else b's side only.  Its own continuity sum only where `own` (not
@@ -438,26 +410,18 @@ boundary_particle(size_t b, int both, int own, int body, const sd_grid *g,
                   const pair_k *restrict pk, const int KT,
                   const forces_io *restrict io, double *restrict acc[3],
                   double *restrict visc_max) {
-  const pair_i pb = {{io->x[b], io->y[b], io->z[b]},
-                     {io->vx[b], io->vy[b], io->vz[b]},
-                     io->rho[b],
-                     io->prho2[b],
-                     io->m[b],
-                     0};
+  const pair_i pb = pair_i_of(io, b);
   pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
   int nt = 0;
   SD_FOR_NEAR_HITS(g, pos, pb.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, 0, H, {
     if (nt + H->n > TILE) {
-      mixed_pairs(tb, pad_tile(tb, nt, pk, &pb), pk, KT, &pb, &o);
-      scatter_tile(tb, nt, 0, io);
+      flush_boundary(tb, nt, both, pk, KT, &pb, &o, io);
       nt = 0;
     }
     take_chunk(tb, nt, H, 0, io);
     nt += H->n;
   });
-  mixed_pairs(tb, pad_tile(tb, nt, pk, &pb), pk, KT, &pb, &o);
-  if (both)
-    scatter_tile(tb, nt, 0, io);
+  flush_boundary(tb, nt, both, pk, KT, &pb, &o, io);
   *visc_max = o.visc_max;
   if (own)
     io->drho[b] += o.D; /* eq. (2.3) */
@@ -504,34 +468,20 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
                alpha_b = f->alpha * f->visc_boundary;
   /* walls whose density a stage sets itself (mDBC): no continuity sum */
   const int walls_set = (sim->density_by_stage >> SD_KIND_WALL) & 1u;
-  forces_io io = {sd_f64(P, SD_POS, 0),
-                  sd_f64(P, SD_POS, 1),
-                  sd_f64(P, SD_POS, 2),
-                  sd_f64(P, SD_VEL, 0),
-                  sd_f64(P, SD_VEL, 1),
-                  sd_f64(P, SD_VEL, 2),
-                  sd_f64(P, SD_RHO, 0),
-                  sd_f64(P, SD_MASS, 0),
-                  sd_f64(P, f->f_prho2, 0),
-                  sd_f64(P, f->f_vol, 0),
-                  {NULL},
-                  f->sums,
-                  sd_f64(P, SD_DRHO, 0),
-                  xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
-                  xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
-                  xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
-  io.in[T_X] = io.x;
-  io.in[T_Y] = io.y;
-  io.in[T_Z] = io.z;
-  io.in[T_VX] = io.vx;
-  io.in[T_VY] = io.vy;
-  io.in[T_VZ] = io.vz;
-  io.in[T_RHO] = io.rho;
-  io.in[T_PRHO2] = io.prho2;
-  io.in[T_M] = io.m;
-  io.in[T_VOL] = io.vol;
-  const double *restrict x = io.x, *restrict y = io.y, *restrict z = io.z;
-  const double *restrict vx = io.vx, *restrict vy = io.vy, *restrict vz = io.vz;
+  const forces_io io = {{sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
+                         sd_f64(P, SD_POS, 2), sd_f64(P, SD_VEL, 0),
+                         sd_f64(P, SD_VEL, 1), sd_f64(P, SD_VEL, 2),
+                         sd_f64(P, SD_RHO, 0), sd_f64(P, f->f_prho2, 0),
+                         sd_f64(P, SD_MASS, 0), sd_f64(P, f->f_vol, 0)},
+                        f->sums,
+                        sd_f64(P, SD_DRHO, 0),
+                        xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
+                        xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
+                        xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  const double *restrict x = io.in[T_X], *restrict y = io.in[T_Y],
+                         *restrict z = io.in[T_Z];
+  const double *restrict vx = io.in[T_VX], *restrict vy = io.in[T_VY],
+                         *restrict vz = io.in[T_VZ];
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
   double *restrict ax = sd_f64(P, SD_ACC, 0),
                    *restrict ay = sd_f64(P, SD_ACC, 1),
