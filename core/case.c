@@ -178,6 +178,25 @@ int sd_case_read(const char *path, cJSON **out, sd_error *err) {
   return SD_OK;
 }
 
+/* The element of array `a` named `name`: a string equal to it (a stage
+ * without options) or an object whose "stage" or "name" is it.  A string
+ * that the path goes through becomes {"stage": name}.  Sets *count to
+ * the number of matches (only a single one is used). */
+static cJSON *element_named(cJSON *a, const char *name, int *count) {
+  cJSON *found = NULL, *e;
+  *count = 0;
+  cJSON_ArrayForEach(e, a) {
+    const cJSON *st = cJSON_GetObjectItemCaseSensitive(e, "stage"),
+                *nm = cJSON_GetObjectItemCaseSensitive(e, "name");
+    const int hit = (cJSON_IsString(e) && !strcmp(e->valuestring, name)) ||
+                    (cJSON_IsString(st) && !strcmp(st->valuestring, name)) ||
+                    (cJSON_IsString(nm) && !strcmp(nm->valuestring, name));
+    if (hit && !(*count)++)
+      found = e;
+  }
+  return *count == 1 ? found : NULL;
+}
+
 int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
   const char *eq = strchr(assignment, '=');
   if (!eq || eq == assignment)
@@ -215,6 +234,33 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
       cJSON_Delete(value);
       return sd_error_set(err, SD_ERR_INPUT, "--set %s: empty key in path",
                           assignment);
+    }
+    if (is_index && cJSON_IsArray(node) &&
+        !isdigit((unsigned char)tok[0])) { /* [NAME]: the element named so */
+      int count;
+      cJSON *e = element_named(node, tok, &count);
+      if (!e || last) {
+        cJSON_Delete(value);
+        return sd_error_set(
+            err, SD_ERR_INPUT, "--set %s: %s[%s]: %s", assignment,
+            *done ? done : "(top level)", tok,
+            count > 1 ? "more than one element has that name: use its index"
+            : e       ? "an element by name takes a key below it (use the "
+                        "index to replace or remove it)"
+                      : "no element has that stage or name");
+      }
+      if (cJSON_IsString(e)) { /* a stage named alone: give it its options */
+        cJSON *o = cJSON_CreateObject();
+        cJSON_AddStringToObject(o, "stage", e->valuestring);
+        int k = 0;
+        for (cJSON *c = node->child; c != e; c = c->next)
+          k++;
+        cJSON_ReplaceItemInArray(node, k, o);
+        e = o;
+      }
+      node = e;
+      snprintf(done + strlen(done), sizeof done - strlen(done), "[%s]", tok);
+      continue;
     }
     if (is_index) {
       char *endp;
@@ -540,7 +586,7 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
   for (int k = 0; k < sim->ngeom; k++)
     sim->n_planned += sd_geom_generate(&sim->geom[k], sim, 0);
 
-  /* Speed of sound: given, or from the still-water height (NOTES.md sec. 2:
+  /* Speed of sound: given, or from the still-water height (docs/method.md §2:
    * c0 = coefsound sqrt(g H_swl), ten times the dam-break front speed). */
   double zlo = INFINITY, zhi = -INFINITY;
   for (int k = 0; k < sim->ngeom; k++)

@@ -3,7 +3,7 @@
  * @brief SPH smoothing kernels (support 2h), in one header.
  *
  * Cubic spline (Monaghan & Lattanzio 1985) and Wendland C2 (Wendland 1995),
- * 2D and 3D, with the constants of method NOTES.md sec. 1:
+ * 2D and 3D, with the constants of docs/method.md §1:
  *   cubic    W = a (1 - 1.5 q^2 + 0.75 q^3)  q < 1;  a/4 (2 - q)^3  q < 2
  *            a = 1/(pi h^3) in 3D, 10/(7 pi h^2) in 2D
  *   Wendland W = a (1 - q/2)^4 (2q + 1)  q < 2
@@ -49,53 +49,60 @@ static inline void sd_kernel_init(sd_kernel *k, int type, int dim, double h) {
     k->alpha = (dim == 3 ? 21.0 / (16.0 * M_PI) : 7.0 / (4.0 * M_PI)) / hd;
 }
 
-/** W(q) for q = r/h (0 beyond 2). */
-static inline __attribute__((always_inline)) double
-sd_kernel_w_t(const int type, const double alpha, const double q) {
-  if (q >= 2.0)
-    return 0.0;
-  if (type == SD_KERNEL_CUBIC) {
-    if (q < 1.0)
-      return alpha * (1.0 - 1.5 * q * q + 0.75 * q * q * q);
-    const double u = 2.0 - q;
-    return 0.25 * alpha * u * u * u;
+/* The pair functions below are written once for a real type T and
+ * defined in double (sd_kernel_w_t, ...) and in float (sd_kernel_w_tf,
+ * ...: the single-precision pair loop of sph.forces).  Literals are cast
+ * to T so that the float copy stays in float. */
+#define SD_KERNEL_PAIR_FUNCS(T, S)                                             \
+  /** W(q) for q = r/h (0 beyond 2). */                                        \
+  static inline __attribute__((always_inline))                                 \
+  T sd_kernel_w_t##S(const int type, const T alpha, const T q) {               \
+    if (q >= (T)2)                                                             \
+      return 0;                                                                \
+    if (type == SD_KERNEL_CUBIC) {                                             \
+      if (q < (T)1)                                                            \
+        return alpha * ((T)1 - (T)1.5 * q * q + (T)0.75 * q * q * q);          \
+      const T u = (T)2 - q;                                                    \
+      return (T)0.25 * alpha * u * u * u;                                      \
+    }                                                                          \
+    const T u = (T)1 - (T)0.5 * q, u2 = u * u;                                 \
+    return alpha * u2 * u2 * ((T)2 * q + (T)1);                                \
+  }                                                                            \
+  /** F = (1/r) dW/dr for q = r/h (0 beyond 2); inv_h2 = 1/h^2: cubic          \
+   *  (a/h)(-3q + 2.25 q^2)/r and -(3a/4h)(2 - q)^2/r, Wendland                \
+   *  -(5a/h) q (1 - q/2)^3/r. */                                              \
+  static inline __attribute__((always_inline)) T sd_kernel_f_t##S(             \
+      const int type, const T alpha, const T inv_h2, const T q) {              \
+    if (q >= (T)2)                                                             \
+      return 0;                                                                \
+    if (type == SD_KERNEL_CUBIC) {                                             \
+      if (q < (T)1)                                                            \
+        return alpha * inv_h2 * ((T)-3 + (T)2.25 * q);                         \
+      const T u = (T)2 - q;                                                    \
+      return (T)-0.75 * alpha * inv_h2 * u * u / q;                            \
+    }                                                                          \
+    const T u = (T)1 - (T)0.5 * q;                                             \
+    return (T)-5 * alpha * inv_h2 * u * u * u;                                 \
+  }                                                                            \
+  /** F as above, given also inv_q = 1/q (hot loops that have 1/r anyway:      \
+   *  the cubic spline's outer branch then needs no division). */              \
+  static inline __attribute__((always_inline))                                 \
+  T sd_kernel_f_q_t##S(const int type, const T alpha, const T inv_h2,          \
+                       const T q, const T inv_q) {                             \
+    if (q >= (T)2)                                                             \
+      return 0;                                                                \
+    if (type == SD_KERNEL_CUBIC) {                                             \
+      if (q < (T)1)                                                            \
+        return alpha * inv_h2 * ((T)-3 + (T)2.25 * q);                         \
+      const T u = (T)2 - q;                                                    \
+      return (T)-0.75 * alpha * inv_h2 * u * u * inv_q;                        \
+    }                                                                          \
+    const T u = (T)1 - (T)0.5 * q;                                             \
+    return (T)-5 * alpha * inv_h2 * u * u * u;                                 \
   }
-  const double u = 1.0 - 0.5 * q, u2 = u * u;
-  return alpha * u2 * u2 * (2.0 * q + 1.0);
-}
 
-/** F = (1/r) dW/dr for q = r/h (0 beyond 2); inv_h2 = 1/h^2. */
-static inline __attribute__((always_inline)) double
-sd_kernel_f_t(const int type, const double alpha, const double inv_h2,
-              const double q) {
-  if (q >= 2.0)
-    return 0.0;
-  if (type == SD_KERNEL_CUBIC) {
-    if (q < 1.0) /* (a/h)(-3q + 2.25 q^2) / r */
-      return alpha * inv_h2 * (-3.0 + 2.25 * q);
-    const double u = 2.0 - q; /* -(3a/4h)(2 - q)^2 / r */
-    return -0.75 * alpha * inv_h2 * u * u / q;
-  }
-  const double u = 1.0 - 0.5 * q; /* -(5a/h) q (1 - q/2)^3 / r */
-  return -5.0 * alpha * inv_h2 * u * u * u;
-}
-
-/** F as above, given also inv_q = 1/q (hot loops that have 1/r anyway:
- *  the cubic spline's outer branch then needs no division). */
-static inline __attribute__((always_inline)) double
-sd_kernel_f_q_t(const int type, const double alpha, const double inv_h2,
-                const double q, const double inv_q) {
-  if (q >= 2.0)
-    return 0.0;
-  if (type == SD_KERNEL_CUBIC) {
-    if (q < 1.0)
-      return alpha * inv_h2 * (-3.0 + 2.25 * q);
-    const double u = 2.0 - q;
-    return -0.75 * alpha * inv_h2 * u * u * inv_q;
-  }
-  const double u = 1.0 - 0.5 * q;
-  return -5.0 * alpha * inv_h2 * u * u * u;
-}
+SD_KERNEL_PAIR_FUNCS(double, )
+SD_KERNEL_PAIR_FUNCS(float, f)
 
 /** Run-time dispatch, for code outside hot loops (probes, tests). */
 static inline double sd_kernel_w(const sd_kernel *k, double r) {

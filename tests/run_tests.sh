@@ -409,6 +409,17 @@ run "sph.forces/pairs once: momentum conserved" "$PY" tools/fsi_check.py momentu
 run "sph.forces/pairs both: momentum conserved" "$PY" tools/fsi_check.py momentum "$TMP/fpb" 1e-12
 run "sph.forces/pairs once: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fpo1' --quiet --threads 1 --set '$(FMP once)' && cmp '$TMP/fpo1/bodies.csv' '$TMP/fpo/bodies.csv'"
 run "sph.forces/pairs once vs both: round-off apart" "$PY" tests/compare_csv.py "$TMP/fpo/bodies.csv" "$TMP/fpb/bodies.csv" 1e-9
+# precision single: the pair terms in float (dx and dv taken in double
+# first), sums over particles in double.  Each pair's two shares round
+# apart, so momentum holds to float's relative precision (2^-24 = 6e-8;
+# measured 5e-10 once, 1.2e-9 both ways), and the run stays within float
+# round-off of the double one (measured 5.6e-8 m/s on velocities of 0.47
+# m/s; a 0.1 % error in one share shows as 9e-4, above).
+run "sph.forces/precision single: runs" "$SD" run $FM --out "$TMP/fps" --quiet \
+  --set "$(FMP once)" --set 'pipeline.rates[sph.forces].precision=single'
+run "sph.forces/precision single: momentum conserved" "$PY" tools/fsi_check.py momentum "$TMP/fps" 6e-8
+run "sph.forces/precision single: 1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fps1' --quiet --threads 1 --set '$(FMP once)' --set 'pipeline.rates[sph.forces].precision=single' && cmp '$TMP/fps1/bodies.csv' '$TMP/fps/bodies.csv'"
+run "sph.forces/precision single vs double: float round-off apart" "$PY" tests/compare_csv.py "$TMP/fpo/bodies.csv" "$TMP/fps/bodies.csv" 1e-6
 run "fsi/1 vs 2 threads equal" sh -c "'$SD' run $FM --out '$TMP/fm1' --quiet --threads 1 && cmp '$TMP/fm1/bodies.csv' '$TMP/fmb/bodies.csv'"
 stop_continue "fsi/restart" "$TMP/fmr" 60 $FM
 run "fsi/restart: bodies.csv equal" cmp "$TMP/fmr/bodies.csv" "$TMP/fmb/bodies.csv"
@@ -458,6 +469,11 @@ run "tools/runs open_stream" "$PY" tests/check_open_stream.py "$TMP/open_stream"
 run "tools/fall_model closed form and fits" "$PY" tests/check_fall_model.py
 # The convergence guides the canelas1 pages read (a line to the target, a power law's limit).
 run "tools/convergence fits" "$PY" tests/check_convergence.py
+# tools/study.py: a study written as data runs each case under each
+# variant, measures each run and writes its page; run again, it reuses the
+# finished runs (runs nothing: no "study:" line) and writes the same page.
+run "tools/study runs and writes its page" sh -c "SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>/dev/null >/dev/null && grep -q '^| fsi momentum | body.s velocity change (m/s) | 0\.00[0-9]* | 0\.00[0-9]* | 0\.00[0-9]* | [0-9.e-]* | [0-9.e-]* |' '$TMP/study/tiny.md'"
+run "tools/study reuses finished runs" sh -c "cp '$TMP/study/tiny.md' '$TMP/study/first.md' && SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>'$TMP/study/err' >/dev/null && ! grep -q '^study:' '$TMP/study/err' && cmp '$TMP/study/first.md' '$TMP/study/tiny.md'"
 
 echo
 echo "$pass passed, $failn failed"

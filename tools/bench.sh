@@ -56,10 +56,10 @@ peer_json=$(tail -n 1 "$tmp.peer")
 # Per-particle storage: peak RSS of both at two resolutions (short runs).
 mem_json=$($PY tools/bench_peer.py --memory "$BUILD/sphdem" "$PEER" out/bench/peer 0.02 0.012 0.01)
 echo "memory: $mem_json"
-# The same case on 1 thread: the speed-up from 1 to 2 threads.
-"$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1
-w1=$(wall out/bench/dambreak3d_t1)
-echo "  sphdem on 1 thread: $w1 s wall"
+# The precision the case's sph.forces runs in, and the other one (the
+# single-precision lever alone, alternated below).
+prec=$($PY -c "import json; c = json.load(open('cases/bench_dambreak3d.json')); print(next(s.get('precision', 'double') for s in c['pipeline']['rates'] if isinstance(s, dict) and s.get('stage') == 'sph.forces'))")
+other=$([ "$prec" = single ] && echo double || echo single)
 # The no-body cost: the core at commit BASE (before DEM and coupling),
 # alternated with the current one.
 echo "dam break 3D against the core at $BASE (before the bodies), 2 threads, median of 3"
@@ -74,10 +74,19 @@ for k in 1 2 3; do
   fi
   # the same binary with each pair evaluated from both sides: the
   # Newton's-third-law lever alone (sph.forces' option pairs)
-  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set 'pipeline.rates[2].pairs=both' \
+  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set 'pipeline.rates[sph.forces].pairs=both' \
     --threads 2 --quiet --out out/bench/pairs_both_$k
   wall out/bench/pairs_both_$k >>"$tmp.both"
   echo "  pairs both run $k: $(tail -n 1 "$tmp.both") s wall"
+  # the pair arithmetic in the other precision: that lever alone
+  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set "pipeline.rates[sph.forces].precision=$other" \
+    --threads 2 --quiet --out out/bench/precision_$k
+  wall out/bench/precision_$k >>"$tmp.prec"
+  echo "  precision $other run $k: $(tail -n 1 "$tmp.prec") s wall"
+  # the same case on 1 thread, alternated too: the speed-up from 1 to 2 threads
+  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1_$k
+  wall out/bench/dambreak3d_t1_$k >>"$tmp.t1"
+  echo "  1 thread run $k: $(tail -n 1 "$tmp.t1") s wall"
   if [ -n "$beforebin" ]; then
     $beforebin run out/bench/before/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/before_$k
     wall out/bench/before_$k >>"$tmp.before"
@@ -94,6 +103,9 @@ if [ -f "$tmp.before" ]; then
   git worktree remove --force out/bench/before >/dev/null 2>&1 || true
 fi
 both_med=$(sort -n "$tmp.both" | sed -n 2p)
+prec_med=$(sort -n "$tmp.prec" | sed -n 2p)
+w1=$(sort -n "$tmp.t1" | sed -n 2p)
+echo "  sphdem on 1 thread: median $w1 s wall"
 base_med=""
 db_med=""
 if [ -f "$tmp.base" ]; then
@@ -130,14 +142,14 @@ rm -f "$tmp.prof"
 # `omp simd` loop of pair_terms) for AVX2 (x86-64-v3),
 # AVX-512 (x86-64-v4) and this machine (-march=native).
 vec_report=""
-simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces.c | cut -d: -f1 | tr '\n' ' ')
+simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces_pairs.h | cut -d: -f1 | tr '\n' ' ')
 for arch in x86-64-v3 x86-64-v4 native; do
   rep=$($CC_BENCH -std=c11 -D_GNU_SOURCE -O3 -march=$arch -fopenmp -fno-math-errno -Icore \
     $(pkg-config --cflags hdf5 libcjson gsl 2>/dev/null) -c plugins/sph/sph_forces.c -o /dev/null \
     -fopt-info-vec-optimized 2>&1)
   row="| $arch |"
   for l in $simd_lines; do
-    v=$(printf '%s\n' "$rep" | sed -n "s/.*sph_forces.c:$l:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
+    v=$(printf '%s\n' "$rep" | sed -n "s/.*sph_forces_pairs.h:$l:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
       sort -n | tail -n 1)
     row="$row ${v:-not vectorised} |"
   done
@@ -146,7 +158,7 @@ for arch in x86-64-v3 x86-64-v4 native; do
 done
 echo "vectorisation of the pair loops (lines $simd_lines):"
 printf '%s' "$vec_report"
-rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
+rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$tmp.t1"
 {
   echo "# Benchmarks"
   echo
@@ -203,6 +215,17 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
     echo "$(printf '%.1f' "$both_med") s against $(printf '%.1f' "$db_med") s, speed-up $(awk "BEGIN{printf \"%.2f\", $both_med / $db_med}")."
   fi
   echo
+  echo "## The pair arithmetic in single precision, alone"
+  echo
+  if [ -n "$db_med" ]; then
+    echo "bench_dambreak3d runs sph.forces with \`precision\` = $prec. The same build and case with"
+    echo "\`precision\` = $other, alternated with the runs above: median $(printf '%.1f' "$prec_med") s against"
+    echo "$(printf '%.1f' "$db_med") s ($prec), so single precision is $(awk "BEGIN{r = $prec_med / $db_med; if (\"$prec\" == \"double\") r = 1 / r; printf \"%.2f\", r}")x the speed of double. In single the tile holds"
+    echo "float: sixteen lanes per vector instead of eight, and half the bytes copied per neighbour (dx"
+    echo "subtracted in double first, sums over particles in double). What it does to the validated figures:"
+    echo "[studies/precision.md](studies/precision.md) (\`python3 tools/study.py studies/precision.json\`)."
+  fi
+  echo
   echo "## DEM at rest: a stack of three cubes"
   echo
   echo "\`$stackcmd\`: the paper's three 0.15 m cubes stacked on a steel floor for 10 s, sub-stepped"
@@ -213,10 +236,11 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both"
   echo
   echo "## Vectorisation of the pair loop"
   echo
-  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loop (plugins/sph/sph_forces.c,"
+  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loop (plugins/sph/sph_forces_pairs.h,"
   echo "the \`#pragma omp simd\` loop of pair_terms at line $simd_lines, both sides of each pair, fluid-fluid and"
-  echo "fluid-boundary): the widest vectors it was vectorised with, per target. The loop is instantiated"
-  echo "per kernel and per diffusion/XSPH variant: a version with those as run-time branches inside the"
+  echo "fluid-boundary): the widest vectors it was vectorised with, per target (64 bytes: 8 doubles or 16"
+  echo "floats). The loop is instantiated per precision, kernel and diffusion/XSPH variant: a version with"
+  echo "those as run-time branches inside the"
   echo "loop GCC 12 reported vectorised, yet the run took its scalar copy (seen in a profile,"
   echo "\`perf record -e cpu-clock\`), so a width here is necessary, not sufficient."
   echo

@@ -162,7 +162,9 @@ def page(res, w1, mem=None):
     w()
     w("`cases/bench_dambreak3d.json` against DualSPHysics 5.4's CPU solver on its own `CaseDambreak`")
     w("(../shared/peers/dualsphysics: tank 1.6 x 0.67 x 0.4 m, water 0.4 x 0.67 x 0.3 m, a square column;")
-    w("cubic spline, h = sqrt(3) dp, CFL 0.2, alpha 0.1, Fourtakas delta 0.1, Verlet 40, DBC), dp = 0.02 m")
+    w("cubic spline, h = sqrt(3) dp, CFL 0.2, alpha 0.1, Fourtakas delta 0.1, Verlet 40, DBC; the pair arithmetic")
+    w("in single precision on both sides: sph.forces' `precision` single, its error measured in")
+    w("[studies/precision.md](studies/precision.md)), dp = 0.02 m")
     w("to t = 0.5 s on 2 threads, the two runs alternated three times (tools/bench_peer.py); medians.")
     w("Bytes per particle: the solver process's peak resident memory (VmHWM) over its particles, which")
     w("at this size is mostly the process's fixed part (libraries, buffers), not per-particle storage.")
@@ -197,7 +199,8 @@ def page(res, w1, mem=None):
                     name, r["particles"][0], r["particles"][1], r["peak_bytes"][0] / 2**20,
                     r["peak_bytes"][1] / 2**20, r["bytes_per_added_particle"]))
         w()
-    w("1 to 2 threads: %.1f s on 1 thread against %.1f s (median) on 2: speed-up %.2f (target 1.85)."
+    w("1 to 2 threads: %.1f s on 1 thread (median of 3, alternated with the 2-thread runs of the next"
+      " sections) against %.1f s (median) on 2: speed-up %.2f (target 1.85)."
       % (w1, sd["wall_s"], w1 / sd["wall_s"]))
     w()
     w("Where sphdem's time goes (the median run): " + ", ".join(

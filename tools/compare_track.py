@@ -16,7 +16,7 @@ diagnostic beside the plain RMS, which is the figure a target is checked
 on.  Prints the three tab-separated, "-" for the last two when the run or
 the data never moves the body D.
 
---until T: only the data points at or before T s (a diagnostic too: e.g.
+--digits N: decimals of the RMS (4).  --until T: only the data points at or before T s (a diagnostic too: e.g.
 the fall before the data's body comes to rest); --since T: only those at or
 after T s (e.g. once the water can have reached the body).
 """
@@ -32,7 +32,9 @@ ap.add_argument("shift", nargs="?", type=float, default=0.0)
 ap.add_argument("--lag", type=float, default=None)
 ap.add_argument("--since", type=float, default=None)
 ap.add_argument("--until", type=float, default=None)
+ap.add_argument("--digits", type=int, default=4, help="decimals of the RMS printed (studies compare runs closer than 1e-4 m)")
 a = ap.parse_args()
+F = "%%.%df" % a.digits
 rows = [r for r in csv.DictReader(open(a.run + "/bodies.csv")) if r["body"] == "0"]
 t = [float(r["t"]) for r in rows]
 x = [float(r[a.axis]) - a.shift for r in rows]
@@ -70,13 +72,13 @@ if r0 is None:
     raise SystemExit(0)
 note = span(n0)
 if a.lag is None:
-    print("%.4f%s" % (r0, note))
+    print((F + "%s") % (r0, note))
     raise SystemExit(0)
 t_run = first_moved(t, x, a.lag)
 t_data = first_moved([p[0] for p in d], [p[1] for p in d], a.lag)
 if t_run is None or t_data is None:
-    print("%.4f%s\t-\t-" % (r0, note))
+    print((F + "%s\t-\t-") % (r0, note))
     raise SystemExit(0)
 lag = t_run - t_data
 r1, n1 = rms(lag)
-print("%.4f%s\t%.2f\t%.4f%s" % (r0, note, lag, r1, span(n1)))
+print((F + "%s\t%.2f\t" + F + "%s") % (r0, note, lag, r1, span(n1)))

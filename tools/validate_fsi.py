@@ -238,7 +238,7 @@ w("p face column shows is that the fluid under it holds more pressure at the fac
 w("box's weight per area (0.9-1 with the boundary particles): the fluid, which does not see")
 w("the body in its own sums, is over-pressured there against the far field's level, and")
 w("stands further off (the potential's stand-off is set by K and the local pressure, not by")
-w("the geometry: NOTES.md 6a).")
+w("the geometry: docs/method.md §6a).")
 pot, bp = trends.get("potential", []), trends.get("mdbc", []) + trends.get("dbc", [])
 if pot and bp and not any(x[3] for x in pot):  # none settled (the targets' rule above)
     fin = min(pot)  # the finest dp

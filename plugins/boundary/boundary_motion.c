@@ -2,7 +2,7 @@
  * @file boundary_motion.c
  * @brief Stage boundary.motion: the boundary particles of one "particles"
  * entry (a tank or a box obstacle) follow a prescribed motion, as moving
- * DBC walls (NOTES.md sec. 3.1: "a prescribed velocity and position").
+ * DBC walls (docs/method.md §3.1: a wall particle moves as its wall does).
  *
  * Laws, with tau the time since `start` (held at `stop`):
  *   linear  d = U tau,                       u = U

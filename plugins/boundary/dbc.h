@@ -1,7 +1,7 @@
 /**
  * @file dbc.h
  * @brief Dynamic boundary particles (Crespo, Gomez-Gesteira & Dalrymple
- * 2007; NOTES.md sec. 3.1): the density of a boundary particle (wall or
+ * 2007; docs/method.md §3.1): the density of a boundary particle (wall or
  * body) never falls below rho0, so a wall only ever pushes.  Every
  * integrator applies this after its density updates.
  */

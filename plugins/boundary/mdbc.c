@@ -1,7 +1,7 @@
 /**
  * @file mdbc.c
  * @brief Stage boundary.mdbc: modified dynamic boundary particles (mDBC;
- * English et al. 2021, Comp. Part. Mech. 9:911; NOTES.md sec. 3.2) for
+ * English et al. 2021, Comp. Part. Mech. 9:911; docs/method.md §3.2) for
  * the boundary particles of bodies.
  *
  * A DBC particle's density is integrated from continuity and rises only
@@ -24,7 +24,7 @@
  * mode).
  *
  * Option `extrapolate` "hydrostatic" replaces the last step (as
- * DualSPHysics 5.4's mDBC does, NOTES.md sec. 3.2 (c)): the ghost node's
+ * DualSPHysics 5.4's mDBC does, docs/method.md §3.2): the ghost node's
  * value itself, shifted by the hydrostatic difference between the two
  * points in the EOS linearised about rho0,
  *   rho_b = rho_g - (rho0 / c0^2) g . n,

@@ -62,7 +62,7 @@ double dem_shape_depth(const dem_shape *s, const double p[3]);
 
 /** Mirror image g = 2c - p of a point p inside the shape through the
  *  nearest point c of its surface: the ghost node of a boundary particle
- *  at p (mDBC, English et al. 2021; NOTES.md sec. 3.2).  Box and cylinder
+ *  at p (mDBC, English et al. 2021; docs/method.md §3.2).  Box and cylinder
  *  points equally near two faces (within 1e-9 of the size) are mirrored
  *  through the edge or corner. */
 void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]);

@@ -3,7 +3,7 @@
  * @brief The DEM stage `dem.bodies`: reads the case's "materials",
  * "bodies" and "walls", builds each body's clump P(dim, R) and mass
  * properties, and advances the bodies once per fluid step in sub-steps
- * short against the Hertz contact time (NOTES.md sec. 4-5).
+ * short against the Hertz contact time (docs/method.md §5, eq. (20)).
  *
  * One sub-step of length h (velocity Verlet on V and on the world angular
  * momentum L; F, T are contact plus fluid loads, g gravity):
@@ -30,7 +30,7 @@
 
 /* clang-format off */
 static const sd_option dem_options[] = {
-    {"steps_per_contact", "sub-steps per Hertz contact time t_H (NOTES.md sec. 4: >= 50)", "1", SD_OPT_DOUBLE,
+    {"steps_per_contact", "sub-steps per Hertz contact time t_H (docs/method.md §5: >= 50)", "1", SD_OPT_DOUBLE,
       offsetof(dem_state, steps_per_contact), 50, 5, 1e6, 0, NULL, {0}},
     {"v_ref", "smallest closing speed assumed for t_H (faster bodies shorten the sub-step)", "m/s", SD_OPT_DOUBLE,
       offsetof(dem_state, v_ref), 1.0, 1e-6, 1e4, 0, NULL, {0}},
@@ -145,8 +145,8 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
   return SD_OK;
 }
 
-/* The bodies' boundary particles follow the rigid motion exactly (NOTES.md
- * sec. 6b): x = X + R(q) s, v = V + omega x (x - X); placed, not
+/* The bodies' boundary particles follow the rigid motion exactly
+ * (docs/method.md §6b): x = X + R(q) s, v = V + omega x (x - X); placed, not
  * integrated, so they cannot drift from the body. */
 static void place_particles(const dem_state *D, sd_sim *sim) {
   if (D->f_offset < 0)
@@ -323,7 +323,7 @@ const sd_stage sd_stage_dem_bodies = {
     .version = SD_STAGE_V2,
     .name = "dem.bodies",
     .description = "rigid bodies as clumps of spheres P(dim, R) with "
-                   "Hertz-Mindlin contacts (paper sec. 3; NOTES.md sec. 5), "
+                   "Hertz-Mindlin contacts (paper sec. 3; docs/method.md §5), "
                    "sub-stepped at t_H/steps_per_contact",
     .options = dem_options,
     .priv_size = sizeof(dem_state),

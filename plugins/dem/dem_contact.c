@@ -1,6 +1,6 @@
 /**
  * @file dem_contact.c
- * @brief DEM contact search and Hertz-Mindlin forces (NOTES.md sec. 5):
+ * @brief DEM contact search and Hertz-Mindlin forces (docs/method.md §5):
  * candidate lists (body pairs by bounding boxes, then a cell grid of the
  * surface spheres in the overlap of the two boxes; spheres near wall
  * planes and box obstacles) made again only when the bodies have moved,

@@ -1,7 +1,7 @@
 /**
  * @file hertz_mindlin.h
  * @brief Hertz-Mindlin visco-elastic contact between two spheres or a
- * sphere and a plane (paper sec. 3; method NOTES.md sec. 5), as static
+ * sphere and a plane (paper sec. 3; docs/method.md §5), as static
  * inline functions for the DEM pair loops and the contact tests.
  *
  * Effective properties (LIGGGHTS global_properties; E = INFINITY is a
@@ -15,12 +15,12 @@
  * delta) beta = ln e / sqrt(ln^2 e + pi^2) (the LIGGGHTS-type damping that
  * returns the restitution e put in; NOT DualSPHysics' form, whose sqrt(pi +
  * ln^2 e) misses the square on pi). F_n may turn slightly tensile just before
- * separation: clamping it at 0 would raise the restitution (NOTES.md sec. 5,
- * option A). Tangential (Mindlin with history): k_t = 8 G* sqrt(R* delta); the
- * spring xi grows by v_t dt in the tangent plane; F_t = -k_t xi - gamma_t v_t
- * with gamma_t = 2 sqrt(5/6) |beta| sqrt(k_t m*); when the spring force k_t xi
- * exceeds mu |F_n| the contact slides: F_t = mu |F_n| against xi, xi is
- * reset to that force, no damping (LIGGGHTS tangential_model_history).
+ * separation: clamping it at 0 would raise the restitution (docs/method.md
+ * (19), option A). Tangential (Mindlin with history): k_t = 8 G* sqrt(R*
+ * delta); the spring xi grows by v_t dt in the tangent plane; F_t = -k_t xi -
+ * gamma_t v_t with gamma_t = 2 sqrt(5/6) |beta| sqrt(k_t m*); when the spring
+ * force k_t xi exceeds mu |F_n| the contact slides: F_t = mu |F_n| against xi,
+ * xi is reset to that force, no damping (LIGGGHTS tangential_model_history).
  */
 #ifndef SD_HERTZ_MINDLIN_H
 #define SD_HERTZ_MINDLIN_H
@@ -80,7 +80,7 @@ static inline double hm_normal_force(const hm_pair *p, double delta,
   return hm_normal_force_sd(p, delta, sqrt(p->Rstar * delta), vn);
 }
 
-/** Hertz contact time of a pair closing at speed v (NOTES.md sec. 4):
+/** Hertz contact time of a pair closing at speed v (docs/method.md (20)):
  *  t_H = 3.2181 (m* / K)^(2/5) v^(-1/5), K = 4/3 E* sqrt(R*). */
 static inline double hm_contact_time(const hm_pair *p, double v) {
   const double K = (4.0 / 3.0) * p->Estar * sqrt(p->Rstar);

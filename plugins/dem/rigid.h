@@ -1,7 +1,7 @@
 /**
  * @file rigid.h
  * @brief Quaternions, 3x3 matrices and the rigid-body rotation step
- * (method NOTES.md sec. 5), as static inline functions.
+ * (docs/method.md §5), as static inline functions.
  *
  * q = (w, x, y, z) is a unit quaternion taking body-frame vectors to the
  * world frame: v_world = R(q) v_body.  Rotation is integrated on the

@@ -2,8 +2,8 @@
  * @file fsi_boundary_particles.c
  * @brief Stage fsi.boundary_particles: bodies carry boundary particles
  * that take part in the fluid's continuity and momentum as DBC walls do
- * (Canelas et al. 2015; NOTES.md sec. 6b).  sph.forces gives each body
- * particle the mirror of its fluid neighbours' momentum terms; this stage
+ * (Canelas et al. 2015; docs/method.md §6b, eq. (22)).  sph.forces gives each
+ * body particle the mirror of its fluid neighbours' momentum terms; this stage
  * sums them into the body's fluid load (with boundary.mdbc before sph.eos
  * the particles' densities are mDBC ones, otherwise DBC):
  *   F_body = sum_k m_k a_k,   T_body = sum_k (x_k - X) x m_k a_k.
@@ -58,9 +58,10 @@ static int fsi_bp_run(sd_sim *sim, void *priv) {
 const sd_stage sd_stage_fsi_boundary_particles = {
     .version = SD_STAGE_V2,
     .name = "fsi.boundary_particles",
-    .description = "bodies carry boundary particles (DBC, or mDBC with "
-                   "boundary.mdbc); the fluid's pair forces on them, summed, "
-                   "load the body (Canelas et al. 2015; NOTES.md sec. 6b)",
+    .description =
+        "bodies carry boundary particles (DBC, or mDBC with "
+        "boundary.mdbc); the fluid's pair forces on them, summed, "
+        "load the body (Canelas et al. 2015; docs/method.md §6b, eq. (22))",
     .priv_size = 1,
     .phases = 1u << SD_PHASE_RATES,
     .flags = SD_STAGE_BODY_PARTICLES,

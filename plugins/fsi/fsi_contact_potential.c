@@ -1,13 +1,13 @@
 /**
  * @file fsi_contact_potential.c
  * @brief Stage fsi.contact_potential: the paper's fluid-solid force (sec.
- * 4, after Vignjevic, De Vuyst and Campbell; NOTES.md sec. 6a) between each
+ * 4, after Vignjevic, De Vuyst and Campbell; docs/method.md §6a) between each
  * fluid particle i and each surface sphere j of a body within the kernel
  * support:
  *   F_i = -K V_i V_j (W_ij / W0)^(n-1) grad_i W_ij / W0,   W0 = W(h),
  * repulsive, derived from the potential (K/n) V_i V_j (W_ij/W0)^n, with
  * -F_i on the body at x_j (force and torque).  V_i = m_i/rho_i; V_j the
- * lattice cell of the body's clump.  Default K (NOTES.md 6a): the SPH
+ * lattice cell of the body's clump.  Default K (docs/method.md §6a): the SPH
  * pressure pair force at the nominal spacing, K = 2 p_ref W0 (W0/W(dp))^(n-1)
  * with p_ref = 0.01 rho0 c0^2.
  *
@@ -193,7 +193,7 @@ const sd_stage sd_stage_fsi_contact_potential = {
     .name = "fsi.contact_potential",
     .description = "the paper's fluid-solid contact potential between fluid "
                    "particles and body surface spheres (sec. 4; Vignjevic et "
-                   "al.; NOTES.md sec. 6a)",
+                   "al.; docs/method.md §6a)",
     .options = fsi_cp_options,
     .priv_size = sizeof(fsi_cp),
     .phases = 1u << SD_PHASE_RATES,

@@ -2,7 +2,7 @@
  * @file symplectic.c
  * @brief Symplectic position-Verlet (predictor-corrector) integrator.
  *
- * After Leimkuhler/Monaghan as used by DualSPHysics (method NOTES.md §4):
+ * After Leimkuhler/Monaghan as used by DualSPHysics (docs/method.md §4):
  *   predictor  x' = x + dt/2 v,  v' = v + dt/2 a(x),  rho' = rho + dt/2 D
  *   corrector  v1 = v + dt a(x'),  x1 = x + dt/2 (v + v1),
  *              rho1 = rho (2 - e)/(2 + e),  e = -(D'/rho') dt
@@ -69,7 +69,8 @@ static int symplectic_step(sd_sim *sim, void *priv) {
 
   if ((rc = sd_sim_eval_rates(sim)))
     return rc;
-  /* XSPH (eq. 2.5) moves positions in the corrector only (NOTES.md 4). */
+  /* XSPH (eq. 2.5) moves positions in the corrector only (docs/method.md §4).
+   */
   const int fxs = sd_particles_find(P, "xsph.dv");
   /* The sort inside eval_rates reordered every field: re-read pointers. */
   n = P->n;
@@ -104,7 +105,7 @@ const sd_integrator sd_integrator_symplectic = {
     .version = SD_STAGE_V1,
     .name = "symplectic",
     .description = "symplectic position-Verlet predictor-corrector, two force "
-                   "evaluations per step (NOTES.md sec. 4; Monaghan 2005)",
+                   "evaluations per step (docs/method.md §4; Monaghan 2005)",
     .options = NULL,
     .priv_size = sizeof(symplectic_priv),
     .init = symplectic_init,

@@ -1,7 +1,7 @@
 /**
  * @file verlet.c
  * @brief Verlet integrator with a corrective step every N steps
- * (Verlet 1967 as used by DualSPHysics; NOTES.md sec. 4), one force
+ * (Verlet 1967 as used by DualSPHysics; docs/method.md §4), one force
  * evaluation per step:
  *   x^{n+1}   = x^n + dt v^n + dt^2/2 a^n (+ dt XSPH correction)
  *   v^{n+1}   = v^{n-1} + 2 dt a^n,   rho^{n+1} = rho^{n-1} + 2 dt D^n
@@ -106,7 +106,7 @@ const sd_integrator sd_integrator_verlet = {
     .version = SD_STAGE_V1,
     .name = "verlet",
     .description = "Verlet with a corrective step every corrective_every "
-                   "steps, one force evaluation per step (NOTES.md sec. 4)",
+                   "steps, one force evaluation per step (docs/method.md §4)",
     .options = verlet_options,
     .priv_size = sizeof(verlet),
     .init = verlet_init,

@@ -3,7 +3,7 @@
  * @brief Stage sph.eos: pressure of every fluid and wall particle from its
  * density (Tait, sph_eos.h), clamped at p = 0 as in the paper or not; and,
  * at init, the hydrostatic initial density rho(z) = rho0 [1 + rho0 |g|
- * (H - z)/B]^(1/gamma) (NOTES.md sec. 2, DualSPHysics' rhopgradient 2) so
+ * (H - z)/B]^(1/gamma) (docs/method.md §2, DualSPHysics' rhopgradient 2) so
  * that a tank at rest starts at rest.
  */
 #include <math.h>

@@ -1,6 +1,6 @@
 /**
  * @file sph_eos.h
- * @brief Tait equation of state (paper sec. 2; NOTES.md sec. 2):
+ * @brief Tait equation of state (paper sec. 2; docs/method.md §2):
  *   p = B [(rho/rho0)^gamma - 1],  B = rho0 c0^2 / gamma,
  * with the paper's clamp p = 0 for rho <= rho0 when `clamp` is set, and its
  * inverse rho = rho0 (1 + p/B)^(1/gamma).

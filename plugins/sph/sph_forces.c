@@ -4,7 +4,7 @@
  * dynamic boundary particles (DBC, Crespo et al. 2007).
  *
  * One pass over the neighbours of each particle computes, for fluid i
- * (paper sec. 2; NOTES.md secs. 1-4):
+ * (paper sec. 2; docs/method.md §§1-4):
  *   continuity (2.3)   D_i  = sum_j m_j v_ij . grad_i W_ij
  *   momentum (2.4)     a_i -= sum_j m_j (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij)
  *                             grad_i W_ij   (symmetric form: the paper's
@@ -43,6 +43,7 @@
 
 enum { DIFF_NONE, DIFF_MOLTENI, DIFF_FOURTAKAS };
 enum { PAIRS_AUTO, PAIRS_ONCE, PAIRS_BOTH };
+enum { PRECISION_DOUBLE, PRECISION_SINGLE };
 
 typedef struct sph_forces {
   double alpha, beta, visc_boundary;
@@ -50,11 +51,13 @@ typedef struct sph_forces {
   double delta;
   double xsph;
   double cfl;
-  int pairs;
+  int pairs, precision;
   sd_kernel k;
   int f_prho2, f_vol, f_xsph;
-  double *sums;    /* per fluid particle: its pair acceleration and D, */
-  size_t sums_cap; /* side by side (one cache line for a neighbour's share) */
+  double *sums;      /* per fluid particle: its pair acceleration and D, */
+  size_t sums_cap;   /* side by side (one cache line for a neighbour's share) */
+  float *mirror;     /* precision single: the tile's fields from v on, */
+  size_t mirror_cap; /* in float, T_IN - T_VX arrays of n */
   uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
   size_t wet_cap;
   sd_blocks blocks_fluid, blocks_walls; /* each pass's blocks in colours */
@@ -80,6 +83,10 @@ static const sd_option sph_forces_options[] = {
       "in colours) or from both sides; auto: once where every colour has 4 blocks with particles. "
       "The same physics, sums in another order (round-off)", "", SD_OPT_CHOICE,
       offsetof(sph_forces, pairs), 0, 0, 0, 0, "auto|once|both", {0}},
+    {"precision", "the pair arithmetic's type: double, or single (float: positions subtracted in "
+      "double first, densities as rho - rho0, sums over particles in double; docs/method.md sec. 7): "
+      "twice the vector's lanes; the figures it moves: docs/studies/precision.md", "", SD_OPT_CHOICE,
+      offsetof(sph_forces, precision), 0, 0, 0, 0, "double|single", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 /* clang-format on */
 
@@ -103,44 +110,23 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
   return SD_OK;
 }
 
-/* Monaghan (1992) artificial viscosity Pi_ij for an approaching pair
- * (v.r < 0), mu = h v.r/(r^2 + 0.01 h^2); rho_sum = rho_i + rho_j.  One
- * definition for fluid pairs and for the body particles' mirror terms, so
- * both sides of a fluid-body pair use the same term. */
-static inline double monaghan_pi(double mu, double alpha, double beta,
-                                 double c0, double rho_sum) {
-  return (-alpha * c0 * mu + beta * mu * mu) * 2.0 / rho_sum;
-}
-
 typedef struct loop_out {
   double amax2, vmax2, visc_max;
 } loop_out;
 
-/* The neighbours of one fluid particle, copied side by side so that the
- * pair terms run as one vector loop with contiguous loads: a chunk of hits
- * at a time (sd_near_take_fields: with AVX-512 compressed from contiguous
- * loads; gathers of eight doubles cost more on the processors measured,
- * docs/benchmarks.md).  For fluid neighbours the loop also leaves each
- * neighbour's share of the pair (o*), which a scalar pass then adds to it.
- * Room for 8 past TILE: the copies store whole vectors. */
+/* A tile's neighbours at most (sph_forces_pairs.h), and the fields it
+ * copies, in its order. */
 #define TILE 256
 enum { T_X, T_Y, T_Z, T_VX, T_VY, T_VZ, T_RHO, T_PRHO2, T_M, T_VOL, T_IN };
-typedef struct tile {
-  double in[T_IN][TILE + 8]; /* the neighbours' fields (forces_io.in) */
-  double r2[TILE + 8];
-  double ofx[TILE + 8], ofy[TILE + 8], ofz[TILE + 8], oD[TILE + 8];
-  double osx[TILE + 8], osy[TILE + 8], osz[TILE + 8];
-  size_t j[TILE + 8];
-} tile;
 
 /* Constants of a call's pair terms. */
 typedef struct pair_k {
   double h, alpha_k, inv_h, inv_h2, r2max, eta2, c0, dcoef, hyd, h1, h2, h3;
-  double alpha, alpha_b, beta, xs;
+  double alpha, alpha_b, beta, xs, rho0;
   int diffusion;
 } pair_k;
 
-/* Fluid particle i as the pair terms see it, and its sums. */
+/* A particle as the pair terms see it, and its sums. */
 typedef struct pair_i {
   double x[3], v[3], rho, prho2, m, vol;
 } pair_i;
@@ -148,94 +134,10 @@ typedef struct pair_sums {
   double D, fx, fy, fz, sx, sy, sz, visc_max;
 } pair_sums;
 
-/* Fourtakas' hydrostatic density difference for x = rho0 |g| dz / B, as
- * its series to third order (see forces_loop). */
-static inline double hydro_drho(const pair_k *k, double x) {
-  return x * (k->h1 + x * (k->h2 + x * k->h3));
-}
-
-/* Eqs. (2.3)-(2.5) for particle i and the n neighbours in t, each pair
- * once (Newton's third law): i's terms are added to o, each neighbour's to
- * t->o*[u].  With dx = x_i - x_j and the common factor c = (p_i/rho_i^2 +
- * p_j/rho_j^2 + Pi_ij) F, grad_j W_ji = -grad_i W_ij gives a_i = -m_j c dx
- * and a_j = +m_i c dx; D_i = m_j v_ij.dx F and D_j = m_i v_ij.dx F; XSPH
- * and the diffusion flip sign with v_ij and rho_i - rho_j, Fourtakas'
- * hydrostatic part with dz.  Fluid-boundary pairs (DBC) are the same terms
- * with alpha x visc_boundary, no diffusion and no XSPH (DIFF_NONE, XS 0):
- * for a body's particle on i's side, a_i is the mirror force (NOTES.md
- * sec. 6b). */
-static inline __attribute__((always_inline)) void
-pair_terms(tile *restrict t, int n, const pair_k *restrict k, const int KT,
-           const int DIFF, const int XS, const double alpha,
-           const pair_i *restrict pi, pair_sums *restrict o) {
-  double D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0, vmax = 0;
-  const double h = k->h, alpha_k = k->alpha_k, inv_h = k->inv_h,
-               inv_h2 = k->inv_h2, eta2 = k->eta2, c0 = k->c0, dcoef = k->dcoef,
-               hyd = k->hyd, beta = k->beta;
-  const double xi = pi->x[0], yi = pi->x[1], zi = pi->x[2], vxi = pi->v[0],
-               vyi = pi->v[1], vzi = pi->v[2], rhoi = pi->rho, pi2 = pi->prho2,
-               mi = pi->m, voli = pi->vol;
-#pragma omp simd reduction(+ : D, fx, fy, fz, sx, sy, sz) reduction(max : vmax)
-  for (int u = 0; u < n; u++) {
-    const double r2 = t->r2[u], dx = xi - t->in[T_X][u],
-                 dy = yi - t->in[T_Y][u], dz = zi - t->in[T_Z][u];
-    /* Divisions are the dear part: one for 1/r, one for 1/(r^2 + eta^2),
-     * volumes m/rho precomputed. */
-    const double r = sqrt(r2), rinv = 1.0 / r, q = r * inv_h;
-    const double F = sd_kernel_f_q_t(KT, alpha_k, inv_h2, q, h * rinv);
-    const double dvx = vxi - t->in[T_VX][u], dvy = vyi - t->in[T_VY][u],
-                 dvz = vzi - t->in[T_VZ][u];
-    const double vr = dvx * dx + dvy * dy + dvz * dz;
-    const double mj = t->in[T_M][u], rhoj = t->in[T_RHO][u],
-                 ieta = 1.0 / (r2 + eta2);
-    /* Monaghan's viscosity for approaching pairs only (v.r < 0) */
-    const double vn = vr < 0.0 ? vr : 0.0;
-    const double Pi = monaghan_pi(h * vn * ieta, alpha, beta, c0, rhoi + rhoj);
-    vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const double c = (pi2 + t->in[T_PRHO2][u] + Pi) * F; /* eq. (2.4) */
-    fx -= mj * c * dx;
-    fy -= mj * c * dy;
-    fz -= mj * c * dz;
-    t->ofx[u] = mi * c * dx;
-    t->ofy[u] = mi * c * dy;
-    t->ofz[u] = mi * c * dz;
-    const double vrF = vr * F; /* eq. (2.3) */
-    double Di = mj * vrF, Dj = mi * vrF;
-    if (DIFF != DIFF_NONE) {
-      const double g = dcoef * F * r2 * ieta, drh = rhoi - rhoj;
-      double di = drh, dj = -drh;
-      if (DIFF == DIFF_FOURTAKAS) { /* + rho^H_ij, rho^H_ji */
-        di += hydro_drho(k, hyd * dz);
-        dj += hydro_drho(k, -hyd * dz);
-      }
-      Di += di * t->in[T_VOL][u] * g;
-      Dj += dj * voli * g;
-    }
-    D += Di;
-    t->oD[u] = Dj;
-    if (XS) { /* eq. (2.5) */
-      const double w = sd_kernel_w_t(KT, alpha_k, q) / (0.5 * (rhoi + rhoj));
-      sx -= mj * w * dvx;
-      sy -= mj * w * dvy;
-      sz -= mj * w * dvz;
-      t->osx[u] = mi * w * dvx;
-      t->osy[u] = mi * w * dvy;
-      t->osz[u] = mi * w * dvz;
-    }
-  }
-  o->D += D;
-  o->fx += fx;
-  o->fy += fy;
-  o->fz += fz;
-  o->sx += sx;
-  o->sy += sy;
-  o->sz += sz;
-  o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
-}
-
 /* The core's fields the loop reads and writes. */
 typedef struct forces_io {
-  const double *in[T_IN]; /* the fields the tile copies, in its order */
+  const double *in[T_IN]; /* the fields a tile copies, in its order */
+  const float *fin[T_IN]; /* precision single: v, rho - rho0, ... in float */
   double *sums; /* 4 per fluid particle: a_x, a_y, a_z, D (sph_forces) */
   double *drho, *xsx, *xsy, *xsz;
 } forces_io;
@@ -251,186 +153,14 @@ static inline pair_i pair_i_of(const forces_io *restrict io, size_t i) {
                   in[T_VOL][i]};
 }
 
-/* Pad the tile's n pairs of particle p to whole vectors of eight with
- * neighbours that add nothing (no mass, no volume, at rest relative to p,
- * at the kernel's edge, F = 0): the vector loop then has no scalar
- * remainder, which cost as much as the vector part for the few dozen
- * pairs of a tile.  Returns the padded count. */
-static inline int pad_tile(tile *restrict t, int n, const pair_k *restrict k,
-                           const pair_i *restrict p) {
-  const int npad = (n + 7) & ~7;
-  for (int u = n; u < npad; u++) {
-    t->in[T_X][u] = p->x[0];
-    t->in[T_Y][u] = p->x[1];
-    t->in[T_Z][u] = p->x[2];
-    t->r2[u] = k->r2max;
-    t->in[T_VX][u] = p->v[0];
-    t->in[T_VY][u] = p->v[1];
-    t->in[T_VZ][u] = p->v[2];
-    t->in[T_RHO][u] = p->rho;
-    t->in[T_PRHO2][u] = t->in[T_M][u] = t->in[T_VOL][u] = 0;
-  }
-  return npad;
-}
-
-/* Add the shares the pair terms left in t->o* to the tile's n fluid
- * neighbours (distinct particles: no two lanes collide). */
-static inline void scatter_tile(const tile *restrict t, int n, int with_xsph,
-                                const forces_io *restrict io) {
-  double *restrict sums = io->sums;
-  for (int u = 0; u < n; u++) {
-    double *restrict sj = sums + 4 * t->j[u];
-    sj[0] += t->ofx[u];
-    sj[1] += t->ofy[u];
-    sj[2] += t->ofz[u];
-    sj[3] += t->oD[u];
-  }
-  if (with_xsph && io->xsx && io->xsy && io->xsz) {
-    double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
-                     *restrict xsz = io->xsz;
-    for (int u = 0; u < n; u++) {
-      const size_t j = t->j[u];
-      xsx[j] += t->osx[u];
-      xsy[j] += t->osy[u];
-      xsz[j] += t->osz[u];
-    }
-  }
-}
-
-/* Evaluate the tile's n pairs of fluid particle i (fluid neighbours, or
- * boundary ones) and, with `once`, add each fluid neighbour's share to
- * it. */
-static inline __attribute__((always_inline)) void
-flush_tile(tile *restrict t, int n, int walls, int once,
-           const pair_k *restrict k, const int KT, const pair_i *restrict pi,
-           pair_sums *restrict o, const forces_io *restrict io) {
-  const int npad = pad_tile(t, n, k, pi);
-  if (walls) { /* i's side only: each boundary particle takes its own */
-    pair_terms(t, npad, k, KT, DIFF_NONE, 0, k->alpha_b, pi, o);
-    return;
-  }
-  /* each variant its own vector loop: the compiler leaves a loop with
-   * branches on these unvectorised (seen with GCC 12) */
-#define FLUID_PAIRS(D, X)                                                      \
-  case (D)*2 + (X):                                                            \
-    pair_terms(t, npad, k, KT, (D), (X), k->alpha, pi, o);                     \
-    break
-  switch (k->diffusion * 2 + (k->xs > 0)) {
-    FLUID_PAIRS(DIFF_NONE, 0);
-    FLUID_PAIRS(DIFF_NONE, 1);
-    FLUID_PAIRS(DIFF_MOLTENI, 0);
-    FLUID_PAIRS(DIFF_MOLTENI, 1);
-    FLUID_PAIRS(DIFF_FOURTAKAS, 0);
-    FLUID_PAIRS(DIFF_FOURTAKAS, 1);
-  default:
-    break;
-  }
-#undef FLUID_PAIRS
-  if (once) /* else each neighbour takes its own side in its own turn */
-    scatter_tile(t, n, 1, io);
-}
-
-/* Copy a chunk of hits into the tile at nt: the fields the pair terms
- * read (vol for fluid neighbours only) and the neighbours' indices. */
-static inline __attribute__((always_inline)) void
-take_chunk(tile *restrict tb, int nt, const sd_near_hits *restrict H, int fluid,
-           const forces_io *restrict io) {
-  /* a boundary neighbour's volume is not read */
-  sd_near_take_fields(io->in, fluid ? T_IN : T_VOL, H, &tb->in[0][nt],
-                      TILE + 8);
-  /* off[0..n) are set by the filter (the analyser cannot follow its
-   * branch-free compaction) */
-  for (int u = 0; u < H->n; u++)
-    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-    tb->j[nt + u] = H->j0 + (size_t)H->off[u];
-  memcpy(tb->r2 + nt, H->r2, (size_t)H->n * sizeof *H->r2);
-}
-
-/* The pairs of fluid particle i.  With `once`, with its fluid neighbours
- * after it in the store, each pair evaluated once (the others took their
- * pair with i when their turn came); without, with all its fluid
- * neighbours, its own side only.  With `walls`, also with its boundary
- * neighbours, its own side only (else the boundary particles evaluate
- * those pairs, both sides: boundary_particle). */
-static inline __attribute__((always_inline)) void
-fluid_particle(size_t i, int once, int walls_too, const sd_grid *g,
-               const double *const pos[3], double r2max, tile *restrict tb,
-               const pair_k *restrict pk, const int KT,
-               const forces_io *restrict io, double *restrict visc_max) {
-  const pair_i pi = pair_i_of(io, i);
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
-  int nt = 0, walls = 0;
-  const size_t nfluid = g->nfluid;
-  /* chunks come fluid first: the tile holds one part at a time */
-  SD_FOR_NEAR_HITS(g, pos, pi.x, r2max, SD_NEAR_NOT_SELF,
-                   walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID, once ? i + 1 : 0, H,
-                   {
-                     const int w = H->j0 >= nfluid;
-                     if (nt + H->n > TILE || w != walls) {
-                       flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
-                       nt = 0;
-                       walls = w;
-                     }
-                     take_chunk(tb, nt, H, !w, io);
-                     nt += H->n;
-                   });
-  flush_tile(tb, nt, walls, once, pk, KT, &pi, &o, io);
-  *visc_max = o.visc_max;
-  double *restrict si = io->sums + 4 * i;
-  si[0] += o.fx;
-  si[1] += o.fy;
-  si[2] += o.fz;
-  si[3] += o.D;
-  if (io->xsx && io->xsy && io->xsz) {
-    io->xsx[i] += o.sx;
-    io->xsy[i] += o.sy;
-    io->xsz[i] += o.sz;
-  }
-}
-
-/* Evaluate the tile's n pairs of boundary particle b with its fluid
- * neighbours and, with `both`, add each neighbour's share to it. */
-static inline __attribute__((always_inline)) void
-flush_boundary(tile *restrict t, int n, int both, const pair_k *restrict k,
-               const int KT, const pair_i *restrict pb, pair_sums *restrict o,
-               const forces_io *restrict io) {
-  pair_terms(t, pad_tile(t, n, k, pb), k, KT, DIFF_NONE, 0, k->alpha_b, pb, o);
-  if (both)
-    scatter_tile(t, n, 0, io);
-}
-
-/* Boundary particle b and its fluid neighbours: both sides of each pair
- * with `both` (the fluid's passes then leave their boundary neighbours
- * out), else b's side only.  Its own continuity sum only where `own` (not
- * walls whose density a stage sets), the mirror force only for a body's
- * particle. */
-static inline __attribute__((always_inline)) void
-boundary_particle(size_t b, int both, int own, int body, const sd_grid *g,
-                  const double *const pos[3], double r2max, tile *restrict tb,
-                  const pair_k *restrict pk, const int KT,
-                  const forces_io *restrict io, double *restrict acc[3],
-                  double *restrict visc_max) {
-  const pair_i pb = pair_i_of(io, b);
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
-  int nt = 0;
-  SD_FOR_NEAR_HITS(g, pos, pb.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, 0, H, {
-    if (nt + H->n > TILE) {
-      flush_boundary(tb, nt, both, pk, KT, &pb, &o, io);
-      nt = 0;
-    }
-    take_chunk(tb, nt, H, 0, io);
-    nt += H->n;
-  });
-  flush_boundary(tb, nt, both, pk, KT, &pb, &o, io);
-  *visc_max = o.visc_max;
-  if (own)
-    io->drho[b] += o.D; /* eq. (2.3) */
-  if (body) {
-    acc[0][b] += o.fx;
-    acc[1][b] += o.fy;
-    acc[2][b] += o.fz;
-  }
-}
+/* The pair terms and passes in double (the reference) and in float
+ * (option precision: the tile's arithmetic twice as wide a vector). */
+#define PAIRS_SINGLE 0
+#include "sph_forces_pairs.h"
+#undef PAIRS_SINGLE
+#define PAIRS_SINGLE 1
+#include "sph_forces_pairs.h"
+#undef PAIRS_SINGLE
 
 /* Least number of blocks holding particles in a colour that has any for
  * a pass to evaluate each pair once: with fewer the threads would wait on
@@ -448,7 +178,8 @@ static int once_pays(const sd_blocks *B, int pairs) {
 }
 
 static inline __attribute__((always_inline)) void
-forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
+forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
+            loop_out *out) {
   sd_particles *P = &sim->P;
   const sd_grid *g = &sim->grid;
   const double h = f->k.h, alpha_k = f->k.alpha, inv_h = f->k.inv_h;
@@ -468,16 +199,20 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
                alpha_b = f->alpha * f->visc_boundary;
   /* walls whose density a stage sets itself (mDBC): no continuity sum */
   const int walls_set = (sim->density_by_stage >> SD_KIND_WALL) & 1u;
-  const forces_io io = {{sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
-                         sd_f64(P, SD_POS, 2), sd_f64(P, SD_VEL, 0),
-                         sd_f64(P, SD_VEL, 1), sd_f64(P, SD_VEL, 2),
-                         sd_f64(P, SD_RHO, 0), sd_f64(P, f->f_prho2, 0),
-                         sd_f64(P, SD_MASS, 0), sd_f64(P, f->f_vol, 0)},
-                        f->sums,
-                        sd_f64(P, SD_DRHO, 0),
-                        xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
-                        xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
-                        xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  forces_io io = {{sd_f64(P, SD_POS, 0), sd_f64(P, SD_POS, 1),
+                   sd_f64(P, SD_POS, 2), sd_f64(P, SD_VEL, 0),
+                   sd_f64(P, SD_VEL, 1), sd_f64(P, SD_VEL, 2),
+                   sd_f64(P, SD_RHO, 0), sd_f64(P, f->f_prho2, 0),
+                   sd_f64(P, SD_MASS, 0), sd_f64(P, f->f_vol, 0)},
+                  {NULL},
+                  f->sums,
+                  sd_f64(P, SD_DRHO, 0),
+                  xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
+                  xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
+                  xs > 0 ? sd_f64(P, f->f_xsph, 2) : NULL};
+  if (SINGLE)
+    for (int q = T_VX; q < T_IN; q++)
+      io.fin[q] = f->mirror + (size_t)(q - T_VX) * P->n;
   const double *restrict x = io.in[T_X], *restrict y = io.in[T_Y],
                          *restrict z = io.in[T_Z];
   const double *restrict vx = io.in[T_VX], *restrict vy = io.in[T_VY],
@@ -489,9 +224,9 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
   double *acc[3] = {ax, ay, az};
   const double *const pos[3] = {x, y, z};
   const uint8_t *restrict wet = f->wet;
-  const pair_k pk = {h,     alpha_k, inv_h, inv_h2, r2max,    eta2,
-                     c0,    dcoef,   hyd,   h1,     h2,       h3,
-                     alpha, alpha_b, beta,  xs,     diffusion};
+  const pair_k pk = {h,     alpha_k, inv_h, inv_h2, r2max, eta2,
+                     c0,    dcoef,   hyd,   h1,     h2,    h3,
+                     alpha, alpha_b, beta,  xs,     rho0,  diffusion};
   const size_t n = P->n, nfluid = g->nfluid;
   /* Fluid-fluid pairs: each once where the blocks allow it (the particle
    * earlier in the store takes the pair, so the fluid writes upwards only);
@@ -503,6 +238,18 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
   const int once = once_pays(BF, f->pairs),
             walls_once = once_pays(BW, f->pairs);
   double amax2 = 0, vmax2 = 0, visc_max = 0;
+  /* the passes in the precision's type (SINGLE is a constant: one branch
+   * is compiled per instantiation) */
+#define FLUID_PARTICLE(I, ONCE)                                                \
+  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, pos, r2max, tb, &pk, \
+                             KT, &io, &visc_max)                               \
+          : fluid_particle_d((I), (ONCE), !walls_once, g, pos, r2max, tb, &pk, \
+                             KT, &io, &visc_max))
+#define BOUNDARY_PARTICLE(B, BOTH, OWN, BODY)                                  \
+  (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, pos, r2max, tb, \
+                                &pk, KT, &io, acc, &visc_max)                  \
+          : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, pos, r2max, tb, \
+                                &pk, KT, &io, acc, &visc_max))
 
 #pragma omp parallel reduction(max : amax2, vmax2, visc_max)
   {
@@ -513,26 +260,24 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
       if (io.xsx && io.xsy && io.xsz)
         io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
     }
-    tile *tb = sd_malloc(sizeof *tb); /* one per thread */
+    /* one tile per thread, of the precision's type */
+    void *tb = sd_malloc(SINGLE ? sizeof(tile_f) : sizeof(tile_d));
     if (once)
       for (int c = 0; c < SD_BLOCK_COLOURS; c++) {
 #pragma omp for schedule(dynamic, 1)
         for (size_t q = BF->start[c]; q < BF->start[c + 1]; q++)
-          SD_FOR_BLOCK(g, BF, c, q, SD_GRID_FLUID, i, {
-            fluid_particle(i, 1, !walls_once, g, pos, r2max, tb, &pk, KT, &io,
-                           &visc_max);
-          });
+          SD_FOR_BLOCK(g, BF, c, q, SD_GRID_FLUID, i,
+                       { FLUID_PARTICLE(i, 1); });
       }
     else {
 #pragma omp for schedule(dynamic, 64)
       for (size_t i = 0; i < nfluid; i++)
-        fluid_particle(i, 0, !walls_once, g, pos, r2max, tb, &pk, KT, &io,
-                       &visc_max);
+        FLUID_PARTICLE(i, 0);
     }
     /* DBC: a boundary particle's density follows continuity over its
      * fluid neighbours only.  A body's particle also takes the mirror of
-     * each fluid neighbour's momentum term (NOTES.md sec. 6b): m_b a_b =
-     * -m_f a_f pair by pair, so the fluid's force on the body is sum m_b
+     * each fluid neighbour's momentum term (docs/method.md §6b, eq. (22)): m_b
+     * a_b = -m_f a_f pair by pair, so the fluid's force on the body is sum m_b
      * a_b (fsi.boundary_particles) and Newton's third law holds.  A dry
      * cell's boundary particles have no fluid neighbour. */
     if (walls_once)
@@ -541,9 +286,8 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
         for (size_t q = BW->start[c]; q < BW->start[c + 1]; q++)
           SD_FOR_BLOCK(g, BW, c, q, SD_GRID_OTHER, b, {
             if (wet[g->cell_of[b]])
-              boundary_particle(b, 1, kind[b] == SD_KIND_BODY || !walls_set,
-                                kind[b] == SD_KIND_BODY, g, pos, r2max, tb, &pk,
-                                KT, &io, acc, &visc_max);
+              BOUNDARY_PARTICLE(b, 1, kind[b] == SD_KIND_BODY || !walls_set,
+                                kind[b] == SD_KIND_BODY);
           });
       }
 #pragma omp for schedule(dynamic, 64)
@@ -552,8 +296,7 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
         io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
       const int body = kind[i] == SD_KIND_BODY, own = body || !walls_set;
       if (!walls_once && own && wet[g->cell_of[i]]) /* else done above */
-        boundary_particle(i, 0, own, body, g, pos, r2max, tb, &pk, KT, &io, acc,
-                          &visc_max);
+        BOUNDARY_PARTICLE(i, 0, own, body);
     }
     free(tb);
     /* the fluid's pair accelerations, complete after the passes above */
@@ -576,6 +319,8 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, loop_out *out) {
       }
     }
   }
+#undef FLUID_PARTICLE
+#undef BOUNDARY_PARTICLE
   out->amax2 = amax2;
   out->vmax2 = vmax2;
   out->visc_max = visc_max;
@@ -589,11 +334,32 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
   const double *restrict m = sd_f64(P, SD_MASS, 0);
   double *restrict prho2 = sd_f64(P, f->f_prho2, 0);
   double *restrict vol = sd_f64(P, f->f_vol, 0);
+  const int single = f->precision == PRECISION_SINGLE;
+  const size_t n = P->n;
+  if (single && (T_IN - T_VX) * n > f->mirror_cap) {
+    f->mirror_cap = (T_IN - T_VX) * (n + n / 4);
+    free(f->mirror);
+    f->mirror = sd_malloc(f->mirror_cap * sizeof *f->mirror);
+  }
+  float *restrict mir = f->mirror;
+  const double *restrict vx = sd_f64(P, SD_VEL, 0),
+                         *restrict vy = sd_f64(P, SD_VEL, 1),
+                         *restrict vz = sd_f64(P, SD_VEL, 2);
+  const double rho0 = sim->rho0;
 #pragma omp parallel for schedule(static)
-  for (size_t i = 0; i < P->n; i++) {
+  for (size_t i = 0; i < n; i++) {
     const double ir = 1.0 / rho[i];
     prho2[i] = p[i] * ir * ir;
     vol[i] = m[i] * ir;
+    if (single) { /* the tile's fields in its order (T_VX on) */
+      mir[i] = (float)vx[i];
+      mir[n + i] = (float)vy[i];
+      mir[2 * n + i] = (float)vz[i];
+      mir[3 * n + i] = (float)(rho[i] - rho0);
+      mir[4 * n + i] = (float)prho2[i];
+      mir[5 * n + i] = (float)m[i];
+      mir[6 * n + i] = (float)vol[i];
+    }
   }
   const size_t nc = sim->grid.ncells;
   if (nc > f->wet_cap) {
@@ -609,10 +375,15 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     f->sums = sd_malloc(f->sums_cap * sizeof *f->sums);
   }
   loop_out o;
-  if (f->k.type == SD_KERNEL_CUBIC)
-    forces_loop(sim, f, SD_KERNEL_CUBIC, &o);
+  const int cubic = f->k.type == SD_KERNEL_CUBIC;
+  if (cubic && single)
+    forces_loop(sim, f, SD_KERNEL_CUBIC, 1, &o);
+  else if (cubic)
+    forces_loop(sim, f, SD_KERNEL_CUBIC, 0, &o);
+  else if (single)
+    forces_loop(sim, f, SD_KERNEL_WENDLAND, 1, &o);
   else
-    forces_loop(sim, f, SD_KERNEL_WENDLAND, &o);
+    forces_loop(sim, f, SD_KERNEL_WENDLAND, 0, &o);
   const double h = sim->h;
   const double dt_f = o.amax2 > 0 ? sqrt(h / sqrt(o.amax2)) : INFINITY;
   const double cs = fmax(sim->c0, 10.0 * sqrt(o.vmax2)), vis = h * o.visc_max;
@@ -631,6 +402,7 @@ static void sph_forces_uninit(sd_sim *sim, void *priv) {
   free(f->wet);
   free(f->wet_tmp);
   free(f->sums);
+  free(f->mirror);
   sd_blocks_free(&f->blocks_fluid);
   sd_blocks_free(&f->blocks_walls);
 }

@@ -1,7 +1,7 @@
 /**
  * @file sph_shepard.c
  * @brief Stage sph.shepard: the Shepard density filter every N steps
- * (paper sec. 2; NOTES.md sec. 2),
+ * (paper sec. 2; docs/method.md §2),
  *   rho_i <- sum_j m_j W_ij / sum_j (m_j/rho_j) W_ij,
  * self term included, volumes from the densities before the filter, over
  * fluid and (by default, as recommended with DBC) boundary neighbours;

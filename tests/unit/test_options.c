@@ -145,6 +145,48 @@ static void set_overrides_by_dotted_path(void **state) {
   cJSON_Delete(root);
 }
 
+/* An element addressed by its stage or name: a stage given as a bare
+ * string becomes an object that takes the option; no match, two matches
+ * and replacing the element itself are refused. */
+static void set_addresses_elements_by_name(void **state) {
+  (void)state;
+  cJSON *root = cJSON_Parse(
+      "{\"pipeline\": {\"rates\": [\"gravity\", {\"stage\": \"sph.forces\", "
+      "\"alpha\": 0.1}, \"sph.eos\", \"x.y\", \"x.y\"]},"
+      "\"particles\": [{\"type\": \"tank\", \"name\": \"tank\"}]}");
+  sd_error e = {0};
+  assert_int_equal(
+      sd_case_set(root, "pipeline.rates[sph.forces].precision=single", &e),
+      SD_OK);
+  assert_int_equal(sd_case_set(root, "pipeline.rates[sph.eos].clamp=false", &e),
+                   SD_OK);
+  assert_int_equal(sd_case_set(root, "particles[tank].layers=2", &e), SD_OK);
+  cJSON *rates =
+      cJSON_GetObjectItem(cJSON_GetObjectItem(root, "pipeline"), "rates");
+  cJSON *f = cJSON_GetArrayItem(rates, 1), *eos = cJSON_GetArrayItem(rates, 2);
+  assert_string_equal(cJSON_GetObjectItem(f, "precision")->valuestring,
+                      "single");
+  assert_true(cJSON_GetObjectItem(f, "alpha")->valuedouble == 0.1);
+  assert_string_equal(cJSON_GetObjectItem(eos, "stage")->valuestring,
+                      "sph.eos");
+  assert_true(cJSON_IsFalse(cJSON_GetObjectItem(eos, "clamp")));
+  assert_int_equal(cJSON_GetArraySize(rates), 5);
+  cJSON *tank = cJSON_GetArrayItem(cJSON_GetObjectItem(root, "particles"), 0);
+  assert_true(cJSON_GetObjectItem(tank, "layers")->valuedouble == 2);
+  const char *bad[][2] = {
+      {"pipeline.rates[sph.shepard].every=2", "no element has that"},
+      {"pipeline.rates[x.y].a=1", "more than one element"},
+      {"pipeline.rates[gravity]=null", "takes a key below it"},
+  };
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    memset(&e, 0, sizeof e);
+    assert_int_equal(sd_case_set(root, bad[k][0], &e), SD_ERR_INPUT);
+    if (!strstr(e.msg, bad[k][1]))
+      fail_msg("for %s got \"%s\"", bad[k][0], e.msg);
+  }
+  cJSON_Delete(root);
+}
+
 /* Every option of every stage has help text and units (a table entry
  * without them would document nothing). */
 static void check_doc(const sd_stage *s, void *ctx) {
@@ -175,6 +217,7 @@ int main(void) {
       cmocka_unit_test(values_are_read),
       cmocka_unit_test(errors_name_path_and_value),
       cmocka_unit_test(set_overrides_by_dotted_path),
+      cmocka_unit_test(set_addresses_elements_by_name),
       cmocka_unit_test(every_stage_option_is_documented),
   };
   return cmocka_run_group_tests_name("options", tests, NULL, NULL);

@@ -1,6 +1,6 @@
 /**
  * @file test_sph.c
- * @brief The SPH building blocks against NOTES.md sec. 1, 2 and 8.1:
+ * @brief The SPH building blocks against docs/method.md §§1-2:
  * kernel normalisation (quadrature and lattice sums), first moment,
  * gradient against a finite difference, EOS round trip and clamp,
  * exact momentum conservation of the sph.forces pair terms, and the
@@ -40,7 +40,8 @@ static void kernels_integrate_to_one(void **state) {
     }
 }
 
-/* Lattice sums on a simple cubic lattice (NOTES.md sec. 1 table). */
+/* Lattice sums on a simple cubic lattice (kernels: docs/method.md §1; the
+ * expected sums computed for the project). */
 static void lattice_sums_match_notes(void **state) {
   (void)state;
   static const double hr[4] = {1.2, 1.3, 1.5, 1.732};
