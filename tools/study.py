@@ -126,7 +126,35 @@ def page(study, path, rows, costs):
             e = None if exact is None or x0 is None else abs(x0 - exact)
             r.append("-" if e is None or dist[v] is None else ("%.2g" % (dist[v] / e) if e > 0 else "-"))
         L.append("| " + " | ".join(r) + " |")
-    L += ["", "Cost of each run (wall seconds on %s threads, particle-steps):" % costs["threads"], "",
+    # what the table says, per variant: its largest change against the
+    # method's error, and the figures it moves beyond the spread
+    for v in vs:
+        if v in (ref, spread):
+            continue
+        by_err, beyond, unmeasured = [], [], []
+        for cname, label, vals, exact in rows:
+            x0, xv = vals.get(ref), vals.get(v)
+            if x0 is None or xv is None:
+                unmeasured.append("%s, %s" % (cname, label))
+                continue
+            d = abs(xv - x0)
+            if exact is not None and abs(x0 - exact) > 0:
+                by_err.append((d / abs(x0 - exact), "%s, %s" % (cname, label)))
+            s = vals.get(spread)
+            if spread and (s is None):
+                unmeasured.append("%s, %s (no spread run)" % (cname, label))
+            elif spread and d > abs(s - x0):
+                beyond.append("%s, %s (%.2g times)" % (cname, label, d / abs(s - x0) if s != x0 else float("inf")))
+        if by_err:
+            worst = max(by_err)
+            L += ["", "**%s**: at most %.2g of the method's own error (%s)." % (v, worst[0], worst[1])
+                  + (" Beyond the spread: %s." % "; ".join(beyond) if beyond else " Within the spread everywhere measured.")
+                  + (" Not measured: %s." % "; ".join(unmeasured) if unmeasured else "")]
+    if study.get("finding"):
+        L += ["", "**Finding.** " + study["finding"]]
+    L += ["", "Cost of each run (wall seconds on %s threads, particle-steps; the wall times are as the runs went, with"
+          " whatever else the machine ran: speed is compared only in `make bench`'s alternated runs):"
+          % costs["threads"], "",
           "| case | " + " | ".join(vs) + " |", "|---|" + "---|" * len(vs)]
     for cname, c in costs["rows"]:
         L.append("| %s | %s |" % (cname, " | ".join(
