@@ -31,19 +31,14 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from runs import summary  # noqa: E402  (a run's summary.json, {} when absent)
 ROOT = os.path.dirname(HERE)
 SD = os.environ.get("SPHDEM", os.path.join(ROOT, "build", "sphdem"))
 
 
 def slug(s):
     return re.sub(r"[^A-Za-z0-9.]+", "_", s).strip("_")
-
-
-def summary(d):
-    try:
-        return json.load(open(os.path.join(d, "summary.json")))
-    except (OSError, ValueError):
-        return None
 
 
 def run_case(case, variant, sets, d, threads):
