@@ -4,6 +4,7 @@
 #   make bench       benchmarks, figures into docs/benchmarks.md
 #   make demo        the default case, output in out/demo
 #   make validate    validation runs and ParaView checks, docs/validation.md
+#   make accuracy    the shipped cases against their benchmarks, docs/accuracy.md
 #   PORTABLE=1       no -march=native
 
 CC      ?= gcc
@@ -37,7 +38,7 @@ LIB_OBJ    := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(PLUGIN_SRC)) \
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 UNIT_BIN   := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
-.PHONY: all deps deps-validate test bench demo validate docs format tidy clean
+.PHONY: all deps deps-validate test bench demo validate docs accuracy format tidy clean
 all: $(BUILD)/sphdem
 
 $(BUILD)/obj/%.o: %.c $(wildcard core/*.h plugins/*/*.h)
@@ -103,6 +104,13 @@ validate: deps deps-validate
 
 docs: $(BUILD)/sphdem
 	$(BUILD)/sphdem plugins --markdown > docs/options.md
+	$(PY) tools/cases_table.py $(BUILD)/sphdem README.md
+
+# docs/accuracy.md from studies/accuracy.json: runs what the archive lacks
+# (hours for the canelas cases at dp 0.02 m); REPORT=1 runs nothing
+accuracy: deps
+	$(MAKE) $(BUILD)/sphdem
+	SPHDEM=$(BUILD)/sphdem $(PY) tools/accuracy.py studies/accuracy.json $(if $(REPORT),--report)
 
 format:
 	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tools/bench/*.c

@@ -278,7 +278,7 @@ PYEOF
 # at 0.02 m; a change of more than half that resolution effect (1.2 points)
 # is a regression. Nothing may cross the walls.
 run "fluid/dambreak2d run" "$SD" run cases/dambreak2d_koshizuka.json --set dp=0.04 --out "$TMP/db" --quiet
-run "fluid/dambreak2d front" sh -c "'$PY' tools/compare_front.py tests/data/koshizuka_oka_1996_front.csv 1 1 '$TMP/db.png' dp0.04='$TMP/db' > '$TMP/db.json'"
+run "fluid/dambreak2d front" sh -c "'$PY' tools/compare_front.py tests/data/dambreak-2d/koshizuka_oka_1996_front.csv 1 1 '$TMP/db.png' dp0.04='$TMP/db' > '$TMP/db.json'"
 run "fluid/dambreak2d criteria" "$PY" - "$TMP/db" <<'PYEOF'
 import json, sys
 r = json.load(open(sys.argv[1] + ".json"))
@@ -440,9 +440,9 @@ run "fsi/restart Verlet: bodies.csv equal" cmp "$TMP/fvr/bodies.csv" "$TMP/fvb/b
 # well inside the experiment's rise); without it nothing presses on its
 # bottom face and it stays down (measured 0.7 um; bound 1 mm).
 QT="--set dp=0.01 --set time.end=0.3 --set pipeline.output[3]=null"
-QS='pipeline.rates[5]="fsi.seepage"'
-run "fsi/seepage: resting block run" "$SD" run cases/qiu_floating.json --out "$TMP/qs" --quiet $QT --set "$QS"
-run "fsi/seepage: no film run" "$SD" run cases/qiu_floating.json --out "$TMP/qn" --quiet $QT
+QS='pipeline.rates[5]=null' # the shipped case has fsi.seepage there: removed, no film
+run "fsi/seepage: resting block run" "$SD" run cases/qiu_floating.json --out "$TMP/qs" --quiet $QT
+run "fsi/seepage: no film run" "$SD" run cases/qiu_floating.json --out "$TMP/qn" --quiet $QT --set "$QS"
 run "fsi/seepage: the film lifts the block off the floor" "$PY" - "$TMP/qs" "$TMP/qn" <<'PYEOF'
 import csv, sys
 def rise(d):

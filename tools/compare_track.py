@@ -32,6 +32,7 @@ ap.add_argument("shift", nargs="?", type=float, default=0.0)
 ap.add_argument("--lag", type=float, default=None)
 ap.add_argument("--since", type=float, default=None)
 ap.add_argument("--until", type=float, default=None)
+ap.add_argument("--png", help="also draw the run's track and the data into this file")
 ap.add_argument("--digits", type=int, default=4, help="decimals of the RMS printed (studies compare runs closer than 1e-4 m)")
 a = ap.parse_args()
 F = "%%.%df" % a.digits
@@ -66,6 +67,19 @@ def span(n):
     return "" if n == len(d) else " (over %d of %d points)" % (n, len(d))
 
 
+if a.png:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(figsize=(5, 3.6), dpi=80)
+    ax.plot([p[0] for p in d], [p[1] for p in d], "ko", mfc="none", ms=4, label="experiment")
+    ax.plot(t, x, "-", label="run")
+    ax.set_xlabel("t (s)")
+    ax.set_ylabel("%s of the centre (m)%s" % (a.axis, " - %g" % a.shift if a.shift else ""))
+    ax.grid(alpha=0.3)
+    ax.legend(fontsize=8)
+    fig.tight_layout()
+    fig.savefig(a.png)
 r0, n0 = rms(0.0)
 if r0 is None:
     print("no overlap")

@@ -15,7 +15,7 @@ import math
 import os
 import subprocess
 
-MATERIALS = {  # E, nu, density (shared/data/README.md, test 3)
+MATERIALS = {  # E, nu, density (tests/data/README.md, test 3)
     "al_oxide": (3.8e11, 0.23, 4000.0),
     "cast_iron": (1.0e11, 0.25, 7000.0),
 }

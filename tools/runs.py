@@ -17,6 +17,28 @@ import numpy as np
 HERE = os.path.dirname(os.path.abspath(__file__))
 
 
+# The validation pages' runs were made with the cases as they were when each
+# study ran; where a shipped case has since taken the studies' findings, its
+# earlier version is kept in BASE (byte for byte, so the hashes their
+# archived runs keep still match) and the pages run and read that one.
+BASE = os.path.join(os.path.dirname(HERE), "studies", "base")
+
+
+def page_case(name):
+    """The case file the validation pages run for case NAME: its frozen
+    version in studies/base/ where there is one, else cases/NAME.json
+    (paths relative to the repository, as the pages print them)."""
+    return "studies/base/%s.json" % name if os.path.exists(os.path.join(BASE, name + ".json")) \
+        else "cases/%s.json" % name
+
+
+def base_of(path):
+    """A case path as a page's run recorded it (cases/NAME.json), mapped to
+    the file that now holds that case's bytes (page_case)."""
+    m = re.fullmatch(r"cases/([A-Za-z0-9_]+)\.json", path)
+    return page_case(m.group(1)) if m else path
+
+
 ARCHIVED = ("summary.json", "bodies.csv", "probes.csv", "log.txt")  # what a page reads of a run
 
 
@@ -43,7 +65,7 @@ class Runs:
         partial_ok, REUSE goes on from the checkpoint of a run not yet done
         (a run of hours spread over several calls), and REUSE=only shows it
         as it stands. Returns the folder to read the run from."""
-        case_file = "cases/%s.json" % case
+        case_file = page_case(case)
         out = os.path.join(self.out, name)
         summ = os.path.join(out, "summary.json")
         ck = os.path.join(out, "checkpoint.h5")
@@ -113,7 +135,7 @@ def archive_run(out, dst, case_file):
 def archived_case_changed(d):
     """For an archived run: True if the case file it names (summary.json's
     "case") has changed since it ran, False if not, None if unknown."""
-    same = kept_hash_matches(d, summary(d).get("case", ""))
+    same = kept_hash_matches(d, base_of(summary(d).get("case", "")))
     return None if same is None else not same
 
 
@@ -430,6 +452,9 @@ if __name__ == "__main__":
         n, _ = outside_once(*sys.argv[2:5], archive=sys.argv[5] if len(sys.argv) == 6 else None)
         print("-" if n is None else n)
         sys.exit(0)
+    if cmd == "case" and len(sys.argv) == 3:  # runs.py case NAME: the file the pages run (page_case)
+        print(page_case(sys.argv[2]))
+        sys.exit(0)
     if cmd == "find" and len(sys.argv) == 5:
         kept = from_archive(os.path.join(sys.argv[2], sys.argv[3]), sys.argv[4])
         if kept:
@@ -446,6 +471,6 @@ if __name__ == "__main__":
             bad = 1
             continue
         dst = archived_copy(sys.argv[2], d)
-        archive_run(d, dst, summary(d)["case"])
+        archive_run(d, dst, base_of(summary(d)["case"]))
         print("archived %s -> %s" % (d, dst))
     sys.exit(bad)

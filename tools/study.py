@@ -159,10 +159,12 @@ def page(study, path, rows, costs):
     return "\n".join(L)
 
 
-def main():
+def command_line(valued, usage):
+    """The one file argument, {option: value} of the options in VALUED, and
+    whether --report was given; exits with USAGE on anything else."""
     args = sys.argv[1:]
     opt = {}
-    for k in ("--threads", "--out", "--only", "--page"):
+    for k in valued:
         if k in args:
             i = args.index(k)
             opt[k] = args[i + 1]
@@ -171,7 +173,13 @@ def main():
     if report:
         args.remove("--report")
     if len(args) != 1:
-        sys.exit(__doc__)
+        sys.exit(usage)
+    return args[0], opt, report
+
+
+def main():
+    path, opt, report = command_line(("--threads", "--out", "--only", "--page"), __doc__)
+    args = [path]
     study = json.load(open(args[0]))
     top = os.path.join(opt.get("--out", os.path.join(ROOT, "out", "studies")), study["name"])
     threads = int(opt.get("--threads", os.cpu_count() or 1))

@@ -25,7 +25,7 @@ BUILD=${BUILD:-build}
 PY=${PY:-/usr/bin/python3}
 SD=$BUILD/sphdem
 XC=../shared/tools/xdmf-check/check_xdmf.py
-DATA=../shared/data
+DATA=tests/data  # the validation data, with their sources: tests/data/README.md
 OUT=out/validate
 REUSE=${REUSE:-0}
 mkdir -p "$OUT" docs/img
@@ -162,7 +162,7 @@ echo "== Martin & Moyce" >&2
   echo "### 2D dam break, Martin & Moyce 1952 set-up (dambreak2d_marrone.json)"
   echo
   echo "Column H = 0.6 m, W = 1.2 m; front as Z = x/W against T = t sqrt(g/H), the normalisation"
-  echo "of shared/data/README.md. RMS of the relative front error over the data points before the"
+  echo "of tests/data/README.md. RMS of the relative front error over the data points before the"
   echo "run's end."
   echo
   echo "| dp (m) | RMS relative error | wall s |"
@@ -288,6 +288,10 @@ fi
   echo
   echo "Put together by \`make validate\` from the fragments in docs/validation/ (each regenerated"
   echo "by its section: \`SECTIONS=dem make validate\` reruns only the DEM part). Do not edit by hand."
+  echo
+  echo "These are the studies: they ran each case as it was then, and where a case has since taken"
+  echo "their findings its earlier version is kept in studies/base/ and runs here (\"as the case\" and"
+  echo "\"as shipped\" below mean that version). The cases as shipped now: docs/accuracy.md."
   echo
   echo "## Targets at a glance"
   echo

@@ -34,6 +34,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
+from runs import page_case  # noqa: E402
 from runs import C_DAM, CANELAS_LAG_D, CANELAS_RMS_TARGET, COUPLINGS, CUBE_FACE_X, HERE, REMOVAL_REASONS, Runs, \
     added_mass, body_track, canelas1_track, checkpoint_state, fall_at, front, front_track, guard_reports, in_walls, qiu_data, qiu_track, \
     ritter, snapshot, snapshot_times, start_gap, status, summary  # noqa: E402
@@ -76,7 +77,7 @@ CUBE_DATA = [(float(r["t_s"]), float(r["x_m"]))
              for r in csv.DictReader(open(os.path.join(DATA, "canelas-single-cube", "cube_x.csv")))]
 DATA_END = max(t for t, _ in CUBE_DATA)
 CUBE_L, CUBE_M = 0.15, 800 * 0.15 ** 3  # m, kg (canelas1.json)
-H_OVER_DP_3D = json.load(open("cases/canelas1.json"))["physics"]["h_over_dp"]
+H_OVER_DP_3D = json.load(open(page_case("canelas1")))["physics"]["h_over_dp"]
 CANELAS_SETTINGS = {
     "case": ("as the case (unclamped, alpha 0.1)", []),
     "clamp": ("the paper's clamp, alpha 0.1", CANELAS_CHOSEN[:1]),
@@ -926,7 +927,7 @@ if floor_runs:
 # The Qiu block starts on the floor under 52 mm of water: lifted off by the film or not at all.
 QIU_SEEP = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":0.5}"]
 QIU_SEEP_H = ["pipeline.rates[5]={\"stage\":\"fsi.seepage\",\"rim_offset\":%r}" % (
-    json.load(open("cases/qiu_floating.json"))["physics"]["h_over_dp"])]
+    json.load(open(page_case("qiu_floating")))["physics"]["h_over_dp"])]
 w("### Water under a resting body: the Qiu floating block with fsi.seepage")
 w()
 w("qiu_floating.json (mDBC body particles, Wendland) as shipped and with `%s` (rim at h), or" % QIU_SEEP_H[0])
@@ -971,7 +972,7 @@ if qiu_tracks:
 
 # The Qiu sinking cube at three dp: how its error goes with the number of
 # body particles across it, and how fast it starts falling.
-SINK = json.load(open("cases/qiu_sinking.json"))
+SINK = json.load(open(page_case("qiu_sinking")))
 SINK_RHO = SINK["materials"][SINK["bodies"][0]["material"]]["density"] / SINK["physics"]["rho0"]
 SINK_L = SINK["bodies"][0]["size"][0]
 SINK_T = 0.078  # s: the data's third point, early in the fall
@@ -1235,7 +1236,7 @@ else:
     w("| not run | | | | | | | | |")
 w()
 
-BOX_X0 = json.load(open("cases/spheric2.json"))["particles"][1]["min"][0]  # the box's face towards the back wall
+BOX_X0 = json.load(open(page_case("spheric2")))["particles"][1]["min"][0]  # the box's face towards the back wall
 BORE_H = 0.28  # m: H2 above it after t = 1 s is the bore reflected from the back wall (the data stay under 0.25 m over 0.6-1.5 s)
 wl_exp = np.loadtxt(os.path.join(DATA, "spheric-test2", "water_level.tsv"), comments="#")
 
@@ -1384,7 +1385,7 @@ else:
 # smallest x; the column runs towards x = 0) against the experiment's gauges
 # wetting, at three dp, in short runs that end after the first impact.
 ARRIVAL_DPS = SEL["CHOICE_ARRIVAL_DPS"].split()
-SPHERIC_CASE = json.load(open("cases/spheric2.json"))
+SPHERIC_CASE = json.load(open(page_case("spheric2")))
 SPHERIC_CASE_OUTPUT = SPHERIC_CASE["pipeline"]["output"]
 ARRIVAL_END = 0.5  # s: past the first P1 impact (0.42 s in the experiment)
 SPHERIC_GAUGES = {o["name"]: o for o in SPHERIC_CASE_OUTPUT if isinstance(o, dict) and o.get("stage") == "probe.gauge"}

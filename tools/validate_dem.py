@@ -69,7 +69,7 @@ group("Chung & Ooi T1, T2 (Hertz impacts)", "overlap, force, contact time within
 w("### Chung & Ooi (2011) tests 1 and 2: normal impact against Hertz")
 w()
 w("Target: max overlap, max force and contact time within 1 % of the Hertz values")
-w("(shared/data/README.md). Single-sphere clumps, sub-step t_H/2000.")
+w("(tests/data/README.md). Single-sphere clumps, sub-step t_H/2000.")
 w()
 w("| test | material | max overlap (um) | Hertz | max force (kN) | Hertz | contact (us) | Hertz | within 1 % |")
 w("|---|---|---|---|---|---|---|---|---|")

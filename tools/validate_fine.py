@@ -35,6 +35,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from convergence import line_reaches, power_limit  # noqa: E402
 from fragment import Fragment, label_axes, subplots  # noqa: E402
+from runs import page_case  # noqa: E402
 from runs import CANELAS_LAG_D, CANELAS_RMS_TARGET, OPEN_STREAM, REMOVAL_REASONS, SIDE_MARGIN, Runs, body_track, canelas1_creep, \
     canelas1_track, CANELAS_GATE, checkpoint_state, guard_reports, in_walls, lifted, open_stream, status, summary, \
     tipped  # noqa: E402
@@ -103,7 +104,7 @@ FORCE_WINDOW = 0.1  # s: the balance is read over windows this long
 # whether these runs repeat them is the first check of this page.
 CHOICES_RMS = {"0.04": 0.1066, "0.03": 0.0811, "0.02": 0.0684}
 
-CASE = json.load(open("cases/canelas1.json"))
+CASE = json.load(open(page_case("canelas1")))
 BODY = CASE["bodies"][0]
 MAT = CASE["materials"][BODY["material"]]
 SIDE = BODY["size"][0]

@@ -14,19 +14,20 @@ run() {
   shift 2
   name="${c}_dp$dp${TAG:-}"
   dir="$OUT/$name"
-  if [ "$REUSE" = 1 ] && [ "$dir/summary.json" -nt "cases/$c.json" ] &&
+  cf=$($PY tools/runs.py case "$c") # the case as the page validated it (studies/base/)
+  if [ "$REUSE" = 1 ] && [ "$dir/summary.json" -nt "$cf" ] &&
     grep -qE '"status":[[:space:]]*"(done|interrupted)"' "$dir/summary.json" 2>/dev/null; then
     echo "$dir"
     return
   fi
   if [ "$REUSE" = 1 ] && [ -n "${KEEP:-}" ] && [ ! -f "$dir/summary.json" ] &&
-    $PY tools/runs.py find "$FLUID_ARCHIVE" "$name" "cases/$c.json" >/dev/null; then
+    $PY tools/runs.py find "$FLUID_ARCHIVE" "$name" "$cf" >/dev/null; then
     echo "  $name: archived run in $FLUID_ARCHIVE/$name" >&2
     echo "$FLUID_ARCHIVE/$name"
     return
   fi
-  echo "  $SD run cases/$c.json --set dp=$dp $* --out $dir --quiet" >&2
-  "$SD" run "cases/$c.json" --set "dp=$dp" "$@" --out "$dir" --quiet >&2 || true
+  echo "  $SD run $cf --set dp=$dp $* --out $dir --quiet" >&2
+  "$SD" run "$cf" --set "dp=$dp" "$@" --out "$dir" --quiet >&2 || true
   # runs.py archive keeps only a finished run (it says why it refuses another)
   if [ -n "${KEEP:-}" ]; then $PY tools/runs.py archive "$FLUID_ARCHIVE" "$dir" >&2 || true; fi
   echo "$dir"

@@ -27,6 +27,7 @@ import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fragment import Fragment, label_axes, subplots  # noqa: E402
+from runs import page_case  # noqa: E402
 from runs import Runs, added_mass, body_track, face_gaps, fall_at, qiu_data, qiu_track, start_gap, status, summary  # noqa: E402
 
 SD, OUT, DATA, FRAG, IMG = sys.argv[1:6]
@@ -46,7 +47,7 @@ doc = Fragment()
 w = doc.w
 runs = Runs(SD, OUT, doc, archive=ARCHIVE)
 
-CASE = json.load(open("cases/qiu_sinking.json"))
+CASE = json.load(open(page_case("qiu_sinking")))
 BODY = CASE["bodies"][0]
 POS = BODY["position"]
 SIDE = BODY["size"][0]

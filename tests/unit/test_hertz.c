@@ -1,7 +1,7 @@
 /**
  * @file test_hertz.c
  * @brief The Hertz-Mindlin contact model (plugins/dem/hertz_mindlin.h)
- * against Chung & Ooi (2011) tests 1-3 (values in shared/data/README.md):
+ * against Chung & Ooi (2011) tests 1-3 (values in tests/data/README.md):
  * a normal impact integrated with RK4 at t_H/4000 must give the Hertz
  * maximum overlap, maximum force and contact time within 1%, and return
  * the restitution put in within 1% at any impact speed; the Coulomb cap

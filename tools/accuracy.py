@@ -1,0 +1,224 @@
+#!/usr/bin/python3
+"""accuracy.py SPEC.json [--report] [--only TEXT] [--threads N]: the
+accuracy page (docs/accuracy.md): every benchmark of the shipped cases,
+run as shipped, its figures at each dp against their target, the peer's
+on the same metric where it was run, and the cost.
+
+SPEC (studies/accuracy.json) lists the benchmarks: the case (cases/NAME.json,
+as shipped), the dps, --set overrides that only cut a run short or add
+outputs (never physics), the metric command and its figures, the target,
+the peer's runs and a plot command.
+
+A run is looked for, in this order, in the archive (SPEC's "archive",
+committed: ARCHIVE/CASE_dpDP), in the folder a benchmark's "from" names
+(another page's archive) and in out/accuracy/CASE_dpDP; it counts only
+while the hash it kept is the shipped case file's, or that of the
+case's earlier version in studies/base/ where the two differ in their
+description alone. A run missing is made (unless --report) and its small
+outputs archived with the figures its metric gave (figures.json: the
+metrics that read snapshots, which the archive does not keep, are read
+from there). --only runs the benchmarks whose name holds TEXT (the page
+still shows them all); --report runs nothing.
+"""
+import json
+import os
+import subprocess
+import sys
+import time
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, HERE)
+from runs import archive_run, file_hash, page_case, summary  # noqa: E402
+from study import command_line, figures, run_case, slug  # noqa: E402
+
+ROOT = os.path.dirname(HERE)
+
+
+def physics(path):
+    """A case file's JSON less its description: what a run depends on."""
+    j = json.load(open(os.path.join(ROOT, path)))
+    j.pop("description", None)
+    return j
+
+
+def same_case(d, case):
+    """Whether run folder d was made with case NAME as shipped (see above)."""
+    try:
+        kept = open(os.path.join(d, "case.sha256")).read().strip()
+    except OSError:
+        return False
+    shipped, base = "cases/%s.json" % case, page_case(case)
+    if kept == file_hash(os.path.join(ROOT, shipped)):
+        return True
+    return base != shipped and kept == file_hash(os.path.join(ROOT, base)) and physics(base) == physics(shipped)
+
+
+def done(d):
+    return summary(d).get("status") == "done"
+
+
+def find_run(spec, b, dp, report, threads):
+    """The folder holding benchmark b's run at dp, or None."""
+    name = "%s_dp%s" % (b["case"], dp)
+    arch = os.path.join(ROOT, spec["archive"], name)
+    cands = [arch] + ([os.path.join(ROOT, b["from"].format(dp=dp))] if b.get("from") else [])
+    for d in cands:
+        if done(d) and same_case(d, b["case"]):
+            return d
+    out = os.path.join(ROOT, spec["out"], name)
+    if not done(out) and not report:
+        case = {"name": b["name"], "case": "cases/%s.json" % b["case"], "set": ["dp=%s" % dp] + b.get("set", [])}
+        run_case(case, "as shipped", [], out, threads)
+    if done(out):
+        archive_run(out, arch, os.path.join(ROOT, "cases/%s.json" % b["case"]))
+        return out
+    return None
+
+
+def metric(b, d, arch):
+    """Benchmark b's figures for the run in d, cached in arch/figures.json."""
+    key = json.dumps(b["metric"])
+    cache_f = os.path.join(arch, "figures.json") if arch else None
+    cache = json.load(open(cache_f)) if cache_f and os.path.exists(cache_f) else {}
+    if key in cache:
+        return cache[key]
+    f = figures({"case": "cases/%s.json" % b["case"], "metric": b["metric"], "keys": b["figures"]}, d)
+    if cache_f and f and all(v is not None for v in f.values()):
+        cache[key] = f
+        json.dump(cache, open(cache_f, "w"), indent=1)
+    return f
+
+
+def show(b, k, v):
+    if v is None:
+        return "-"
+    spec = b["figures"][k]
+    return spec.get("fmt", "%.4g") % (v * spec.get("scale", 1))
+
+
+def verdict(b, figs):
+    """Each target of b: (text, True/False/None when its run is missing)."""
+    out = []
+    for t in b.get("targets", []):
+        v = figs.get(t["dp"], {}).get(t["key"])
+        if v is None:
+            out.append((t["text"], None))
+            continue
+        ok = True
+        if "max" in t:
+            ok = ok and v <= t["max"]
+        if "min" in t:
+            ok = ok and v >= t["min"]
+        if "abs_max" in t:
+            ok = ok and abs(v) <= t["abs_max"]
+        out.append((t["text"], ok))
+    return out
+
+
+def cost(s):
+    n = s.get("n_fluid", 0) + s.get("n_boundary", 0)
+    return "%.3g particle-steps, %.0f s on %s threads" % (
+        s.get("steps", 0) * n, s.get("wall_s_total", s.get("wall_s", 0)), s.get("threads", "?"))
+
+
+def cpu():
+    try:
+        for line in open("/proc/cpuinfo"):
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return "unknown CPU"
+
+
+def plot(b, runs, png):
+    if not b.get("plot") or not runs:
+        return False
+    finest = runs[-1][1]
+    cmd = []
+    for c in b["plot"]:
+        if c == "{runs}":
+            cmd += ["dp%s=%s" % (dp, d) for dp, d in runs]
+        else:
+            cmd.append(c.replace("{png}", png).replace("{finest}", finest).replace("{dp}", runs[-1][0]))
+    r = subprocess.run([sys.executable, os.path.join(ROOT, cmd[0])] + cmd[1:], cwd=ROOT, capture_output=True, text=True)
+    if r.returncode:
+        print("accuracy: %s: plot failed: %s" % (b["name"], r.stderr.strip()[-300:]), file=sys.stderr)
+    return r.returncode == 0
+
+
+def main():
+    spec_path, opt, report = command_line(("--threads", "--only"), __doc__)
+    spec = json.load(open(spec_path))
+    threads = int(opt.get("--threads", os.cpu_count() or 1))
+    commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
+                            text=True).stdout.strip() or "unknown"
+    L = ["# Accuracy: what the shipped cases get, and at what cost", "",
+         "Generated by `python3 tools/accuracy.py %s` on %s, commit %s, %s (do not edit by hand;"
+         % (os.path.relpath(spec_path, ROOT), time.strftime("%Y-%m-%d", time.gmtime()), commit, cpu()),
+         "the benchmarks, their metrics and targets are data in that file).", "", spec["intro"], "",
+         "| benchmark | case | metric | at each dp (m) | target | met | the peer, same metric | cost at the finest dp |",
+         "|---|---|---|---|---|---|---|---|"]
+    sections = []
+    for b in spec["benchmarks"]:
+        skip = report or (opt.get("--only") is not None and opt["--only"] not in b["name"])
+        runs, figs, sums = [], {}, {}
+        for dp in b["dps"]:
+            d = find_run(spec, b, dp, skip, threads)
+            if d:
+                arch = os.path.join(ROOT, spec["archive"], "%s_dp%s" % (b["case"], dp))
+                runs.append((dp, d))
+                figs[dp] = metric(b, d, arch if os.path.isdir(arch) else None)
+                sums[dp] = summary(d)
+        peer = {}
+        for dp, d in b.get("peer", {}).get("runs", {}).items():
+            peer[dp] = figures({"case": "", "metric": b["metric"], "keys": b["figures"]}, os.path.join(ROOT, d))
+        k0 = b["headline"]
+        at = "; ".join("%s: %s" % (dp, show(b, k0, figs[dp].get(k0)) if dp in figs else "not run") for dp in b["dps"])
+        v = verdict(b, figs)
+        met = ", ".join("?" if ok is None else ("yes" if ok else "**no**") for _, ok in v) or "stated"
+        tgt = "; ".join(t for t, _ in v) or "none set"
+        pr = "; ".join("%s at dp %s: %s" % (b["peer"]["name"], dp, show(b, k0, f.get(k0))) for dp, f in peer.items()) or "-"
+        L.append("| %s | %s | %s | %s | %s | %s | %s | %s |" % (
+            b["name"], b["case"], b["figures"][k0]["label"], at, tgt, met, pr,
+            cost(sums[runs[-1][0]]) if runs else "-"))
+        S = ["## %s (cases/%s.json)" % (b["name"], b["case"]), "", b["about"], ""]
+        keys = list(b["figures"])
+        S += ["| dp (m) | " + " | ".join(b["figures"][k]["label"] for k in keys) + " | cost |",
+              "|---|" + "---|" * (len(keys) + 1)]
+        for dp in b["dps"]:
+            if dp in figs:
+                S.append("| %s | %s | %s |" % (dp, " | ".join(show(b, k, figs[dp].get(k)) for k in keys), cost(sums[dp])))
+            else:
+                S.append("| %s | not run |%s" % (dp, " |" * len(keys)))
+        for dp, f in peer.items():
+            S.append("| %s, %s | %s | %s |" % (dp, b["peer"]["name"], " | ".join(show(b, k, f.get(k)) for k in keys),
+                                              cost(summary(os.path.join(ROOT, b["peer"]["runs"][dp])))))
+        S.append("")
+        for t, ok in v:
+            S.append("- Target: %s: %s." % (t, "not run" if ok is None else ("met" if ok else "**not met**")))
+        if b.get("finding"):
+            S += ["", b["finding"]]
+        png = "img/accuracy_%s.png" % slug(b["case"])
+        if plot(b, runs, os.path.join(ROOT, "docs", png)):
+            S += ["", "![%s](%s)" % (b["name"], png)]
+        S += ["", "Runs: " + ", ".join("`%s`" % os.path.relpath(d, ROOT) for _, d in runs) + " (command: "
+              "`build/sphdem run cases/%s.json --set dp=DP%s`)." % (
+                  b["case"], "".join(" --set '%s'" % s for s in b.get("set", []))), ""]
+        sections += S
+    for extra in spec.get("tables", []):  # benchmarks with no dp, as their own pages state them
+        sections += ["## %s" % extra["title"], "", extra["about"], "", "| benchmark | target | figure | met |",
+                     "|---|---|---|---|"]
+        for line in open(os.path.join(ROOT, extra["tsv"])):
+            f = line.rstrip("\n").split("\t")
+            if len(f) == 4:
+                sections.append("| %s | %s | %s | %s |" % tuple(f))
+        sections.append("")
+    L += [""] + spec.get("outro", []) + [""] + sections
+    dest = os.path.join(ROOT, spec["page"])
+    open(dest, "w").write("\n".join(L))
+    print("wrote " + dest)
+
+
+if __name__ == "__main__":
+    main()
