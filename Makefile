@@ -5,6 +5,7 @@
 #   make demo        the default case, output in out/demo
 #   make validate    validation runs and ParaView checks, docs/validation.md
 #   make accuracy    the shipped cases against their benchmarks, docs/accuracy.md
+#   make report      speed against error, docs/speed-vs-error.md (QUICK=1: minutes)
 #   PORTABLE=1       no -march=native
 
 CC      ?= gcc
@@ -38,7 +39,7 @@ LIB_OBJ    := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(PLUGIN_SRC)) \
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 UNIT_BIN   := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
-.PHONY: all deps deps-validate test bench demo validate docs accuracy format tidy clean
+.PHONY: all deps deps-validate test bench demo validate docs accuracy report format tidy clean
 all: $(BUILD)/sphdem
 
 $(BUILD)/obj/%.o: %.c $(wildcard core/*.h plugins/*/*.h)
@@ -105,6 +106,12 @@ validate: deps deps-validate
 docs: $(BUILD)/sphdem
 	$(BUILD)/sphdem plugins --markdown > docs/options.md
 	$(PY) tools/cases_table.py $(BUILD)/sphdem README.md
+
+# docs/speed-vs-error.md from studies/report.json: archived runs, and the
+# runs it makes itself (QUICK=1: only those under 1e8 particle-steps)
+report: deps
+	$(MAKE) $(BUILD)/sphdem
+	SPHDEM=$(BUILD)/sphdem $(PY) tools/report.py studies/report.json $(if $(QUICK),--quick)
 
 # docs/accuracy.md from studies/accuracy.json: runs what the archive lacks
 # (hours for the canelas cases at dp 0.02 m); REPORT=1 runs nothing

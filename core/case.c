@@ -205,9 +205,23 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
                         assignment);
   char key[512];
   snprintf(key, sizeof key, "%.*s", (int)(eq - assignment), assignment);
-  cJSON *value = cJSON_Parse(eq + 1);
-  if (!value)
+  /* The value is JSON, whole (a number with anything after it, "0.04x",
+   * "1e", is refused rather than read as its start), else a bare string
+   * ("cubic"); one that starts as a number must be quoted to be a string. */
+  const char *vend = NULL;
+  cJSON *value = cJSON_ParseWithOpts(eq + 1, &vend, 1);
+  if (!value) {
+    char *nend;
+    (void)strtod(eq + 1, &nend);
+    if (nend != eq + 1 || strchr("[{\"", eq[1]))
+      return sd_error_set(
+          err, SD_ERR_INPUT,
+          "--set %s: \"%s\" is not a whole value (a number, true/false, null, "
+          "[...], {...} or a string; quote a string that starts like a "
+          "number: '%.*s=\"%s\"')",
+          assignment, eq + 1, (int)(eq - assignment), assignment, eq + 1);
     value = cJSON_CreateString(eq + 1);
+  }
   /* Split "a.b[2].c" into tokens a, b, [2], c. */
   cJSON *node = root;
   char *s = key;
@@ -239,15 +253,22 @@ int sd_case_set(cJSON *root, const char *assignment, sd_error *err) {
         !isdigit((unsigned char)tok[0])) { /* [NAME]: the element named so */
       int count;
       cJSON *e = element_named(node, tok, &count);
-      if (!e || last) {
+      if (!e) {
         cJSON_Delete(value);
         return sd_error_set(
             err, SD_ERR_INPUT, "--set %s: %s[%s]: %s", assignment,
             *done ? done : "(top level)", tok,
             count > 1 ? "more than one element has that name: use its index"
-            : e       ? "an element by name takes a key below it (use the "
-                        "index to replace or remove it)"
                       : "no element has that stage or name");
+      }
+      if (last) { /* the element itself: null removes it, a value replaces it */
+        if (cJSON_IsNull(value)) {
+          cJSON_Delete(value);
+          cJSON_Delete(cJSON_DetachItemViaPointer(node, e));
+        } else {
+          cJSON_ReplaceItemViaPointer(node, e, value);
+        }
+        return SD_OK;
       }
       if (cJSON_IsString(e)) { /* a stage named alone: give it its options */
         cJSON *o = cJSON_CreateObject();

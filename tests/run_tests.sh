@@ -474,6 +474,12 @@ run "tools/convergence fits" "$PY" tests/check_convergence.py
 # finished runs (runs nothing: no "study:" line) and writes the same page.
 run "tools/study runs and writes its page" sh -c "SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>/dev/null >/dev/null && grep -q '^| fsi momentum | body.s velocity change (m/s) | 0\.00[0-9]* | 0\.00[0-9]* | 0\.00[0-9]* | [0-9.e-]* | [0-9.e-]* |' '$TMP/study/tiny.md'"
 run "tools/study reuses finished runs" sh -c "cp '$TMP/study/tiny.md' '$TMP/study/first.md' && SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>'$TMP/study/err' >/dev/null && ! grep -q '^study:' '$TMP/study/err' && cmp '$TMP/study/first.md' '$TMP/study/tiny.md'"
+# The accuracy page, speed against error and their metrics (tests/check_pages.py):
+# made-up answers, then short real runs made, archived and read back.
+mkdir -p "$TMP/pages"
+run "tools/accuracy, report and their metrics" "$PY" tests/check_pages.py "$SD" "$TMP/pages"
+# The README's table of shipped cases, written between its markers from sphdem check.
+run "tools/cases_table writes the shipped cases" sh -c "cp README.md '$TMP/README.md' && '$PY' tools/cases_table.py '$SD' '$TMP/README.md' >/dev/null && grep -q '^| .canelas1. | .* | 3 | 0.02 | 242,324 | ' '$TMP/README.md' && [ \$(grep -c '^| .dem/' '$TMP/README.md') -eq 7 ]"
 
 echo
 echo "$pass passed, $failn failed"

@@ -135,6 +135,7 @@ def plot(b, runs, png):
     if not b.get("plot") or not runs:
         return False
     finest = runs[-1][1]
+    os.makedirs(os.path.dirname(png), exist_ok=True)
     cmd = []
     for c in b["plot"]:
         if c == "{runs}":
@@ -148,7 +149,8 @@ def plot(b, runs, png):
 
 
 def main():
-    spec_path, opt, report = command_line(("--threads", "--only"), __doc__)
+    spec_path, opt, flags = command_line(("--threads", "--only"), __doc__)
+    report = "--report" in flags
     spec = json.load(open(spec_path))
     threads = int(opt.get("--threads", os.cpu_count() or 1))
     commit = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, capture_output=True,
@@ -162,12 +164,13 @@ def main():
     sections = []
     for b in spec["benchmarks"]:
         skip = report or (opt.get("--only") is not None and opt["--only"] not in b["name"])
-        runs, figs, sums = [], {}, {}
+        runs, figs, sums, shown = [], {}, {}, []
         for dp in b["dps"]:
             d = find_run(spec, b, dp, skip, threads)
             if d:
                 arch = os.path.join(ROOT, spec["archive"], "%s_dp%s" % (b["case"], dp))
                 runs.append((dp, d))
+                shown.append(arch if os.path.isdir(arch) else d)
                 figs[dp] = metric(b, d, arch if os.path.isdir(arch) else None)
                 sums[dp] = summary(d)
         peer = {}
@@ -200,9 +203,9 @@ def main():
         if b.get("finding"):
             S += ["", b["finding"]]
         png = "img/accuracy_%s.png" % slug(b["case"])
-        if plot(b, runs, os.path.join(ROOT, "docs", png)):
+        if plot(b, runs, os.path.join(os.path.dirname(os.path.join(ROOT, spec["page"])), png)):
             S += ["", "![%s](%s)" % (b["name"], png)]
-        S += ["", "Runs: " + ", ".join("`%s`" % os.path.relpath(d, ROOT) for _, d in runs) + " (command: "
+        S += ["", "Runs: " + ", ".join("`%s`" % os.path.relpath(d, ROOT) for d in shown) + " (command: "
               "`build/sphdem run cases/%s.json --set dp=DP%s`)." % (
                   b["case"], "".join(" --set '%s'" % s for s in b.get("set", []))), ""]
         sections += S

@@ -11,7 +11,8 @@ the angle of q0* q) and where it ends; "top", the body that starts highest,
 and "top_down_t", the first time its centre is below Z m (--below, 0.1:
 a 0.15 m cube knocked off a column to the floor), null if never; with --by
 T, "top_down_by" is 1 when that happened at or before T s, else 0 (the
-paper's canelas cubes: by 1.6 s).
+paper's canelas cubes: by 1.6 s); with --expect T, "top_down_err", how
+far from T s it happened (absent when it never did).
 """
 import argparse
 import csv
@@ -32,6 +33,7 @@ p.add_argument("--data")
 p.add_argument("--title", default="")
 p.add_argument("--below", type=float, default=0.1)
 p.add_argument("--by", type=float)
+p.add_argument("--expect", type=float, help="the experiment's time for the fall: top_down_err = |top_down_t - T|")
 a = p.parse_args()
 rows = list(csv.DictReader(open(os.path.join(a.run, "bodies.csv"))))
 # Names from summary.json; a run still going (or killed) has none yet.
@@ -66,6 +68,8 @@ if series:
     down = s[s[:, 2] < a.below, 0]
     figs["top"] = names.get(top, str(top))
     figs["top_down_t"] = float(down[0]) if len(down) else None
+    if a.expect is not None and len(down):
+        figs["top_down_err"] = abs(float(down[0]) - a.expect)
     if a.by is not None:
         figs["top_down_by"] = int(len(down) > 0 and down[0] <= a.by)
     ax[1].axhline(a.below, color="0.6", lw=0.8, ls=":")

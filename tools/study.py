@@ -159,9 +159,9 @@ def page(study, path, rows, costs):
     return "\n".join(L)
 
 
-def command_line(valued, usage):
+def command_line(valued, usage, flags=("--report",)):
     """The one file argument, {option: value} of the options in VALUED, and
-    whether --report was given; exits with USAGE on anything else."""
+    the set of FLAGS given; exits with USAGE on anything else."""
     args = sys.argv[1:]
     opt = {}
     for k in valued:
@@ -169,17 +169,16 @@ def command_line(valued, usage):
             i = args.index(k)
             opt[k] = args[i + 1]
             del args[i:i + 2]
-    report = "--report" in args
-    if report:
-        args.remove("--report")
+    given = {f for f in flags if f in args}
+    args = [a for a in args if a not in given]
     if len(args) != 1:
         sys.exit(usage)
-    return args[0], opt, report
+    return args[0], opt, given
 
 
 def main():
-    path, opt, report = command_line(("--threads", "--out", "--only", "--page"), __doc__)
-    args = [path]
+    path, opt, flags = command_line(("--threads", "--out", "--only", "--page"), __doc__)
+    args, report = [path], "--report" in flags
     study = json.load(open(args[0]))
     top = os.path.join(opt.get("--out", os.path.join(ROOT, "out", "studies")), study["name"])
     threads = int(opt.get("--threads", os.cpu_count() or 1))

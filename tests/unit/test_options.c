@@ -173,10 +173,19 @@ static void set_addresses_elements_by_name(void **state) {
   assert_int_equal(cJSON_GetArraySize(rates), 5);
   cJSON *tank = cJSON_GetArrayItem(cJSON_GetObjectItem(root, "particles"), 0);
   assert_true(cJSON_GetObjectItem(tank, "layers")->valuedouble == 2);
+  /* The element itself by name: replaced, or removed by null. */
+  assert_int_equal(sd_case_set(root, "pipeline.rates[sph.eos]=\"sph.eos\"", &e),
+                   SD_OK);
+  assert_string_equal(cJSON_GetArrayItem(rates, 2)->valuestring, "sph.eos");
+  assert_int_equal(sd_case_set(root, "pipeline.rates[gravity]=null", &e), SD_OK);
+  assert_int_equal(cJSON_GetArraySize(rates), 4);
+  assert_string_equal(
+      cJSON_GetObjectItem(cJSON_GetArrayItem(rates, 0), "stage")->valuestring,
+      "sph.forces");
   const char *bad[][2] = {
       {"pipeline.rates[sph.shepard].every=2", "no element has that"},
       {"pipeline.rates[x.y].a=1", "more than one element"},
-      {"pipeline.rates[gravity]=null", "takes a key below it"},
+      {"pipeline.rates[gravity]=null", "no element has that"},
   };
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
     memset(&e, 0, sizeof e);
@@ -184,6 +193,30 @@ static void set_addresses_elements_by_name(void **state) {
     if (!strstr(e.msg, bad[k][1]))
       fail_msg("for %s got \"%s\"", bad[k][0], e.msg);
   }
+  cJSON_Delete(root);
+}
+
+/* A --set value parses whole or is refused: a number with more after it
+ * is no number (and not silently its start); a bare word is a string. */
+static void set_values_parse_whole(void **state) {
+  (void)state;
+  cJSON *root = cJSON_Parse("{\"dp\": 0.02, \"time\": {\"end\": 1}}");
+  sd_error e = {0};
+  const char *bad[] = {"dp=0.04x", "time.end=1e", "dp=0.5.3", "dp=[1,2",
+                       "dp={\"a\":1} x", "dp=\"abc"};
+  for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
+    memset(&e, 0, sizeof e);
+    assert_int_equal(sd_case_set(root, bad[k], &e), SD_ERR_INPUT);
+    if (!strstr(e.msg, "is not a whole value"))
+      fail_msg("for %s got \"%s\"", bad[k], e.msg);
+  }
+  assert_true(cJSON_GetObjectItem(root, "dp")->valuedouble == 0.02);
+  assert_int_equal(sd_case_set(root, "dp=4e-2", &e), SD_OK);
+  assert_true(cJSON_GetObjectItem(root, "dp")->valuedouble == 0.04);
+  assert_int_equal(sd_case_set(root, "name=cubic", &e), SD_OK);
+  assert_string_equal(cJSON_GetObjectItem(root, "name")->valuestring, "cubic");
+  assert_int_equal(sd_case_set(root, "name=\"3d\"", &e), SD_OK);
+  assert_string_equal(cJSON_GetObjectItem(root, "name")->valuestring, "3d");
   cJSON_Delete(root);
 }
 
@@ -218,6 +251,7 @@ int main(void) {
       cmocka_unit_test(errors_name_path_and_value),
       cmocka_unit_test(set_overrides_by_dotted_path),
       cmocka_unit_test(set_addresses_elements_by_name),
+      cmocka_unit_test(set_values_parse_whole),
       cmocka_unit_test(every_stage_option_is_documented),
   };
   return cmocka_run_group_tests_name("options", tests, NULL, NULL);
