@@ -96,8 +96,10 @@ demo: deps
 	$(MAKE) $(BUILD)/sphdem
 	$(BUILD)/sphdem run cases/canelas3.json --set dp=$(DEMO_DP) --out out/demo
 	$(PY) tools/plot_bodies.py out/demo out/demo/cubes.png --x0 3.5 --title "canelas3, dp = $(DEMO_DP) m"
+	$(PY) tools/quicklook.py out/demo --every 2
+	@echo "A look: out/demo/quicklook.png (the last frame; all in out/demo/quicklook/, an MP4 where ffmpeg is);"
 	@echo "ParaView: out/demo/particles.xdmf (fluid, walls) and out/demo/particles_bodies.xdmf (cubes);"
-	@echo "cubes' x(t), z(t): out/demo/cubes.png; bodies.csv, summary.json beside them"
+	@echo "cubes' x(t), z(t) and tilt: out/demo/cubes.png; bodies.csv, summary.json beside them"
 
 validate: deps deps-validate
 	$(MAKE) $(BUILD)/sphdem

@@ -199,6 +199,14 @@ static int mkdir_p(const char *dir) {
   return (mkdir(buf, 0777) == 0 || errno == EEXIST) ? 0 : -1;
 }
 
+static int sim_threads(void) {
+#ifdef _OPENMP
+  return omp_get_max_threads();
+#else
+  return 1;
+#endif
+}
+
 /* Read the case (or the one in the checkpoint), apply --set, set up. */
 static int load(const cli *c, sd_sim *sim, sd_error *err) {
   cJSON *json = NULL;
@@ -258,6 +266,25 @@ static int cmd_check(const cli *c, sd_error *err) {
         for (int k = 0; k < sim.npipe[p]; k++)
           printf(" %s", sim.pipe[p][k].label);
         printf("\n");
+      }
+      /* The cost: steps at the first dt, and the wall time of a step
+       * (integrator and after-step stages, e.g. the DEM's sub-steps;
+       * outputs not counted) timed here. */
+      const double steps = (sim.t_end - sim.t) / sim.dt;
+      const double per = sd_sim_time_steps(&sim, 20, 0.5);
+      if (per < 0)
+        rc = sd_error_set(err, sim.err.code ? sim.err.code : SD_ERR_FAIL,
+                          "the steps check times for its estimate: %s",
+                          *sim.err.msg ? sim.err.msg : "a stage failed");
+      if (rc == SD_OK) {
+        const double wall = steps * per;
+        printf("estimate    %.3g steps to the end at the first dt, %.3g "
+               "particle-steps; about %.3g %s on %d thread(s) here (a step "
+               "timed at %.3g s, outputs not counted)\n",
+               steps, steps * (double)sim.P.n,
+               wall > 7200 ? wall / 3600 : (wall > 120 ? wall / 60 : wall),
+               wall > 7200 ? "h" : (wall > 120 ? "min" : "s"), sim_threads(),
+               per);
       }
     }
   }

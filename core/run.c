@@ -437,6 +437,27 @@ static void checkpoint_path(const sd_sim *sim, char *buf, size_t n) {
   snprintf(buf, n, "%s/checkpoint.h5", sim->out_dir);
 }
 
+double sd_sim_time_steps(sd_sim *sim, int n, double max_wall) {
+  double t0 = 0, per = -1;
+  for (int k = 0; k < n + 2; k++) {
+    if (k == 2)
+      t0 = wall_now();
+    sim->dt_limit = INFINITY;
+    snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
+    if (sim->integrator->step(sim, sim->integrator_priv) || sim->err.code)
+      return -1;
+    sim->grid_fresh = 0;
+    sim->t += sim->dt;
+    sim->step++;
+    for (int j = 0; j < sim->npipe[SD_PHASE_AFTER_STEP]; j++)
+      if (run_instance(sim, &sim->pipe[SD_PHASE_AFTER_STEP][j]))
+        return -1;
+    if (k >= 2 && (per = (wall_now() - t0) / (k - 1)) * (k - 1) > max_wall)
+      break;
+  }
+  return per;
+}
+
 int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
                sd_error *err) {
   struct sigaction sa;

@@ -35,4 +35,13 @@ double sd_sim_choose_dt(sd_sim *sim);
 /** Run the output pipeline for instances that are due (force: all). */
 int sd_sim_run_outputs(sd_sim *sim, int force);
 
+/**
+ * For `sphdem check`'s cost estimate: two steps to warm the caches and
+ * threads, then up to n more (the integrator and the after-step phase, no
+ * outputs, the clock advanced) or as many as max_wall seconds allow.
+ * Returns the mean wall time of a timed step (s), negative if a step
+ * failed (sim->err says why).  The state is left wherever they took it.
+ */
+double sd_sim_time_steps(sd_sim *sim, int n, double max_wall);
+
 #endif

@@ -56,6 +56,9 @@ enum {
                                           particles (kind SD_KIND_BODY) in
                                           the store: the body stage makes
                                           them */
+  SD_STAGE_COUPLING = 1u << 3,       /**< puts the fluid's load on the bodies
+                                          (and theirs on the fluid): a case
+                                          with fluid and bodies wants one */
 };
 
 /** A top-level section of the case a stage reads itself (V2): documented

@@ -12,7 +12,8 @@
   one not), and with the run gone from out/ the page is made again from
   the archive alone; an archive with another case's hash is not taken;
 - report.py end to end: a run made once (KEY in out/), then read from its
-  archive with --report (nothing made), a missing run listed as such.
+  archive with --report (nothing made), a missing run listed as such;
+- quicklook.py on a made-up particles.h5: a frame per snapshot, the last kept.
 """
 import csv
 import json
@@ -118,4 +119,25 @@ shutil.rmtree(rep["out"])
 r = tool("tools/report.py", spec, "--report")
 assert "report: " not in r.stderr, r.stderr
 assert open(rep["page"]).read().split("\n", 3)[3] == page.split("\n", 3)[3], "page from the archive differs"
-print("ok: compare_front late, plot_bodies, pareto, accuracy.py and report.py end to end")
+# quicklook.py: a made-up particles.h5 of two snapshots (fluid, walls, one
+# body's spheres): a frame each, the last copied to RUN/quicklook.png
+import h5py  # noqa: E402
+import numpy as np  # noqa: E402
+d = os.path.join(tmp, "look")
+os.makedirs(d, exist_ok=True)
+with h5py.File(os.path.join(d, "particles.h5"), "w") as f:
+    rng = np.random.default_rng(1)
+    for k in range(2):
+        g = f.create_group("step_%06d" % k)
+        g.attrs["time"] = 0.1 * k
+        pos = rng.random((200, 3))
+        g["position"], g["velocity"] = pos, rng.random((200, 3))
+        g["pressure"], g["kind"] = rng.random(200), np.array([0] * 150 + [1] * 50, dtype=np.int8)
+        b = g.create_group("bodies")
+        b["position"], b["radius"] = rng.random((8, 3)), np.full(8, 0.05)
+        b["body"] = np.zeros(8, dtype=np.int32)
+tool("tools/quicklook.py", d, "--color", "pressure")
+frames = sorted(os.listdir(os.path.join(d, "quicklook")))
+assert frames == ["frame_0000.png", "frame_0001.png"], frames
+assert os.path.getsize(os.path.join(d, "quicklook.png")) > 1000
+print("ok: compare_front late, plot_bodies, pareto, accuracy.py, report.py end to end, quicklook")

@@ -52,6 +52,10 @@ while IFS="$tab" read -r file expect; do
     ko "bad/$file" "exit $rc, $lines line(s): $err (wanted: $expect)"
   fi
 done < tests/cases_bad/EXPECT.tsv
+# Bodies with fluid and no coupling stage: allowed (a DEM test in water may
+# want it) but warned of, since the water will not move them.
+run "check warns: bodies in fluid, no coupling" sh -c "'$SD' check cases/floating_box.json --set dp=0.03 --set 'pipeline.rates[fsi.boundary_particles]=null' --set 'pipeline.rates[boundary.mdbc]=null' 2>&1 >/dev/null | grep -q 'no stage couples them'"
+run "check: a coupled case is not warned" sh -c "! '$SD' check cases/floating_box.json --set dp=0.03 2>&1 >/dev/null | grep -q 'couples'"
 # Bad command lines too.
 err=$("$SD" run cases/ballistic.json --set 'time.end' 2>&1); rc=$?
 [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "expected KEY=VALUE" && ok "bad/--set without =" || ko "bad/--set without =" "$rc $err"

@@ -61,16 +61,27 @@ def find_run(spec, b, dp, report, threads):
     """The folder holding benchmark b's run at dp, or None."""
     name = "%s_dp%s" % (b["case"], dp)
     arch = os.path.join(ROOT, spec["archive"], name)
+    out = os.path.join(ROOT, spec["out"], name)
+    case_file = os.path.join(ROOT, "cases/%s.json" % b["case"])
+
+    def fresh():  # made in out/ since the case file last changed
+        return done(out) and os.path.getmtime(os.path.join(out, "summary.json")) > os.path.getmtime(case_file)
+
+    if fresh():  # with its snapshots, which metrics may read
+        archive_run(out, arch, case_file)
+        return out
     cands = [arch] + ([os.path.join(ROOT, b["from"].format(dp=dp))] if b.get("from") else [])
     for d in cands:
         if done(d) and same_case(d, b["case"]):
             return d
-    out = os.path.join(ROOT, spec["out"], name)
-    if not done(out) and not report:
-        case = {"name": b["name"], "case": "cases/%s.json" % b["case"], "set": ["dp=%s" % dp] + b.get("set", [])}
-        run_case(case, "as shipped", [], out, threads)
-    if done(out):
-        archive_run(out, arch, os.path.join(ROOT, "cases/%s.json" % b["case"]))
+    if report:
+        return None
+    if done(out):  # a run of the case as it was: made again
+        os.remove(os.path.join(out, "summary.json"))
+    case = {"name": b["name"], "case": "cases/%s.json" % b["case"], "set": ["dp=%s" % dp] + b.get("set", [])}
+    run_case(case, "as shipped", [], out, threads)
+    if fresh():
+        archive_run(out, arch, case_file)
         return out
     return None
 
@@ -82,10 +93,21 @@ def metric(b, d, arch):
     cache = json.load(open(cache_f)) if cache_f and os.path.exists(cache_f) else {}
     if key in cache:
         return cache[key]
-    f = figures({"case": "cases/%s.json" % b["case"], "metric": b["metric"], "keys": b["figures"]}, d)
+    f = metric_figures(b, d)
     if cache_f and f and all(v is not None for v in f.values()):
         cache[key] = f
         json.dump(cache, open(cache_f, "w"), indent=1)
+    return f
+
+
+def metric_figures(b, d):
+    """The figures of b's metric command, or of each of its commands (a list
+    of them), merged, for the run in d."""
+    cmds = b["metric"] if isinstance(b["metric"][0], list) else [b["metric"]]
+    f = {}
+    for cmd in cmds:
+        got = figures({"case": "cases/%s.json" % b["case"], "metric": cmd, "keys": b["figures"]}, d)
+        f.update({k: v for k, v in got.items() if v is not None or k not in f})
     return f
 
 
@@ -175,7 +197,7 @@ def main():
                 sums[dp] = summary(d)
         peer = {}
         for dp, d in b.get("peer", {}).get("runs", {}).items():
-            peer[dp] = figures({"case": "", "metric": b["metric"], "keys": b["figures"]}, os.path.join(ROOT, d))
+            peer[dp] = metric_figures(b, os.path.join(ROOT, d))
         k0 = b["headline"]
         at = "; ".join("%s: %s" % (dp, show(b, k0, figs[dp].get(k0)) if dp in figs else "not run") for dp in b["dps"])
         v = verdict(b, figs)

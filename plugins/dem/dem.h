@@ -122,6 +122,18 @@ typedef struct dem_state {
  */
 int dem_read_case(dem_state *D, struct sd_sim *sim, sd_error *err);
 
+/**
+ * The start as the case lays it out, checked once the spheres are placed
+ * (dem_place): no body outside the domain, none overlapping a wall or
+ * another body by more than START_OVERLAP of its sphere radius (a contact
+ * at rest overlaps by micrometres; more is a body placed into the wall,
+ * which the contact would fire out at the first step); a warning where
+ * bodies share the case with fluid but no stage couples them.  Errors
+ * name the JSON paths and the move that clears them.
+ */
+int dem_check_start(const dem_state *D, const struct sd_sim *sim,
+                    sd_error *err);
+
 /** The case sections dem.bodies reads, documented with it. */
 extern const sd_stage_section dem_sections[];
 

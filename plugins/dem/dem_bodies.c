@@ -134,6 +134,8 @@ static int dem_init(sd_sim *sim, void *priv, sd_error *err) {
    * pose afterwards: then the saved state (dem_load) or the first run
    * evaluates them again.  (The log opens after: no row for t = 0.) */
   dem_place(D, sim);
+  if (!sim->restarted && (rc = dem_check_start(D, sim, err)))
+    return rc;
   dem_contacts(D, sim, 0.0, sim->t);
   D->primed = !sim->restarted;
   if (D->energy_col >= 0)

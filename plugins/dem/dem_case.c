@@ -677,6 +677,115 @@ static int check_pairs(const dem_state *D, sd_error *err) {
   return SD_OK;
 }
 
+/* A body at rest on a wall overlaps it by the Hertz deflection of its
+ * weight, micrometres; a twentieth of the sphere radius (about 0.5 mm for
+ * the canelas cubes) is far past that and far short of a placing mistake. */
+static const double START_OVERLAP = 0.05;
+
+/* The largest overlap of body i's spheres with wall w (m, > 0: into it),
+ * and into n the wall's normal at the deepest sphere. */
+static double wall_overlap(const sd_sim *sim, size_t i, const sd_wall *W,
+                           double n[3]) {
+  const sd_body *sb = &sim->bodies.b[i];
+  double worst = -INFINITY;
+  n[0] = n[1] = n[2] = 0;
+  for (size_t k = sb->pt0; k < sb->pt0 + sb->npts; k++) {
+    double nk[3];
+    const double o =
+        sb->pt_radius - sd_wall_distance(W, sim->bodies.pts_world + 3 * k, nk);
+    if (o > worst) {
+      worst = o;
+      for (int d = 0; d < 3; d++)
+        n[d] = nk[d];
+    }
+  }
+  return worst;
+}
+
+/* The largest overlap of bodies i and j's spheres (m, > 0: overlapping). */
+static double body_overlap(const dem_state *D, const sd_sim *sim, size_t i,
+                           size_t j) {
+  const sd_body *a = &sim->bodies.b[i], *b = &sim->bodies.b[j];
+  for (int d = 0; d < 3; d++)
+    if (D->b[i].hi[d] < D->b[j].lo[d] || D->b[j].hi[d] < D->b[i].lo[d])
+      return -INFINITY; /* boxes apart */
+  const double *w = sim->bodies.pts_world, rr = a->pt_radius + b->pt_radius;
+  double worst = -INFINITY;
+  for (size_t k = a->pt0; k < a->pt0 + a->npts; k++)
+    for (size_t m = b->pt0; m < b->pt0 + b->npts; m++) {
+      const double dx = w[3 * k] - w[3 * m], dy = w[3 * k + 1] - w[3 * m + 1],
+                   dz = w[3 * k + 2] - w[3 * m + 2];
+      worst = fmax(worst, rr - sqrt(dx * dx + dy * dy + dz * dz));
+    }
+  return worst;
+}
+
+int dem_check_start(const dem_state *D, const sd_sim *sim, sd_error *err) {
+  static const char axis[] = "xyz";
+  for (size_t i = 0; i < D->nb; i++) {
+    const sd_body *sb = &sim->bodies.b[i];
+    const dem_body *b = &D->b[i];
+    for (int d = 0; d < 3; d++)
+      if (b->lo[d] < sim->domain_min[d] || b->hi[d] > sim->domain_max[d])
+        return sd_error_set(
+            err, SD_ERR_INPUT,
+            "bodies[%zu] \"%s\" lies outside the domain: it spans %c = %g "
+            "to %g m, domain.min[%d] = %g, domain.max[%d] = %g (move it, or "
+            "widen the domain)",
+            i, sb->name, axis[d], b->lo[d], b->hi[d], d, sim->domain_min[d], d,
+            sim->domain_max[d]);
+    const double tol = START_OVERLAP * sb->pt_radius;
+    for (int w = 0; w < D->nw; w++) {
+      double n[3];
+      const double o = wall_overlap(sim, i, &D->w[w].g, n);
+      if (o > tol) {
+        /* the wall on the other side too: the body does not fit */
+        for (int v = 0; v < D->nw; v++) {
+          double m[3];
+          if (v != w && wall_overlap(sim, i, &D->w[v].g, m) > tol &&
+              n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < -0.99)
+            return sd_error_set(
+                err, SD_ERR_INPUT,
+                "bodies[%zu] \"%s\" does not fit between %s and %s: it "
+                "reaches %.3g and %.3g m into them (make it smaller, or the "
+                "tank wider)",
+                i, sb->name, D->w[w].label, D->w[v].label, o,
+                wall_overlap(sim, i, &D->w[v].g, m));
+        }
+        return sd_error_set(
+            err, SD_ERR_INPUT,
+            "bodies[%zu] \"%s\" starts %.3g m into %s, past its surface (a "
+            "body at rest "
+            "touches it, overlapping by micrometres): move its position by "
+            "%.3g m along (%g, %g, %g), to [%.6g, %.6g, %.6g]",
+            i, sb->name, o, D->w[w].label, o, n[0], n[1], n[2],
+            sb->x[0] + o * n[0], sb->x[1] + o * n[1], sb->x[2] + o * n[2]);
+      }
+    }
+    for (size_t j = i + 1; j < D->nb; j++) {
+      const double o = body_overlap(D, sim, i, j),
+                   tolj = START_OVERLAP *
+                          fmin(sb->pt_radius, sim->bodies.b[j].pt_radius);
+      if (o > tolj)
+        return sd_error_set(
+            err, SD_ERR_INPUT,
+            "bodies[%zu] \"%s\" and bodies[%zu] \"%s\": their spheres overlap "
+            "by %.3g m "
+            "at the start (bodies at rest touch, overlapping by micrometres): "
+            "move one of them apart",
+            i, sb->name, j, sim->bodies.b[j].name, o);
+    }
+  }
+  size_t counts[3];
+  sd_sim_count_kinds(sim, counts);
+  if (counts[0] && !sd_sim_count_flag(sim, SD_STAGE_COUPLING, NULL))
+    sd_warning("the case has fluid and %zu bodies but no stage couples them "
+               "(fsi.boundary_particles or fsi.contact_potential in "
+               "pipeline.rates): the water will not move the bodies",
+               D->nb);
+  return SD_OK;
+}
+
 int dem_read_case(dem_state *D, sd_sim *sim, sd_error *err) {
   const cJSON *json = sim->case_json;
   const cJSON *bs = cJSON_GetObjectItemCaseSensitive(json, "bodies");

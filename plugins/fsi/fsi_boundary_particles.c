@@ -64,7 +64,7 @@ const sd_stage sd_stage_fsi_boundary_particles = {
         "load the body (Canelas et al. 2015; docs/method.md §6b, eq. (22))",
     .priv_size = 1,
     .phases = 1u << SD_PHASE_RATES,
-    .flags = SD_STAGE_BODY_PARTICLES,
+    .flags = SD_STAGE_BODY_PARTICLES | SD_STAGE_COUPLING,
     .init = fsi_bp_init,
     .run = fsi_bp_run,
 };

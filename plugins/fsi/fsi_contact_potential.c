@@ -197,6 +197,7 @@ const sd_stage sd_stage_fsi_contact_potential = {
     .options = fsi_cp_options,
     .priv_size = sizeof(fsi_cp),
     .phases = 1u << SD_PHASE_RATES,
+    .flags = SD_STAGE_COUPLING,
     .init = fsi_cp_init,
     .run = fsi_cp_run,
     .uninit = fsi_cp_uninit,

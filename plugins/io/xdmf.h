@@ -2,12 +2,12 @@
  * @file xdmf.h
  * @brief The XDMF index that makes particles.h5 a ParaView time series.
  *
- * Written for both ParaView 5.11 readers (shared/tools/xdmf-check README):
- * a temporal collection of Uniform grids, each with its own <Time>, a
- * Polyvertex topology WITH connectivity (a hyperslab of one shared
- * 0..NMAX-1 dataset), NumberType/Precision matching the data, and the file
- * replaced atomically (written to a temporary name, then renamed) after
- * the HDF5 file is closed.
+ * Written for both ParaView 5.11 readers (XDMF and Xdmf3;
+ * docs/validation/dem.md checks a run with each): a temporal collection of
+ * Uniform grids, each with its own <Time>, a Polyvertex topology WITH
+ * connectivity (a hyperslab of one shared 0..NMAX-1 dataset),
+ * NumberType/Precision matching the data, and the file replaced atomically
+ * (written to a temporary name, then renamed) after the HDF5 file is closed.
  */
 #ifndef SD_XDMF_H
 #define SD_XDMF_H

@@ -177,7 +177,8 @@ static void set_addresses_elements_by_name(void **state) {
   assert_int_equal(sd_case_set(root, "pipeline.rates[sph.eos]=\"sph.eos\"", &e),
                    SD_OK);
   assert_string_equal(cJSON_GetArrayItem(rates, 2)->valuestring, "sph.eos");
-  assert_int_equal(sd_case_set(root, "pipeline.rates[gravity]=null", &e), SD_OK);
+  assert_int_equal(sd_case_set(root, "pipeline.rates[gravity]=null", &e),
+                   SD_OK);
   assert_int_equal(cJSON_GetArraySize(rates), 4);
   assert_string_equal(
       cJSON_GetObjectItem(cJSON_GetArrayItem(rates, 0), "stage")->valuestring,
@@ -202,8 +203,8 @@ static void set_values_parse_whole(void **state) {
   (void)state;
   cJSON *root = cJSON_Parse("{\"dp\": 0.02, \"time\": {\"end\": 1}}");
   sd_error e = {0};
-  const char *bad[] = {"dp=0.04x", "time.end=1e", "dp=0.5.3", "dp=[1,2",
-                       "dp={\"a\":1} x", "dp=\"abc"};
+  const char *bad[] = {"dp=0.04x", "time.end=1e",    "dp=0.5.3",
+                       "dp=[1,2",  "dp={\"a\":1} x", "dp=\"abc"};
   for (size_t k = 0; k < sizeof bad / sizeof bad[0]; k++) {
     memset(&e, 0, sizeof e);
     assert_int_equal(sd_case_set(root, bad[k], &e), SD_ERR_INPUT);
