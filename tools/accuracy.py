@@ -53,8 +53,13 @@ def same_case(d, case):
     return base != shipped and kept == file_hash(os.path.join(ROOT, base)) and physics(base) == physics(shipped)
 
 
-def done(d):
-    return summary(d).get("status") == "done"
+def done(d, b=None):
+    """A finished run, or one stopped at a checkpoint at or past the
+    benchmark's "enough_t" (s: what its figures need; the rest of the
+    case's span is taken on from the checkpoint later)."""
+    s = summary(d)
+    return s.get("status") == "done" or (
+        b is not None and s.get("status") == "interrupted" and s.get("t_end", 0) >= b.get("enough_t", float("inf")))
 
 
 def find_run(spec, b, dp, report, threads):
@@ -65,18 +70,18 @@ def find_run(spec, b, dp, report, threads):
     case_file = os.path.join(ROOT, "cases/%s.json" % b["case"])
 
     def fresh():  # made in out/ since the case file last changed
-        return done(out) and os.path.getmtime(os.path.join(out, "summary.json")) > os.path.getmtime(case_file)
+        return done(out, b) and os.path.getmtime(os.path.join(out, "summary.json")) > os.path.getmtime(case_file)
 
     if fresh():  # with its snapshots, which metrics may read
         archive_run(out, arch, case_file)
         return out
     cands = [arch] + ([os.path.join(ROOT, b["from"].format(dp=dp))] if b.get("from") else [])
     for d in cands:
-        if done(d) and same_case(d, b["case"]):
+        if done(d, b) and same_case(d, b["case"]):
             return d
     if report:
         return None
-    if done(out):  # a run of the case as it was: made again
+    if done(out, b):  # a run of the case as it was: made again
         os.remove(os.path.join(out, "summary.json"))
     case = {"name": b["name"], "case": "cases/%s.json" % b["case"], "set": ["dp=%s" % dp] + b.get("set", [])}
     run_case(case, "as shipped", [], out, threads)
@@ -139,8 +144,9 @@ def verdict(b, figs):
 
 def cost(s):
     n = s.get("n_fluid", 0) + s.get("n_boundary", 0)
-    return "%.3g particle-steps, %.0f s on %s threads" % (
-        s.get("steps", 0) * n, s.get("wall_s_total", s.get("wall_s", 0)), s.get("threads", "?"))
+    return "%.3g particle-steps, %.0f s on %s threads%s" % (
+        s.get("steps", 0) * n, s.get("wall_s_total", s.get("wall_s", 0)), s.get("threads", "?"),
+        "" if s.get("status") == "done" else " (stopped at t = %.2f s, checkpointed)" % s.get("t_end", 0))
 
 
 def cpu():

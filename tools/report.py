@@ -105,7 +105,7 @@ def points(c, mode):
                 continue
             d = os.path.join(ROOT, d)
             s = summary(d)
-            if s.get("status") != "done":
+            if s.get("status") not in ("done", "interrupted"):  # interrupted: stopped at a checkpoint
                 pts.append((st, dp, cost_of(s) or None, None, s.get("status", "missing")))
                 continue
             f = figures({"case": "cases/%s.json" % c["case"], "metric": c["metric"], "keys": {c["key"]: ""}}, d)
@@ -114,7 +114,8 @@ def points(c, mode):
                 e = abs(e - c["exact"]) / abs(c["exact"])
             elif e is not None:
                 e = abs(e)
-            pts.append((st, dp, cost_of(s), e, "done" if e is not None else "metric failed"))
+            pts.append((st, dp, cost_of(s), e, (c.get("no_figure", "no figure") if e is None else "done")
+                        + ("" if s["status"] == "done" else ", stopped at t = %.2f s" % s.get("t_end", 0))))
     return pts
 
 
@@ -177,7 +178,9 @@ def main():
         for p in sorted(pts, key=lambda p: (p[2] or float("inf"))):
             L.append("| %s%s | %s | %s | %s | %s |" % (
                 p[0]["label"], " (shipped)" if p[0].get("recommended") else (" (the paper's)" if p[0].get("paper") else ""),
-                p[1], "%.3g" % p[2] if p[2] else "-", ("%.4g" % p[3]) if p[3] is not None else p[4],
+                p[1], "%.3g" % p[2] if p[2] else "-",
+                ("%.4g" % p[3] + ("" if p[4] == "done" else " (%s)" % p[4].split(", ", 1)[-1])) if p[3] is not None
+                else p[4],
                 "yes" if p in front else ""))
         L.append("")
         if front:
