@@ -98,8 +98,8 @@ def metric(b, d, arch):
     cache = json.load(open(cache_f)) if cache_f and os.path.exists(cache_f) else {}
     if key in cache:
         return cache[key]
-    f = metric_figures(b, d)
-    if cache_f and f and all(v is not None for v in f.values()):
+    f, whole = metric_run(b, d)
+    if cache_f and whole:
         cache[key] = f
         json.dump(cache, open(cache_f, "w"), indent=1)
     return f
@@ -108,12 +108,19 @@ def metric(b, d, arch):
 def metric_figures(b, d):
     """The figures of b's metric command, or of each of its commands (a list
     of them), merged, for the run in d."""
+    return metric_run(b, d)[0]
+
+
+def metric_run(b, d):
+    """metric_figures' figures, and whether every command gave its answer
+    (a figure may still be None: the metric's "never")."""
     cmds = b["metric"] if isinstance(b["metric"][0], list) else [b["metric"]]
-    f = {}
+    f, whole = {}, True
     for cmd in cmds:
         got = figures({"case": "cases/%s.json" % b["case"], "metric": cmd, "keys": b["figures"]}, d)
+        whole = whole and bool(got)
         f.update({k: v for k, v in got.items() if v is not None or k not in f})
-    return f
+    return f, whole
 
 
 def show(b, k, v):

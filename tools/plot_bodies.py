@@ -7,7 +7,9 @@ and on its last line one JSON object of figures.
 --x0 shifts x (e.g. the gate position: the Canelas data measure x from the
 gate); --data overlays a reference x(t) (columns t_s, x_m) on the x plot.
 The JSON: for each body its largest tilt (degrees from its start: twice
-the angle of q0* q) and where it ends; "top", the body that starts highest,
+the angle of q0* q) and where it ends; x_spread, how far apart the bodies
+end along x (a column that slid as one block: near 0); "top", the body
+that starts highest (and top_tilt_max, its largest tilt),
 and "top_down_t", the first time its centre is below Z m (--below, 0.1:
 a 0.15 m cube knocked off a column to the floor), null if never; with --by
 T, "top_down_by" is 1 when that happened at or before T s, else 0 (the
@@ -67,6 +69,9 @@ if series:
     s = series[top]
     down = s[s[:, 2] < a.below, 0]
     figs["top"] = names.get(top, str(top))
+    figs["top_tilt_max"] = figs["bodies"][figs["top"]]["tilt_max"]
+    ends = [v["x_end"] for v in figs["bodies"].values()]
+    figs["x_spread"] = max(ends) - min(ends)  # 0: the bodies end where they went as one block
     figs["top_down_t"] = float(down[0]) if len(down) else None
     if a.expect is not None and len(down):
         figs["top_down_err"] = abs(float(down[0]) - a.expect)
