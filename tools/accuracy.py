@@ -24,6 +24,7 @@ import json
 import os
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -32,6 +33,7 @@ from runs import archive_run, file_hash, page_case, summary  # noqa: E402
 from study import command_line, figures, run_case, slug  # noqa: E402
 
 ROOT = os.path.dirname(HERE)
+PICTURES = tempfile.mkdtemp(prefix="sphdem-accuracy-")  # what metrics draw beside their figures: not kept
 
 
 def physics(path):
@@ -117,7 +119,7 @@ def metric_run(b, d):
     cmds = b["metric"] if isinstance(b["metric"][0], list) else [b["metric"]]
     f, whole = {}, True
     for cmd in cmds:
-        got = figures({"case": "cases/%s.json" % b["case"], "metric": cmd, "keys": b["figures"]}, d)
+        got = figures({"case": "cases/%s.json" % b["case"], "metric": cmd, "keys": b["figures"]}, d, PICTURES)
         whole = whole and bool(got)
         f.update({k: v for k, v in got.items() if v is not None or k not in f})
     return f, whole
@@ -238,8 +240,11 @@ def main():
         if b.get("finding"):
             S += ["", b["finding"]]
         png = "img/accuracy_%s.png" % slug(b["case"])
-        if plot(b, runs, os.path.join(os.path.dirname(os.path.join(ROOT, spec["page"])), png)):
+        png_path = os.path.join(os.path.dirname(os.path.join(ROOT, spec["page"])), png)
+        if plot(b, runs, png_path):
             S += ["", "![%s](%s)" % (b["name"], png)]
+        elif runs and os.path.exists(png_path):  # a plot that reads snapshots: drawn when the run was made
+            S += ["", "![%s](%s) (drawn from the run's snapshots when it was made)" % (b["name"], png)]
         S += ["", "Runs: " + ", ".join("`%s`" % os.path.relpath(d, ROOT) for d in shown) + " (command: "
               "`build/sphdem run cases/%s.json --set dp=DP%s`)." % (
                   b["case"], "".join(" --set '%s'" % s for s in b.get("set", []))), ""]

@@ -24,6 +24,7 @@ import os
 import shutil
 import subprocess
 import sys
+import tempfile
 import time
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -40,7 +41,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 ROOT = os.path.dirname(HERE)
 SD = os.environ.get("SPHDEM", os.path.join(ROOT, "build", "sphdem"))
 QUICK_COST = 1e8  # particle-steps: what --quick makes (a few minutes on 2 cores)
-SPEC = {"out": "out/report", "archive": "docs/runs/report"}  # where made runs go (the spec may say)
+SPEC = {"out": "out/report", "archive": "docs/runs/report"}
+PICTURES = tempfile.mkdtemp(prefix="sphdem-report-")  # what metrics draw beside their figures: not kept  # where made runs go (the spec may say)
 
 
 def sha(*parts):
@@ -108,7 +110,8 @@ def points(c, mode):
             if s.get("status") not in ("done", "interrupted"):  # interrupted: stopped at a checkpoint
                 pts.append((st, dp, cost_of(s) or None, None, s.get("status", "missing")))
                 continue
-            f = figures({"case": "cases/%s.json" % c["case"], "metric": c["metric"], "keys": {c["key"]: ""}}, d)
+            f = figures({"case": "cases/%s.json" % c["case"], "metric": c["metric"], "keys": {c["key"]: ""}}, d,
+                        PICTURES)
             e = f.get(c["key"])
             if e is not None and c.get("exact") is not None:
                 e = abs(e - c["exact"]) / abs(c["exact"])

@@ -64,9 +64,10 @@ def run_case(case, variant, sets, d, threads):
     return summary(d)
 
 
-def figures(case, d):
-    """The case's figures for the run in d: {key: value}."""
-    sub = {"{out}": d, "{dir}": d, "{case}": case["case"]}
+def figures(case, d, pic_dir=None):
+    """The case's figures for the run in d: {key: value} ({dir}, where a
+    metric draws: pic_dir, else d)."""
+    sub = {"{out}": d, "{dir}": pic_dir or d, "{case}": case["case"]}
     cmd = [sys.executable, os.path.join(ROOT, case["metric"][0])] + case["metric"][1:]
     for k, v in sub.items():
         cmd = [c.replace(k, v) for c in cmd]
