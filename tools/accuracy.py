@@ -126,9 +126,9 @@ def metric_run(b, d):
 
 
 def show(b, k, v):
-    if v is None:
-        return "-"
     spec = b["figures"][k]
+    if v is None:
+        return spec.get("none", "-")  # what no figure means for this metric (e.g. "never")
     return spec.get("fmt", "%.4g") % (v * spec.get("scale", 1))
 
 

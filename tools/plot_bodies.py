@@ -75,8 +75,9 @@ if series:
     figs["top_down_t"] = float(down[0]) if len(down) else None
     if a.expect is not None and len(down):
         figs["top_down_err"] = abs(float(down[0]) - a.expect)
-    if a.by is not None:
-        figs["top_down_by"] = int(len(down) > 0 and down[0] <= a.by)
+    if a.by is not None:  # null: the run stopped before T with the body still up
+        early = not len(down) and s[-1, 0] < a.by
+        figs["top_down_by"] = None if early else int(len(down) > 0 and down[0] <= a.by)
     ax[1].axhline(a.below, color="0.6", lw=0.8, ls=":")
     figs["t_end"] = float(s[-1, 0])
 if a.data:
