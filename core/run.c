@@ -437,21 +437,37 @@ static void checkpoint_path(const sd_sim *sim, char *buf, size_t n) {
   snprintf(buf, n, "%s/checkpoint.h5", sim->out_dir);
 }
 
+/* One step of the integrator, its time-step limit started afresh. */
+static int integrate(sd_sim *sim) {
+  sim->dt_limit = INFINITY;
+  snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
+  int rc = sim->integrator->step(sim, sim->integrator_priv);
+  sim->grid_fresh = 0; /* the integrator moved the particles */
+  return rc == SD_OK && sim->err.code ? sim->err.code : rc;
+}
+
+/* The after-step phase; a failing stage is named in sim->err. */
+static int after_step(sd_sim *sim) {
+  int rc = SD_OK;
+  for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
+    sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
+    if ((rc = run_instance(sim, in)))
+      sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
+  }
+  return rc;
+}
+
 double sd_sim_time_steps(sd_sim *sim, int n, double max_wall) {
   double t0 = 0, per = -1;
   for (int k = 0; k < n + 2; k++) {
     if (k == 2)
       t0 = wall_now();
-    sim->dt_limit = INFINITY;
-    snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
-    if (sim->integrator->step(sim, sim->integrator_priv) || sim->err.code)
+    if (integrate(sim))
       return -1;
-    sim->grid_fresh = 0;
     sim->t += sim->dt;
     sim->step++;
-    for (int j = 0; j < sim->npipe[SD_PHASE_AFTER_STEP]; j++)
-      if (run_instance(sim, &sim->pipe[SD_PHASE_AFTER_STEP][j]))
-        return -1;
+    if (after_step(sim))
+      return -1;
     if (k >= 2 && (per = (wall_now() - t0) / (k - 1)) * (k - 1) > max_wall)
       break;
   }
@@ -514,13 +530,7 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
                    res->steps, sim->t, ck);
       break;
     }
-    sim->dt_limit = INFINITY;
-    snprintf(sim->dt_reason, sizeof sim->dt_reason, "none");
-    rc = sim->integrator->step(sim, sim->integrator_priv);
-    sim->grid_fresh = 0; /* the integrator moved the particles */
-    if (rc == SD_OK && sim->err.code)
-      rc = sim->err.code;
-    if (rc)
+    if ((rc = integrate(sim)))
       break;
     if (sim->dt < sim->dt_min) {
       rc = sd_sim_fail(sim, SD_ERR_UNPHYSICAL,
@@ -552,11 +562,7 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
                     wt >= 0 ? "" : "+",
                     wt >= 0 ? wt : wall_now() - sim->wall_start);
     }
-    for (int k = 0; k < sim->npipe[SD_PHASE_AFTER_STEP] && rc == SD_OK; k++) {
-      sd_instance *in = &sim->pipe[SD_PHASE_AFTER_STEP][k];
-      if ((rc = run_instance(sim, in)))
-        sd_sim_fail(sim, rc, "%s failed at t = %g s", in->label, sim->t);
-    }
+    rc = after_step(sim);
     if (rc == SD_OK && sim->step % sim->guard_check_every == 0)
       rc = guard_check(sim, n_fluid0);
     if (rc == SD_OK && sim->step % sim->guard_good_every == 0)

@@ -30,7 +30,7 @@ import time
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
 from accuracy import cpu  # noqa: E402
-from runs import ARCHIVED, summary  # noqa: E402
+from runs import ARCHIVED, check_info, summary  # noqa: E402
 from study import command_line, figures, slug  # noqa: E402
 
 import matplotlib  # noqa: E402
@@ -58,16 +58,10 @@ def cost_of(s):
 
 def estimate(case_file, sets):
     """particle-steps of a run not made, from `sphdem check` (end / first dt)."""
-    cmd = [SD, "check", case_file] + sum((["--set", s] for s in sets), [])
-    out = subprocess.run(cmd, capture_output=True, text=True, cwd=ROOT).stdout
-    info = {ln.split(None, 1)[0]: ln for ln in out.splitlines() if ln.strip()}
-    try:
-        n = int(info["particles"].split("(")[1].split()[0])
-        dt = float(info["first"].split()[2])
-        end = float(info["end"].split()[2])
-        return n * end / dt
-    except (KeyError, IndexError, ValueError):
+    info = check_info(SD, case_file, sets, cwd=ROOT)
+    if "error" in info or not info["first_dt"] or info["end"] is None:
         return float("inf")
+    return info["particles"] * info["end"] / info["first_dt"]
 
 
 def made_run(c, st, dp, mode):

@@ -143,6 +143,23 @@ def file_hash(path):
     return hashlib.sha256(open(path, "rb").read()).hexdigest()
 
 
+def check_info(sd, case_file, sets=(), cwd=None):
+    """What `sphdem check` counts of a case (with --set overrides): particles
+    (all kinds), bodies, first_dt and end (s); None when check fails, with
+    its message as "error"."""
+    out = subprocess.run([sd, "check", case_file] + sum((["--set", s] for s in sets), []),
+                         capture_output=True, text=True, cwd=cwd)
+    if out.returncode:
+        return {"error": out.stderr.strip()}
+    info = dict(re.split(r"\s{2,}", ln.strip(), maxsplit=1) for ln in out.stdout.splitlines() if "  " in ln.strip())
+    n = re.search(r"\((\d+) in all\)", info.get("particles", ""))
+    b = re.match(r"(\d+)", info.get("bodies", "0"))
+    dt = re.match(r"([0-9.e+-]+) s", info.get("first dt", ""))
+    end = re.match(r"([0-9.e+-]+) s", info.get("end time", ""))
+    return {"particles": int(n.group(1)) if n else 0, "bodies": int(b.group(1)) if b else 0,
+            "first_dt": float(dt.group(1)) if dt else None, "end": float(end.group(1)) if end else None}
+
+
 def summary(d):
     try:
         return json.load(open(os.path.join(d, "summary.json")))

@@ -742,15 +742,14 @@ int dem_check_start(const dem_state *D, const sd_sim *sim, sd_error *err) {
         /* the wall on the other side too: the body does not fit */
         for (int v = 0; v < D->nw; v++) {
           double m[3];
-          if (v != w && wall_overlap(sim, i, &D->w[v].g, m) > tol &&
-              n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < -0.99)
+          const double ov = v == w ? 0 : wall_overlap(sim, i, &D->w[v].g, m);
+          if (ov > tol && n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < -0.99)
             return sd_error_set(
                 err, SD_ERR_INPUT,
                 "bodies[%zu] \"%s\" does not fit between %s and %s: it "
                 "reaches %.3g and %.3g m into them (make it smaller, or the "
                 "tank wider)",
-                i, sb->name, D->w[w].label, D->w[v].label, o,
-                wall_overlap(sim, i, &D->w[v].g, m));
+                i, sb->name, D->w[w].label, D->w[v].label, o, ov);
         }
         return sd_error_set(
             err, SD_ERR_INPUT,
