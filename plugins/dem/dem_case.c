@@ -741,7 +741,7 @@ int dem_check_start(const dem_state *D, const sd_sim *sim, sd_error *err) {
       if (o > tol) {
         /* the wall on the other side too: the body does not fit */
         for (int v = 0; v < D->nw; v++) {
-          double m[3];
+          double m[3] = {0, 0, 0};
           const double ov = v == w ? 0 : wall_overlap(sim, i, &D->w[v].g, m);
           if (ov > tol && n[0] * m[0] + n[1] * m[1] + n[2] * m[2] < -0.99)
             return sd_error_set(
