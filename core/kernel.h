@@ -20,6 +20,8 @@
 
 #include <math.h>
 
+#include "simd.h"
+
 typedef enum sd_kernel_type {
   SD_KERNEL_CUBIC = 0,
   SD_KERNEL_WENDLAND = 1
@@ -103,6 +105,50 @@ static inline void sd_kernel_init(sd_kernel *k, int type, int dim, double h) {
 
 SD_KERNEL_PAIR_FUNCS(double, )
 SD_KERNEL_PAIR_FUNCS(float, f)
+
+/* The same on vectors (core/simd.h), for pair loops that evaluate a
+ * whole vector of candidates, those beyond the support included: the
+ * branches become selects, and 2 - q (cubic) or 1 - q/2 (Wendland) is
+ * clamped at 0, so F = W = 0 from q = 2 on as in the scalar forms. */
+#define SD_KERNEL_VEC_FUNCS(S, V)                                              \
+  /** F = (1/r) dW/dr with a_h2 = alpha / h^2 and inv_q = 1/q. */              \
+  SD_SIMD_FN V sd_kernel_fv##S(const int type, const V a_h2, const V q,        \
+                               const V inv_q) {                                \
+    if (type == SD_KERNEL_CUBIC) {                                             \
+      const V u = sd_max##S(sd_sub##S(sd_set##S(2), q), sd_set##S(0));         \
+      const V in =                                                             \
+          sd_mul##S(a_h2, sd_fma##S(sd_set##S(2.25), q, sd_set##S(-3)));       \
+      const V out = sd_mul##S(                                                 \
+          sd_mul##S(sd_mul##S(sd_set##S(-0.75), a_h2), sd_mul##S(u, u)),       \
+          inv_q);                                                              \
+      return sd_sel##S(sd_lt##S(q, sd_set##S(1)), in, out);                    \
+    }                                                                          \
+    const V u =                                                                \
+        sd_max##S(sd_fma##S(sd_set##S(-0.5), q, sd_set##S(1)), sd_set##S(0));  \
+    return sd_mul##S(sd_mul##S(sd_set##S(-5), a_h2),                           \
+                     sd_mul##S(u, sd_mul##S(u, u)));                           \
+  }                                                                            \
+  /** W(q). */                                                                 \
+  SD_SIMD_FN V sd_kernel_wv##S(const int type, const V alpha, const V q) {     \
+    if (type == SD_KERNEL_CUBIC) {                                             \
+      const V u = sd_max##S(sd_sub##S(sd_set##S(2), q), sd_set##S(0));         \
+      const V in = sd_mul##S(                                                  \
+          alpha, sd_fma##S(sd_mul##S(q, q),                                    \
+                           sd_fma##S(sd_set##S(0.75), q, sd_set##S(-1.5)),     \
+                           sd_set##S(1)));                                     \
+      const V out = sd_mul##S(sd_mul##S(sd_set##S(0.25), alpha),               \
+                              sd_mul##S(u, sd_mul##S(u, u)));                  \
+      return sd_sel##S(sd_lt##S(q, sd_set##S(1)), in, out);                    \
+    }                                                                          \
+    const V u =                                                                \
+        sd_max##S(sd_fma##S(sd_set##S(-0.5), q, sd_set##S(1)), sd_set##S(0));  \
+    const V u2 = sd_mul##S(u, u);                                              \
+    return sd_mul##S(sd_mul##S(alpha, sd_mul##S(u2, u2)),                      \
+                     sd_fma##S(sd_set##S(2), q, sd_set##S(1)));                \
+  }
+
+SD_KERNEL_VEC_FUNCS(_f, sd_vf)
+SD_KERNEL_VEC_FUNCS(_d, sd_vd)
 
 /** Run-time dispatch, for code outside hot loops (probes, tests). */
 static inline double sd_kernel_w(const sd_kernel *k, double r) {

@@ -243,20 +243,17 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
   sd_near_take_fields(one, 1, NULL, 0, H, dst, 0);
 }
 
-/* The iterator one chunk at a time (see the top of the file): `body` runs
- * with H (const sd_near_hits *) for every chunk that has hits, the chunks
- * in increasing order, leaving out the particles below JMIN (0: none; a
- * particle's index + 1: only those after it in the store, the half of
- * the pairs that a loop evaluating each pair once takes).  SD_FOR_NEAR below
- * runs over each chunk's hits; a pair loop that copies its neighbours' fields
- * into a tile (sph.forces) takes whole chunks with sd_near_take_fields(). Names
- * ending in _ are its own. */
-#define SD_FOR_NEAR_HITS(G, XS, P, R2MAX, SELF, WHICH, JMIN, H, ...)           \
+/* The iterator one range at a time (see the top of the file): `body`
+ * runs with J0 and J1 (size_t) for every non-empty range [J0, J1) of
+ * candidates, in increasing order, leaving out the particles below JMIN
+ * (0: none; a particle's index + 1: only those after it in the store, the
+ * half of the pairs that a loop evaluating each pair once takes).  The
+ * candidates are not filtered: a pair loop whose terms run as one vector
+ * loop over a contiguous range (sph.forces) tests r^2 in its body, with
+ * no gather of the neighbours' fields.  Names ending in _ are its own. */
+#define SD_FOR_NEAR_RANGES(G, P, R2MAX, WHICH, JMIN, J0, J1, ...)              \
   do {                                                                         \
     size_t sd_rf_[SD_NEAR_MAX_ROWS], sd_rl_[SD_NEAR_MAX_ROWS];                 \
-    const double sd_r2max_ = (R2MAX);                                          \
-    const double sd_r2min_ =                                                   \
-        (SELF) == SD_NEAR_WITH_SELF ? -1.0 : 1e-24 * sd_r2max_;                \
     const size_t sd_jmin_ = (JMIN);                                            \
     /* fluid from a fluid particle on: its cell's row first (the fluid is      \
      * sorted by cell, z first) */                                             \
@@ -265,33 +262,45 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
             ? (G)->cell_of[sd_jmin_ - 1] / (size_t)(G)->nc[0]                  \
             : 0;                                                               \
     const int sd_nr_ =                                                         \
-        sd_near_rows((G), (P), sd_r2max_, sd_row0_, sd_rf_, sd_rl_);           \
-    sd_near_hits sd_h_;                                                        \
+        sd_near_rows((G), (P), (R2MAX), sd_row0_, sd_rf_, sd_rl_);             \
     /* the fluid part's rows, then the other part's: J increases */            \
     for (int sd_p_ = (WHICH) == SD_NEAR_OTHER ? SD_GRID_OTHER : SD_GRID_FLUID; \
          sd_p_ <= ((WHICH) == SD_NEAR_FLUID ? SD_GRID_FLUID : SD_GRID_OTHER);  \
          sd_p_++)                                                              \
       for (int sd_q_ = 0; sd_q_ < sd_nr_; sd_q_++) {                           \
         const size_t sd_a_ = sd_grid_start((G), sd_p_, sd_rf_[sd_q_]);         \
-        const size_t sd_j0_ = sd_a_ > sd_jmin_ ? sd_a_ : sd_jmin_;             \
-        const size_t sd_j1_ = sd_grid_start((G), sd_p_, sd_rl_[sd_q_] + 1);    \
-        for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_;                          \
-             sd_jc_ += SD_NEAR_CHUNK) {                                        \
-          sd_h_.j0 = sd_jc_;                                                   \
-          sd_h_.n = sd_near_filter((XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1],  \
-                                   (P)[2], sd_r2max_, sd_r2min_, sd_jc_,       \
-                                   (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK       \
-                                             ? sd_j1_ - sd_jc_                 \
-                                             : SD_NEAR_CHUNK),                 \
-                                   sd_h_.off, sd_h_.r2, sd_h_.mask);           \
-          sd_h_.nc = (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_   \
-                                                           : SD_NEAR_CHUNK);   \
-          if (sd_h_.n == 0)                                                    \
-            continue;                                                          \
-          const sd_near_hits *const H = &sd_h_;                                \
-          __VA_ARGS__                                                          \
-        }                                                                      \
+        const size_t J0 = sd_a_ > sd_jmin_ ? sd_a_ : sd_jmin_;                 \
+        const size_t J1 = sd_grid_start((G), sd_p_, sd_rl_[sd_q_] + 1);        \
+        if (J0 >= J1)                                                          \
+          continue;                                                            \
+        __VA_ARGS__                                                            \
       }                                                                        \
+  } while (0)
+
+/* The iterator one chunk of hits at a time, on the ranges above: `body`
+ * runs with H (const sd_near_hits *) for every chunk that has hits, the
+ * chunks in increasing order.  SD_FOR_NEAR below runs over each chunk's
+ * hits.  `continue` in the body moves to the next chunk. */
+#define SD_FOR_NEAR_HITS(G, XS, P, R2MAX, SELF, WHICH, JMIN, H, ...)           \
+  do {                                                                         \
+    const double sd_r2max_ = (R2MAX);                                          \
+    const double sd_r2min_ =                                                   \
+        (SELF) == SD_NEAR_WITH_SELF ? -1.0 : 1e-24 * sd_r2max_;                \
+    sd_near_hits sd_h_;                                                        \
+    SD_FOR_NEAR_RANGES((G), (P), sd_r2max_, (WHICH), (JMIN), sd_j0_, sd_j1_, { \
+      for (size_t sd_jc_ = sd_j0_; sd_jc_ < sd_j1_; sd_jc_ += SD_NEAR_CHUNK) { \
+        sd_h_.j0 = sd_jc_;                                                     \
+        sd_h_.nc = (int)(sd_j1_ - sd_jc_ < SD_NEAR_CHUNK ? sd_j1_ - sd_jc_     \
+                                                         : SD_NEAR_CHUNK);     \
+        sd_h_.n = sd_near_filter((XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1],    \
+                                 (P)[2], sd_r2max_, sd_r2min_, sd_jc_,         \
+                                 sd_h_.nc, sd_h_.off, sd_h_.r2, sd_h_.mask);   \
+        if (sd_h_.n == 0)                                                      \
+          continue;                                                            \
+        const sd_near_hits *const H = &sd_h_;                                  \
+        __VA_ARGS__                                                            \
+      }                                                                        \
+    });                                                                        \
   } while (0)
 
 /* The iterator pair by pair (see the top of the file). */

@@ -55,8 +55,8 @@ typedef struct sph_forces {
   sd_kernel k;
   int f_prho2, f_vol, f_xsph;
   double *sums;      /* per fluid particle: its pair acceleration and D, */
-  size_t sums_cap;   /* side by side (one cache line for a neighbour's share) */
-  float *mirror;     /* precision single: the tile's fields from v on, */
+  size_t sums_cap;   /* four arrays of nfluid (a_x, a_y, a_z, D) */
+  float *mirror;     /* precision single: forces_io.in's fields from v on, */
   size_t mirror_cap; /* in float, T_IN - T_VX arrays of n */
   uint8_t *wet, *wet_tmp; /* per cell: fluid within reach (sd_grid_wet) */
   size_t wet_cap;
@@ -114,9 +114,7 @@ typedef struct loop_out {
   double amax2, vmax2, visc_max;
 } loop_out;
 
-/* A tile's neighbours at most (sph_forces_pairs.h), and the fields it
- * copies, in its order. */
-#define TILE 256
+/* The fields the pair terms read, as forces_io.in holds them. */
 enum { T_X, T_Y, T_Z, T_VX, T_VY, T_VZ, T_RHO, T_PRHO2, T_M, T_VOL, T_IN };
 
 /* Constants of a call's pair terms. */
@@ -136,9 +134,9 @@ typedef struct pair_sums {
 
 /* The core's fields the loop reads and writes. */
 typedef struct forces_io {
-  const double *in[T_IN]; /* the fields a tile copies, in its order */
+  const double *in[T_IN];
   const float *fin[T_IN]; /* precision single: v, rho - rho0, ... in float */
-  double *sums; /* 4 per fluid particle: a_x, a_y, a_z, D (sph_forces) */
+  double *sfx, *sfy, *sfz, *sD; /* per fluid particle: a and D (sph_forces) */
   double *drho, *xsx, *xsy, *xsz;
 } forces_io;
 
@@ -154,7 +152,7 @@ static inline pair_i pair_i_of(const forces_io *restrict io, size_t i) {
 }
 
 /* The pair terms and passes in double (the reference) and in float
- * (option precision: the tile's arithmetic twice as wide a vector). */
+ * (option precision: the arithmetic twice as wide a vector). */
 #define PAIRS_SINGLE 0
 #include "sph_forces_pairs.h"
 #undef PAIRS_SINGLE
@@ -206,6 +204,9 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
                    sd_f64(P, SD_MASS, 0), sd_f64(P, f->f_vol, 0)},
                   {NULL},
                   f->sums,
+                  f->sums + g->nfluid,
+                  f->sums + 2 * g->nfluid,
+                  f->sums + 3 * g->nfluid,
                   sd_f64(P, SD_DRHO, 0),
                   xs > 0 ? sd_f64(P, f->f_xsph, 0) : NULL,
                   xs > 0 ? sd_f64(P, f->f_xsph, 1) : NULL,
@@ -213,8 +214,6 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
   if (SINGLE)
     for (int q = T_VX; q < T_IN; q++)
       io.fin[q] = f->mirror + (size_t)(q - T_VX) * P->n;
-  const double *restrict x = io.in[T_X], *restrict y = io.in[T_Y],
-                         *restrict z = io.in[T_Z];
   const double *restrict vx = io.in[T_VX], *restrict vy = io.in[T_VY],
                          *restrict vz = io.in[T_VZ];
   const int8_t *restrict kind = sd_i8(P, SD_KINDF);
@@ -222,7 +221,6 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
                    *restrict ay = sd_f64(P, SD_ACC, 1),
                    *restrict az = sd_f64(P, SD_ACC, 2);
   double *acc[3] = {ax, ay, az};
-  const double *const pos[3] = {x, y, z};
   const uint8_t *restrict wet = f->wet;
   const pair_k pk = {h,     alpha_k, inv_h, inv_h2, r2max, eta2,
                      c0,    dcoef,   hyd,   h1,     h2,    h3,
@@ -241,27 +239,24 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
   /* the passes in the precision's type (SINGLE is a constant: one branch
    * is compiled per instantiation) */
 #define FLUID_PARTICLE(I, ONCE)                                                \
-  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, pos, r2max, tb, &pk, \
-                             KT, &io, &visc_max)                               \
-          : fluid_particle_d((I), (ONCE), !walls_once, g, pos, r2max, tb, &pk, \
-                             KT, &io, &visc_max))
+  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, r2max, &pk, KT, &io, \
+                             &visc_max)                                        \
+          : fluid_particle_d((I), (ONCE), !walls_once, g, r2max, &pk, KT, &io, \
+                             &visc_max))
 #define BOUNDARY_PARTICLE(B, BOTH, OWN, BODY)                                  \
-  (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, pos, r2max, tb, \
-                                &pk, KT, &io, acc, &visc_max)                  \
-          : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, pos, r2max, tb, \
-                                &pk, KT, &io, acc, &visc_max))
+  (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, r2max, &pk, KT, \
+                                &io, acc, &visc_max)                           \
+          : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, r2max, &pk, KT, \
+                                &io, acc, &visc_max))
 
 #pragma omp parallel reduction(max : amax2, vmax2, visc_max)
   {
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
-      io.sums[4 * i] = io.sums[4 * i + 1] = io.sums[4 * i + 2] =
-          io.sums[4 * i + 3] = 0;
+      io.sfx[i] = io.sfy[i] = io.sfz[i] = io.sD[i] = 0;
       if (io.xsx && io.xsy && io.xsz)
         io.xsx[i] = io.xsy[i] = io.xsz[i] = 0;
     }
-    /* one tile per thread, of the precision's type */
-    void *tb = sd_malloc(SINGLE ? sizeof(tile_f) : sizeof(tile_d));
     if (once)
       for (int c = 0; c < SD_BLOCK_COLOURS; c++) {
 #pragma omp for schedule(dynamic, 1)
@@ -298,16 +293,14 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
       if (!walls_once && own && wet[g->cell_of[i]]) /* else done above */
         BOUNDARY_PARTICLE(i, 0, own, body);
     }
-    free(tb);
     /* the fluid's pair accelerations, complete after the passes above */
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
-      const double fx = io.sums[4 * i], fy = io.sums[4 * i + 1],
-                   fz = io.sums[4 * i + 2];
+      const double fx = io.sfx[i], fy = io.sfy[i], fz = io.sfz[i];
       ax[i] += fx;
       ay[i] += fy;
       az[i] += fz;
-      io.drho[i] += io.sums[4 * i + 3];
+      io.drho[i] += io.sD[i];
       const double a2 = fx * fx + fy * fy + fz * fz;
       const double v2 = vx[i] * vx[i] + vy[i] * vy[i] + vz[i] * vz[i];
       amax2 = a2 > amax2 ? a2 : amax2; /* fmax() would be a libm call */
@@ -351,7 +344,7 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     const double ir = 1.0 / rho[i];
     prho2[i] = p[i] * ir * ir;
     vol[i] = m[i] * ir;
-    if (single) { /* the tile's fields in its order (T_VX on) */
+    if (single) { /* forces_io.in's fields in its order (T_VX on) */
       mir[i] = (float)vx[i];
       mir[n + i] = (float)vy[i];
       mir[2 * n + i] = (float)vz[i];

@@ -4,299 +4,237 @@
  * neighbours, written once for a real type and included by sph_forces.c
  * for each precision (SWIFT's pattern: one template, instantiated).
  *
- * The includer defines PAIRS_SINGLE: 0, the tile in double, names ending
- * in _d; 1, in float, names in _f.  A float tile holds the neighbour
- * relative to the particle: dx subtracted in double before it is rounded
- * (so float's relative precision applies to dx itself, not to x), dv in
- * float from the stage's float copy of the fields (sph_forces.c), and the
- * density as rho_i - rho_j of rho - rho0 (float would round rho itself to
- * 6e-5 kg/m^3, the difference of two densities near rho0 far worse).
- * Sums over a tile are in the tile's type, over tiles and particles in
- * double.
+ * The includer defines PAIRS_SINGLE: 0, the pair arithmetic in double,
+ * names ending in _d; 1, in float, names in _f.  In float a pair's dx is
+ * subtracted in double before it is rounded (so float's relative
+ * precision applies to dx itself, not to x), dv in float from the stage's
+ * float copy of the fields (sph_forces.c), and the density as rho_i -
+ * rho_j of rho - rho0 (float would round rho itself to 6e-5 kg/m^3, the
+ * difference of two densities near rho0 far worse).  Sums over one range
+ * of candidates are in the arithmetic's type, over ranges and particles
+ * in double.
  */
 #if PAIRS_SINGLE
 #define PAIRS_REAL float
 #define PAIRS_SFX _f
-#define PAIRS_KSFX f
-#define PAIRS_LANES 16
+#define PAIRS_LANES SD_WF
+#define VR sd_vf
+#define VM sd_mf
+#define VAND sd_and_mf
 #else
 #define PAIRS_REAL double
 #define PAIRS_SFX _d
-#define PAIRS_KSFX
-#define PAIRS_LANES 8
+#define PAIRS_LANES SD_WD
+#define VR sd_vd
+#define VM sd_md
+#define VAND sd_and_md
 #endif
 #define PAIRS_CAT_(a, b) a##b
 #define PAIRS_CAT(a, b) PAIRS_CAT_(a, b)
 #define FN(name) PAIRS_CAT(name, PAIRS_SFX)
-#define KERNEL(name) PAIRS_CAT(name, PAIRS_KSFX)
-#define SQRT PAIRS_CAT(sqrt, PAIRS_KSFX)
+/* a vector operation of the precision's family (core/simd.h) */
+#define V(op) PAIRS_CAT(sd_##op, PAIRS_SFX)
 
-typedef PAIRS_REAL FN(real);
+/* A particle's sums over its ranges, lane by lane (reduced once, at its
+ * end). */
+typedef struct FN(vsums) {
+  VR D, fx, fy, fz, sx, sy, sz, vmax;
+} FN(vsums);
 
-/* The neighbours of one particle, copied side by side so that the pair
- * terms run as one vector loop with contiguous loads (forces_io.in's
- * order: dx, dv, rho or rho_i - rho_j, p/rho^2, m, m/rho), and the
- * neighbours' shares (o*) that a scalar pass then adds to them.  Room for
- * 16 past TILE: the copies store whole vectors. */
-typedef struct FN(tile) {
-  FN(real) in[T_IN][TILE + 16];
-  FN(real) r2[TILE + 16];
-  FN(real) ofx[TILE + 16], ofy[TILE + 16], ofz[TILE + 16], oD[TILE + 16];
-  FN(real) osx[TILE + 16], osy[TILE + 16], osz[TILE + 16];
-  size_t j[TILE + 16];
-} FN(tile);
-
-/* Eqs. (2.3)-(2.5) for particle i and the n neighbours in t, each pair
- * once (Newton's third law): i's terms are added to o, each neighbour's to
- * t->o*[u].  With dx = x_i - x_j and the common factor c = (p_i/rho_i^2 +
- * p_j/rho_j^2 + Pi_ij) F, grad_j W_ji = -grad_i W_ij gives a_i = -m_j c dx
- * and a_j = +m_i c dx; D_i = m_j v_ij.dx F and D_j = m_i v_ij.dx F; XSPH
- * and the diffusion flip sign with v_ij and rho_i - rho_j, Fourtakas'
- * hydrostatic part with dz.  Monaghan's (1992) Pi_ij = (-alpha c0 mu +
- * beta mu^2) / rho_ij, mu = h v.r/(r^2 + 0.01 h^2), for approaching pairs
- * (v.r < 0).  Fluid-boundary pairs (DBC) are the same terms with alpha x
- * visc_boundary, no diffusion and no XSPH (DIFF_NONE, XS 0): for a body's
- * particle on i's side, a_i is the mirror force (docs/method.md §6b, eq. (22)).
- */
+/* Eqs. (2.3)-(2.5) for particle i and the candidates [j0, j1) of one row
+ * of cells, each pair once (Newton's third law) where SCATTER: i's terms
+ * are added to o, each neighbour's to the sums (io->sfx ...).  With dx =
+ * x_i - x_j and the common factor c = (p_i/rho_i^2 + p_j/rho_j^2 + Pi_ij)
+ * F, grad_j W_ji = -grad_i W_ij gives a_i = -m_j c dx and a_j = +m_i c dx;
+ * D_i = m_j v_ij.dx F and D_j = m_i v_ij.dx F; XSPH and the diffusion flip
+ * sign with v_ij and rho_i - rho_j, Fourtakas' hydrostatic part with dz.
+ * Monaghan's (1992) Pi_ij = (-alpha c0 mu + beta mu^2) / rho_ij, mu = h
+ * v.r/(r^2 + 0.01 h^2), for approaching pairs (v.r < 0).  Fluid-boundary
+ * pairs (DBC) are the same terms with alpha x visc_boundary, no diffusion
+ * and no XSPH (DIFF_NONE, XS 0): for a body's particle on i's side, a_i is
+ * the mirror force (docs/method.md §6b, eq. (22)).
+ *
+ * The candidates are a contiguous range of the store, so a vector of them
+ * is read with contiguous loads and their shares added with contiguous
+ * stores: no gather, no scatter.  A candidate beyond the radius (or on top
+ * of i) is evaluated at r = 2h with F = W = 0 and v.r taken as 0: it adds
+ * exactly nothing.  Its lane costs what a neighbour's does, which the rows
+ * trimmed to the sphere's chords keep to about one in two. */
 static inline __attribute__((always_inline)) void
-FN(pair_terms)(FN(tile) *restrict t, int n, const pair_k *restrict k,
-               const int KT, const int DIFF, const int XS, const double alpha_,
-               const pair_i *restrict pi, pair_sums *restrict o) {
-  typedef FN(real) real;
-  real D = 0, fx = 0, fy = 0, fz = 0, sx = 0, sy = 0, sz = 0, vmax = 0;
-  const real h = (real)k->h, alpha_k = (real)k->alpha_k, inv_h = (real)k->inv_h,
-             inv_h2 = (real)k->inv_h2, eta2 = (real)k->eta2, c0 = (real)k->c0,
-             dcoef = (real)k->dcoef, hyd = (real)k->hyd, beta = (real)k->beta,
-             alpha = (real)alpha_;
-  const real h1 = (real)k->h1, h2 = (real)k->h2, h3 = (real)k->h3;
-  const real rhoi = (real)pi->rho, pi2 = (real)pi->prho2, mi = (real)pi->m,
-             voli = (real)pi->vol;
-#pragma omp simd reduction(+ : D, fx, fy, fz, sx, sy, sz) reduction(max : vmax)
-  for (int u = 0; u < n; u++) {
-    const real r2 = t->r2[u], dx = t->in[T_X][u], dy = t->in[T_Y][u],
-               dz = t->in[T_Z][u];
-    /* Divisions are the dear part: one for 1/r, one for 1/(r^2 + eta^2),
-     * volumes m/rho precomputed. */
-    const real r = SQRT(r2), rinv = (real)1 / r, q = r * inv_h;
-    const real F = KERNEL(sd_kernel_f_q_t)(KT, alpha_k, inv_h2, q, h * rinv);
-    const real dvx = t->in[T_VX][u], dvy = t->in[T_VY][u], dvz = t->in[T_VZ][u];
-    const real vr = dvx * dx + dvy * dy + dvz * dz;
+FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
+               const int DIFF, const int XS, const int SCATTER,
+               const double alpha_, const pair_i *restrict pi,
+               const forces_io *restrict io, FN(vsums) *restrict o) {
+  const VR zero = V(set)(0);
+  const VR h = V(set)(k->h), a_h2 = V(set)(k->alpha_k * k->inv_h2),
+           alpha_k = V(set)(k->alpha_k), inv_h = V(set)(k->inv_h),
+           eta2 = V(set)(k->eta2), dcoef = V(set)(k->dcoef),
+           hyd = V(set)(k->hyd), beta = V(set)(k->beta),
+           ac0 = V(set)(alpha_ * k->c0), r2max = V(set)(k->r2max),
+           r2min = V(set)(1e-24 * k->r2max);
+  const VR h1 = V(set)(k->h1), h2 = V(set)(k->h2), h3 = V(set)(k->h3);
+  const VR pi2 = V(set)(pi->prho2), mi = V(set)(pi->m), voli = V(set)(pi->vol);
+  const double *restrict X = io->in[T_X], *restrict Y = io->in[T_Y],
+                         *restrict Z = io->in[T_Z];
 #if PAIRS_SINGLE
-    const real drh = t->in[T_RHO][u], rho_sum = (real)2 * rhoi - drh;
+  const float *restrict VX = io->fin[T_VX], *restrict VY = io->fin[T_VY],
+                        *restrict VZ = io->fin[T_VZ];
+  const float *restrict RH = io->fin[T_RHO], *restrict PR = io->fin[T_PRHO2],
+                        *restrict M = io->fin[T_M],
+                        *restrict VOL = io->fin[T_VOL];
+  const VR rhoi = V(set)(pi->rho - k->rho0), /* rho - rho0, as RH */
+      rho2 = V(set)(2 * k->rho0);
 #else
-    const real rhoj = t->in[T_RHO][u], rho_sum = rhoi + rhoj, drh = rhoi - rhoj;
+  const double *restrict VX = io->in[T_VX], *restrict VY = io->in[T_VY],
+                         *restrict VZ = io->in[T_VZ];
+  const double *restrict RH = io->in[T_RHO], *restrict PR = io->in[T_PRHO2],
+                         *restrict M = io->in[T_M],
+                         *restrict VOL = io->in[T_VOL];
+  const VR rhoi = V(set)(pi->rho);
 #endif
-    const real mj = t->in[T_M][u], ieta = (real)1 / (r2 + eta2);
-    /* Monaghan's viscosity for approaching pairs only (v.r < 0) */
-    const real vn = vr < 0 ? vr : 0, mu = h * vn * ieta;
-    const real Pi = (-alpha * c0 * mu + beta * mu * mu) * (real)2 / rho_sum;
-    vmax = -vn * ieta > vmax ? -vn * ieta : vmax;
-    const real c = (pi2 + t->in[T_PRHO2][u] + Pi) * F; /* eq. (2.4) */
-    fx -= mj * c * dx;
-    fy -= mj * c * dy;
-    fz -= mj * c * dz;
-    t->ofx[u] = mi * c * dx;
-    t->ofy[u] = mi * c * dy;
-    t->ofz[u] = mi * c * dz;
-    const real vrF = vr * F; /* eq. (2.3) */
-    real Di = mj * vrF, Dj = mi * vrF;
+  const VR vxi = V(set)(pi->v[0]), vyi = V(set)(pi->v[1]),
+           vzi = V(set)(pi->v[2]);
+  for (size_t j = j0; j < j1; j += PAIRS_LANES) {
+    const VM tail = V(tail)(j1 - j < PAIRS_LANES ? (int)(j1 - j) : PAIRS_LANES);
+    const VR dx = V(rsub)(pi->x[0], X + j, tail),
+             dy = V(rsub)(pi->x[1], Y + j, tail),
+             dz = V(rsub)(pi->x[2], Z + j, tail);
+    const VR e2 = V(fma)(dz, dz, V(fma)(dy, dy, V(mul)(dx, dx)));
+    const VM near = VAND(tail, VAND(V(lt)(e2, r2max), V(lt)(r2min, e2)));
+    const VR r2 = V(sel)(near, e2, r2max);
+    /* Three divisions and a square root per lane: 1/r, 1/(r^2 + eta^2),
+     * 1/rho_ij (volumes m/rho precomputed).  Their estimates and a Newton
+     * step (rcp14, rsqrt14) measured slower on an AMD EPYC (Zen 4). */
+    const VR r = V(sqrt)(r2), rinv = V(div)(V(set)(1), r), q = V(mul)(r, inv_h);
+    const VR F = V(sel)(near, V(kernel_fv)(KT, a_h2, q, V(mul)(h, rinv)), zero);
+    const VR dvx = V(sub)(vxi, V(load)(VX + j, tail)),
+             dvy = V(sub)(vyi, V(load)(VY + j, tail)),
+             dvz = V(sub)(vzi, V(load)(VZ + j, tail));
+    const VR vr = V(fma)(dvz, dz, V(fma)(dvy, dy, V(mul)(dvx, dx)));
+    const VR rhoj = V(load)(RH + j, tail), drh = V(sub)(rhoi, rhoj);
+#if PAIRS_SINGLE
+    const VR rho_sum = V(add)(V(add)(rhoi, rhoj), rho2);
+#else
+    const VR rho_sum = V(add)(rhoi, rhoj);
+#endif
+    const VR inv_rm = V(div)(V(set)(2), rho_sum); /* 1 / rho_ij */
+    const VR mj = V(load)(M + j, tail),
+             ieta = V(div)(V(set)(1), V(add)(r2, eta2));
+    /* Monaghan's viscosity for approaching neighbours only (v.r < 0) */
+    const VR vn = V(sel)(VAND(near, V(lt)(vr, zero)), vr, zero);
+    const VR mu = V(mul)(V(mul)(h, vn), ieta);
+    const VR Pi = V(mul)(V(mul)(mu, V(sub)(V(mul)(beta, mu), ac0)), inv_rm);
+    o->vmax = V(max)(o->vmax, V(mul)(V(sub)(zero, vn), ieta));
+    const VR c =
+        V(mul)(V(add)(V(add)(pi2, V(load)(PR + j, tail)), Pi), F); /* (2.4) */
+    const VR mjc = V(mul)(mj, c);
+    o->fx = V(sub)(o->fx, V(mul)(mjc, dx));
+    o->fy = V(sub)(o->fy, V(mul)(mjc, dy));
+    o->fz = V(sub)(o->fz, V(mul)(mjc, dz));
+    const VR vrF = V(mul)(vr, F); /* eq. (2.3) */
+    VR Di = V(mul)(mj, vrF), Dj = V(mul)(mi, vrF);
     if (DIFF != DIFF_NONE) {
-      const real g = dcoef * F * r2 * ieta;
-      real di = drh, dj = -drh;
+      const VR g = V(mul)(V(mul)(dcoef, F), V(mul)(r2, ieta));
+      VR di = drh, dj = V(sub)(zero, drh);
       if (DIFF == DIFF_FOURTAKAS) { /* + rho^H_ij, rho^H_ji (see forces_loop) */
-        const real xp = hyd * dz, xm = -xp;
-        di += xp * (h1 + xp * (h2 + xp * h3));
-        dj += xm * (h1 + xm * (h2 + xm * h3));
+        const VR xp = V(mul)(hyd, dz), xm = V(sub)(zero, xp);
+        di = V(fma)(xp, V(fma)(xp, V(fma)(xp, h3, h2), h1), di);
+        dj = V(fma)(xm, V(fma)(xm, V(fma)(xm, h3, h2), h1), dj);
       }
-      Di += di * t->in[T_VOL][u] * g;
-      Dj += dj * voli * g;
+      Di = V(fma)(V(mul)(di, V(load)(VOL + j, tail)), g, Di);
+      Dj = V(fma)(V(mul)(dj, voli), g, Dj);
     }
-    D += Di;
-    t->oD[u] = Dj;
+    o->D = V(add)(o->D, Di);
+    if (SCATTER) { /* 0 where not near: c = Dj = 0 there */
+      const VR mic = V(mul)(mi, c);
+      V(accum)(io->sfx + j, V(mul)(mic, dx), tail);
+      V(accum)(io->sfy + j, V(mul)(mic, dy), tail);
+      V(accum)(io->sfz + j, V(mul)(mic, dz), tail);
+      V(accum)(io->sD + j, Dj, tail);
+    }
     if (XS) { /* eq. (2.5) */
-      const real w =
-          KERNEL(sd_kernel_w_t)(KT, alpha_k, q) / ((real)0.5 * rho_sum);
-      sx -= mj * w * dvx;
-      sy -= mj * w * dvy;
-      sz -= mj * w * dvz;
-      t->osx[u] = mi * w * dvx;
-      t->osy[u] = mi * w * dvy;
-      t->osz[u] = mi * w * dvz;
-    }
-  }
-  o->D += D;
-  o->fx += fx;
-  o->fy += fy;
-  o->fz += fz;
-  o->sx += sx;
-  o->sy += sy;
-  o->sz += sz;
-  o->visc_max = vmax > o->visc_max ? vmax : o->visc_max;
-}
-
-/* Pad the tile's n pairs to whole vectors with neighbours that add
- * nothing (no mass, no volume, at rest relative to the particle, at the
- * kernel's edge: F = 0, W = 0): the vector loop then has no scalar
- * remainder, which cost as much as the vector part for the few dozen
- * pairs of a tile.  Returns the padded count (at most TILE, a multiple of
- * the lanes). */
-static inline int FN(pad_tile)(FN(tile) *restrict t, int n,
-                               const pair_k *restrict k,
-                               const pair_i *restrict p) {
-  const int npad = (n + PAIRS_LANES - 1) & ~(PAIRS_LANES - 1);
-  for (int u = n; u < npad; u++) {
-    for (int f = 0; f < T_RHO; f++)
-      t->in[f][u] = 0;
-    t->in[T_RHO][u] = PAIRS_SINGLE ? 0 : (FN(real))p->rho;
-    t->r2[u] = (FN(real))k->r2max;
-    t->in[T_PRHO2][u] = t->in[T_M][u] = t->in[T_VOL][u] = 0;
-  }
-  return npad;
-}
-
-/* Add the shares the pair terms left in t->o* to the tile's n fluid
- * neighbours (distinct particles: no two lanes collide). */
-static inline void FN(scatter_tile)(const FN(tile) *restrict t, int n,
-                                    int with_xsph,
-                                    const forces_io *restrict io) {
-  double *restrict sums = io->sums;
-  for (int u = 0; u < n; u++) {
-    double *restrict sj = sums + 4 * t->j[u];
-    sj[0] += t->ofx[u];
-    sj[1] += t->ofy[u];
-    sj[2] += t->ofz[u];
-    sj[3] += t->oD[u];
-  }
-  if (with_xsph && io->xsx && io->xsy && io->xsz) {
-    double *restrict xsx = io->xsx, *restrict xsy = io->xsy,
-                     *restrict xsz = io->xsz;
-    for (int u = 0; u < n; u++) {
-      const size_t j = t->j[u];
-      xsx[j] += t->osx[u];
-      xsy[j] += t->osy[u];
-      xsz[j] += t->osz[u];
+      const VR w =
+          V(mul)(V(sel)(near, V(kernel_wv)(KT, alpha_k, q), zero), inv_rm);
+      const VR mjw = V(mul)(mj, w);
+      o->sx = V(sub)(o->sx, V(mul)(mjw, dvx));
+      o->sy = V(sub)(o->sy, V(mul)(mjw, dvy));
+      o->sz = V(sub)(o->sz, V(mul)(mjw, dvz));
+      if (SCATTER) {
+        const VR miw = V(mul)(mi, w);
+        V(accum)(io->xsx + j, V(mul)(miw, dvx), tail);
+        V(accum)(io->xsy + j, V(mul)(miw, dvy), tail);
+        V(accum)(io->xsz + j, V(mul)(miw, dvz), tail);
+      }
     }
   }
 }
 
-/* Evaluate the tile's n pairs of fluid particle i (fluid neighbours, or
- * boundary ones) and, with `once`, add each fluid neighbour's share to
- * it. */
+/* Add a particle's lanes to its sums. */
 static inline __attribute__((always_inline)) void
-FN(flush_tile)(FN(tile) *restrict t, int n, int walls, int once,
-               const pair_k *restrict k, const int KT,
-               const pair_i *restrict pi, pair_sums *restrict o,
-               const forces_io *restrict io) {
-  const int npad = FN(pad_tile)(t, n, k, pi);
-  if (walls) { /* i's side only: each boundary particle takes its own */
-    FN(pair_terms)(t, npad, k, KT, DIFF_NONE, 0, k->alpha_b, pi, o);
-    return;
-  }
-  /* each variant its own vector loop: the compiler leaves a loop with
-   * branches on these unvectorised (seen with GCC 12) */
-#define FLUID_PAIRS(D, X)                                                      \
-  case (D)*2 + (X):                                                            \
-    FN(pair_terms)(t, npad, k, KT, (D), (X), k->alpha, pi, o);                 \
-    break
-  switch (k->diffusion * 2 + (k->xs > 0)) {
-    FLUID_PAIRS(DIFF_NONE, 0);
-    FLUID_PAIRS(DIFF_NONE, 1);
-    FLUID_PAIRS(DIFF_MOLTENI, 0);
-    FLUID_PAIRS(DIFF_MOLTENI, 1);
-    FLUID_PAIRS(DIFF_FOURTAKAS, 0);
-    FLUID_PAIRS(DIFF_FOURTAKAS, 1);
-  default:
-    break;
-  }
-#undef FLUID_PAIRS
-  if (once) /* else each neighbour takes its own side in its own turn */
-    FN(scatter_tile)(t, n, 1, io);
-}
-
-/* Copy a chunk of hits into the tile at nt: the fields the pair terms
- * read (vol for fluid neighbours only), relative to particle p where the
- * tile holds differences, and the neighbours' indices. */
-static inline __attribute__((always_inline)) void
-FN(take_chunk)(FN(tile) *restrict tb, int nt, const sd_near_hits *restrict H,
-               int fluid, const pair_i *restrict p, const pair_k *restrict k,
-               const forces_io *restrict io) {
-  const double ref[6] = {p->x[0], p->x[1], p->x[2], p->v[0], p->v[1], p->v[2]};
-  /* a boundary neighbour's volume is not read */
-  const int nf = fluid ? T_IN : T_VOL;
-#if PAIRS_SINGLE
-  const float fref[4] = {(float)p->v[0], (float)p->v[1], (float)p->v[2],
-                         (float)(p->rho - k->rho0)};
-  sd_near_take_fields_f32(io->in, T_VX, ref, T_VX, H, &tb->in[0][nt],
-                          TILE + 16);
-  sd_near_take_floats(io->fin + T_VX, nf - T_VX, fref, 4, H, &tb->in[T_VX][nt],
-                      TILE + 16);
-#else
-  (void)k;
-  sd_near_take_fields(io->in, nf, ref, 6, H, &tb->in[0][nt], TILE + 16);
-#endif
-  /* off[0..n) are set by the filter (the analyser cannot follow its
-   * branch-free compaction) */
-  for (int u = 0; u < H->n; u++) {
-    // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-    tb->j[nt + u] = H->j0 + (size_t)H->off[u];
-    tb->r2[nt + u] = (FN(real))H->r2[u];
-  }
+FN(reduce)(const FN(vsums) *restrict v, pair_sums *restrict o) {
+  o->D += V(hsum)(v->D);
+  o->fx += V(hsum)(v->fx);
+  o->fy += V(hsum)(v->fy);
+  o->fz += V(hsum)(v->fz);
+  o->sx += V(hsum)(v->sx);
+  o->sy += V(hsum)(v->sy);
+  o->sz += V(hsum)(v->sz);
+  const double m = V(hmax)(v->vmax);
+  o->visc_max = m > o->visc_max ? m : o->visc_max;
 }
 
 /* The pairs of fluid particle i.  With `once`, with its fluid neighbours
  * after it in the store, each pair evaluated once (the others took their
  * pair with i when their turn came); without, with all its fluid
- * neighbours, its own side only.  With `walls`, also with its boundary
+ * neighbours, its own side only.  With `walls_too`, also with its boundary
  * neighbours, its own side only (else the boundary particles evaluate
  * those pairs, both sides: boundary_particle). */
 static inline __attribute__((always_inline)) void
-FN(fluid_particle)(size_t i, int once, int walls_too, const sd_grid *g,
-                   const double *const pos[3], double r2max,
-                   FN(tile) *restrict tb, const pair_k *restrict pk,
-                   const int KT, const forces_io *restrict io,
-                   double *restrict visc_max) {
+FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
+                   double r2max, const pair_k *restrict k, const int KT,
+                   const forces_io *restrict io, double *restrict visc_max) {
   const pair_i pi = pair_i_of(io, i);
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
-  int nt = 0, walls = 0;
+  const VR z = V(set)(0);
+  FN(vsums) v = {z, z, z, z, z, z, z, z};
   const size_t nfluid = g->nfluid;
-  /* chunks come fluid first: the tile holds one part at a time */
-  SD_FOR_NEAR_HITS(g, pos, pi.x, r2max, SD_NEAR_NOT_SELF,
-                   walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID, once ? i + 1 : 0, H,
-                   {
-                     const int w = H->j0 >= nfluid;
-                     if (nt + H->n > TILE || w != walls) {
-                       FN(flush_tile)(tb, nt, walls, once, pk, KT, &pi, &o, io);
-                       nt = 0;
-                       walls = w;
-                     }
-                     FN(take_chunk)(tb, nt, H, !w, &pi, pk, io);
-                     nt += H->n;
-                   });
-  FN(flush_tile)(tb, nt, walls, once, pk, KT, &pi, &o, io);
+  /* each variant its own vector loop: the compiler leaves a loop with
+   * branches on these unvectorised (seen with GCC 12) */
+#define FLUID_PAIRS(DF, X)                                                     \
+  case (DF)*2 + (X):                                                           \
+    FN(pair_range)(j0, j1, k, KT, (DF), (X), once, k->alpha, &pi, io, &v);     \
+    break
+  const int variant = k->diffusion * 2 + (k->xs > 0);
+  SD_FOR_NEAR_RANGES(g, pi.x, r2max, walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID,
+                     once ? i + 1 : 0, j0, j1, {
+                       if (j0 >= nfluid) /* i's side only */
+                         FN(pair_range)
+                         (j0, j1, k, KT, DIFF_NONE, 0, 0, k->alpha_b, &pi, io,
+                          &v);
+                       else
+                         switch (variant) {
+                           FLUID_PAIRS(DIFF_NONE, 0);
+                           FLUID_PAIRS(DIFF_NONE, 1);
+                           FLUID_PAIRS(DIFF_MOLTENI, 0);
+                           FLUID_PAIRS(DIFF_MOLTENI, 1);
+                           FLUID_PAIRS(DIFF_FOURTAKAS, 0);
+                           FLUID_PAIRS(DIFF_FOURTAKAS, 1);
+                         default:
+                           break;
+                         }
+                     });
+#undef FLUID_PAIRS
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  FN(reduce)(&v, &o);
   *visc_max = o.visc_max;
-  double *restrict si = io->sums + 4 * i;
-  si[0] += o.fx;
-  si[1] += o.fy;
-  si[2] += o.fz;
-  si[3] += o.D;
+  io->sfx[i] += o.fx;
+  io->sfy[i] += o.fy;
+  io->sfz[i] += o.fz;
+  io->sD[i] += o.D;
   if (io->xsx && io->xsy && io->xsz) {
     io->xsx[i] += o.sx;
     io->xsy[i] += o.sy;
     io->xsz[i] += o.sz;
   }
-}
-
-/* Evaluate the tile's n pairs of boundary particle b with its fluid
- * neighbours and, with `both`, add each neighbour's share to it. */
-static inline __attribute__((always_inline)) void
-FN(flush_boundary)(FN(tile) *restrict t, int n, int both,
-                   const pair_k *restrict k, const int KT,
-                   const pair_i *restrict pb, pair_sums *restrict o,
-                   const forces_io *restrict io) {
-  FN(pair_terms)
-  (t, FN(pad_tile)(t, n, k, pb), k, KT, DIFF_NONE, 0, k->alpha_b, pb, o);
-  if (both)
-    FN(scatter_tile)(t, n, 0, io);
 }
 
 /* Boundary particle b and its fluid neighbours: both sides of each pair
@@ -305,23 +243,18 @@ FN(flush_boundary)(FN(tile) *restrict t, int n, int both,
  * walls whose density a stage sets), the mirror force only for a body's
  * particle. */
 static inline __attribute__((always_inline)) void
-FN(boundary_particle)(size_t b, int both, int own, int body, const sd_grid *g,
-                      const double *const pos[3], double r2max,
-                      FN(tile) *restrict tb, const pair_k *restrict pk,
+FN(boundary_particle)(size_t b, const int both, int own, int body,
+                      const sd_grid *g, double r2max, const pair_k *restrict k,
                       const int KT, const forces_io *restrict io,
                       double *restrict acc[3], double *restrict visc_max) {
   const pair_i pb = pair_i_of(io, b);
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
-  int nt = 0;
-  SD_FOR_NEAR_HITS(g, pos, pb.x, r2max, SD_NEAR_NOT_SELF, SD_NEAR_FLUID, 0, H, {
-    if (nt + H->n > TILE) {
-      FN(flush_boundary)(tb, nt, both, pk, KT, &pb, &o, io);
-      nt = 0;
-    }
-    FN(take_chunk)(tb, nt, H, 0, &pb, pk, io);
-    nt += H->n;
+  const VR z = V(set)(0);
+  FN(vsums) v = {z, z, z, z, z, z, z, z};
+  SD_FOR_NEAR_RANGES(g, pb.x, r2max, SD_NEAR_FLUID, 0, j0, j1, {
+    FN(pair_range)(j0, j1, k, KT, DIFF_NONE, 0, both, k->alpha_b, &pb, io, &v);
   });
-  FN(flush_boundary)(tb, nt, both, pk, KT, &pb, &o, io);
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  FN(reduce)(&v, &o);
   *visc_max = o.visc_max;
   if (own)
     io->drho[b] += o.D; /* eq. (2.3) */
@@ -332,12 +265,13 @@ FN(boundary_particle)(size_t b, int both, int own, int body, const sd_grid *g,
   }
 }
 
-#undef SQRT
-#undef KERNEL
+#undef V
+#undef VR
+#undef VM
+#undef VAND
 #undef FN
 #undef PAIRS_CAT
 #undef PAIRS_CAT_
 #undef PAIRS_REAL
 #undef PAIRS_SFX
-#undef PAIRS_KSFX
 #undef PAIRS_LANES
