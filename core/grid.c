@@ -40,8 +40,10 @@ static int bounding_box(const sd_particles *p, double lo[3], double hi[3]) {
                                                   : b) reduction(|             \
                                                                  : bad)
     for (size_t i = 0; i < p->n; i++) {
-      a = fmin(a, x[i]);
-      b = fmax(b, x[i]);
+      /* fmin() would be a libm call; isless() is quiet on a NaN, which
+       * the check below reports */
+      a = isless(x[i], a) ? x[i] : a;
+      b = isgreater(x[i], b) ? x[i] : b;
       bad |= !isfinite(x[i]);
     }
     lo[d] = a;
@@ -74,6 +76,7 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
     }
   }
   g->cell = cell;
+  g->inv_cell = 1.0 / cell;
   g->ncells = (size_t)total;
 
   const int nt = max_threads();
@@ -97,7 +100,7 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
     g->hist = sd_realloc(g->hist, g->cap_hist * sizeof *g->hist);
   }
 
-  const double inv = 1.0 / cell;
+  const double inv = g->inv_cell;
   const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
   const double *restrict px = sd_f64(p, SD_POS, 0);
   const double *restrict py = sd_f64(p, SD_POS, 1);
@@ -150,6 +153,25 @@ int sd_grid_build(sd_grid *g, sd_particles *p, double radius, int reach) {
     }
     for (size_t i = i0; i < i1; i++)
       perm[h[key[i]]++] = i;
+#pragma omp barrier
+      /* Each cell's particles by x (insertion sort: a cell holds a few, and
+       * it keeps the order of equal x), so a row's particles are sorted by
+       * x: a particle's neighbours in a row are then contiguous but for the
+       * row's cross-section, and a vector pair loop finds more of its
+       * vectors wholly beyond the radius (skipped: sph_forces_pairs.h).
+       * Measured on bench_dambreak3d, 1 thread: 1.17 -> 1.07 s (min of 12),
+       * where trimming each row to its chord, particle by particle, cost
+       * more than the lanes it saved. */
+#pragma omp for schedule(static)
+    for (size_t k = 0; k < ncells; k++)
+      for (size_t a = g->start[k] + 1; a < g->start[k + 1]; a++) {
+        const size_t q = perm[a];
+        const double xq = px[q];
+        size_t b = a;
+        for (; b > g->start[k] && px[perm[b - 1]] > xq; b--)
+          perm[b] = perm[b - 1];
+        perm[b] = q;
+      }
   }
 
   sd_particles_permute(p, perm);

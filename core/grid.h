@@ -3,8 +3,9 @@
  * @brief Uniform cell grid with a stable, OpenMP-parallel counting sort.
  *
  * sd_grid_build() bins the particles into cubic cells of side radius/reach
- * and reorders the whole particle store by (part, cell): all fluid
- * particles first, by cell, then all the others (walls, bodies) by cell:
+ * and reorders the whole particle store by (part, cell, x): all fluid
+ * particles first, by cell, then all the others (walls, bodies) by cell,
+ * each cell's particles by x (so each row of cells is sorted by x):
  *   cell c, fluid particles:     [start[c],          start[c + 1])
  *   cell c, all other kinds:     [start[ncells + c], start[ncells + c + 1])
  * (sd_grid_start()).  Every neighbour within `radius` of a particle in
@@ -38,6 +39,7 @@ typedef struct sd_grid {
   double cell;      /**< cell side (m): radius/reach, or larger when the
                          particles spread so far that the cells would
                          outnumber them 8 to 1 */
+  double inv_cell;  /**< 1 / cell, as the sort computes cell indices */
   int reach;        /**< cells to search on each side */
   int nc[3];        /**< cells per axis */
   size_t ncells;

@@ -66,7 +66,7 @@ static inline double sd_near_gap(double v, double a, double b) {
  *  within the span is in a returned cell.  0 when none. */
 static inline int sd_near_cells(const sd_grid *g, int d, double a, double b,
                                 int *k0, int *k1) {
-  const double inv = 1.0 / g->cell, n = g->nc[d];
+  const double inv = g->inv_cell, n = g->nc[d];
   const double f0 = (a - g->origin[d]) * inv, f1 = (b - g->origin[d]) * inv;
   if (!(f1 >= 0) || !(f0 < n))
     return 0; /* off the grid (or not finite) */

@@ -66,6 +66,8 @@ SD_SIMD_FN sd_md sd_lt_d(sd_vd a, sd_vd b) {
 }
 SD_SIMD_FN sd_mf sd_and_mf(sd_mf a, sd_mf b) { return a & b; }
 SD_SIMD_FN sd_md sd_and_md(sd_md a, sd_md b) { return a & b; }
+SD_SIMD_FN int sd_any_mf(sd_mf a) { return a != 0; }
+SD_SIMD_FN int sd_any_md(sd_md a) { return a != 0; }
 /** m ? a : b, lane by lane. */
 SD_SIMD_FN sd_vf sd_sel_f(sd_mf m, sd_vf a, sd_vf b) {
   return _mm512_mask_blend_ps(m, b, a);
@@ -139,6 +141,8 @@ SD_SIMD_ARITH(_d, sd_vd, pd)
 #undef SD_SIMD_ARITH
 #define sd_and_mf sd_and_m_f
 #define sd_and_md sd_and_m_d
+SD_SIMD_FN int sd_any_mf(sd_mf a) { return _mm256_movemask_ps(a) != 0; }
+SD_SIMD_FN int sd_any_md(sd_md a) { return _mm256_movemask_pd(a) != 0; }
 
 SD_SIMD_FN sd_vf sd_set_f(float a) { return _mm256_set1_ps(a); }
 SD_SIMD_FN sd_vd sd_set_d(double a) { return _mm256_set1_pd(a); }
@@ -239,6 +243,8 @@ SD_SIMD_ARITH(_d, double, sqrt)
 #undef SD_SIMD_ARITH
 SD_SIMD_FN int sd_and_mf(int a, int b) { return a & b; }
 SD_SIMD_FN int sd_and_md(int a, int b) { return a & b; }
+SD_SIMD_FN int sd_any_mf(int a) { return a; }
+SD_SIMD_FN int sd_any_md(int a) { return a; }
 SD_SIMD_FN double sd_rsub_d(double a, const double *p, int m) {
   return m ? a - *p : a;
 }

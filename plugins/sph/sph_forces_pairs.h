@@ -21,6 +21,7 @@
 #define VR sd_vf
 #define VM sd_mf
 #define VAND sd_and_mf
+#define VANY sd_any_mf
 #else
 #define PAIRS_REAL double
 #define PAIRS_SFX _d
@@ -28,6 +29,7 @@
 #define VR sd_vd
 #define VM sd_md
 #define VAND sd_and_md
+#define VANY sd_any_md
 #endif
 #define PAIRS_CAT_(a, b) a##b
 #define PAIRS_CAT(a, b) PAIRS_CAT_(a, b)
@@ -101,6 +103,8 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
              dz = V(rsub)(pi->x[2], Z + j, tail);
     const VR e2 = V(fma)(dz, dz, V(fma)(dy, dy, V(mul)(dx, dx)));
     const VM near = VAND(tail, VAND(V(lt)(e2, r2max), V(lt)(r2min, e2)));
+    if (!VANY(near)) /* a vector wholly beyond the radius adds nothing */
+      continue;
     const VR r2 = V(sel)(near, e2, r2max);
     /* Three divisions and a square root per lane: 1/r, 1/(r^2 + eta^2),
      * 1/rho_ij (volumes m/rho precomputed).  Their estimates and a Newton
@@ -208,19 +212,18 @@ FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
                      once ? i + 1 : 0, j0, j1, {
                        if (j0 >= nfluid) /* i's side only */
                          FN(pair_range)
-                         (j0, j1, k, KT, DIFF_NONE, 0, 0, k->alpha_b, &pi, io,
-                          &v);
-                       else
-                         switch (variant) {
-                           FLUID_PAIRS(DIFF_NONE, 0);
-                           FLUID_PAIRS(DIFF_NONE, 1);
-                           FLUID_PAIRS(DIFF_MOLTENI, 0);
-                           FLUID_PAIRS(DIFF_MOLTENI, 1);
-                           FLUID_PAIRS(DIFF_FOURTAKAS, 0);
-                           FLUID_PAIRS(DIFF_FOURTAKAS, 1);
-                         default:
-                           break;
-                         }
+                       (j0, j1, k, KT, DIFF_NONE, 0, 0, k->alpha_b, &pi, io,
+                        &v);
+                       else switch (variant) {
+                         FLUID_PAIRS(DIFF_NONE, 0);
+                         FLUID_PAIRS(DIFF_NONE, 1);
+                         FLUID_PAIRS(DIFF_MOLTENI, 0);
+                         FLUID_PAIRS(DIFF_MOLTENI, 1);
+                         FLUID_PAIRS(DIFF_FOURTAKAS, 0);
+                         FLUID_PAIRS(DIFF_FOURTAKAS, 1);
+                       default:
+                         break;
+                       }
                      });
 #undef FLUID_PAIRS
   pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
@@ -269,6 +272,7 @@ FN(boundary_particle)(size_t b, const int both, int own, int body,
 #undef VR
 #undef VM
 #undef VAND
+#undef VANY
 #undef FN
 #undef PAIRS_CAT
 #undef PAIRS_CAT_

@@ -134,7 +134,9 @@ static void grid_matches_brute_force_2d(void **state) {
 }
 
 /* Stable and thread-independent: the order after sorting is the same for
- * 1 and 2 threads, and within a cell ids keep their input order. */
+ * 1 and 2 threads, and within a cell the particles are by x, those of
+ * equal x in their input order (half of them put on a coarse lattice in x
+ * so that ties are common). */
 static void sort_is_stable_and_thread_independent(void **state) {
   (void)state;
   const size_t n = 20000;
@@ -143,16 +145,27 @@ static void sort_is_stable_and_thread_independent(void **state) {
     omp_set_num_threads(t + 1);
     sd_particles p;
     fill(&p, n, 3, 99);
+    double *x = sd_f64(&p, SD_POS, 0);
+    for (size_t i = 0; i < n; i += 2)
+      x[i] = floor(x[i] * 100.0) / 100.0;
     sd_grid g;
     sd_grid_init(&g);
     assert_int_equal(sd_grid_build(&g, &p, 0.1, 2), 0);
+    x = sd_f64(&p, SD_POS, 0); /* the sort may have swapped the storage */
     order[t] = malloc(n * sizeof(int64_t));
     memcpy(order[t], sd_i64(&p, SD_ID), n * sizeof(int64_t));
+    size_t ties = 0;
     for (int part = 0; part < 2; part++)
       for (size_t c = 0; c < g.ncells; c++)
         for (size_t i = sd_grid_start(&g, part, c) + 1;
-             i < sd_grid_start(&g, part, c + 1); i++)
-          assert_true(order[t][i - 1] < order[t][i]);
+             i < sd_grid_start(&g, part, c + 1); i++) {
+          assert_true(x[i - 1] <= x[i]);
+          if (x[i - 1] == x[i]) {
+            assert_true(order[t][i - 1] < order[t][i]);
+            ties++;
+          }
+        }
+    assert_true(ties > 100);
     sd_grid_free(&g);
     sd_particles_free(&p);
   }
