@@ -60,15 +60,12 @@ sd_near_filter_scalar(const double *restrict x, const double *restrict y,
   return nh;
 }
 
-/** As sd_near_filter_scalar(), eight candidates per step with AVX-512,
- *  which also writes each eight's hit mask to mask[] (SD_NEAR_CHUNK / 8
- *  entries; unused by the portable path). */
+/** As sd_near_filter_scalar(), eight candidates per step with AVX-512. */
 static inline __attribute__((always_inline)) int
 sd_near_filter(const double *restrict x, const double *restrict y,
                const double *restrict z, double xi, double yi, double zi,
                double r2max, double r2min, size_t j0, int nc,
-               int32_t *restrict off, double *restrict r2,
-               uint8_t *restrict mask) {
+               int32_t *restrict off, double *restrict r2) {
 #ifdef SD_NEAR_AVX512
   int nh = 0;
   const __m512d X = _mm512_set1_pd(xi), Y = _mm512_set1_pd(yi),
@@ -95,13 +92,11 @@ sd_near_filter(const double *restrict x, const double *restrict y,
     _mm256_storeu_si256((__m256i *)(off + nh),
                         _mm256_maskz_compress_epi32(in, idx));
     _mm512_storeu_pd(r2 + nh, _mm512_maskz_compress_pd(in, d2));
-    mask[t / 8] = (uint8_t)in;
     nh += __builtin_popcount((unsigned)in);
     idx = _mm256_add_epi32(idx, step);
   }
   return nh;
 #else
-  (void)mask;
   return sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max, r2min, j0, nc, off,
                                r2);
 #endif

@@ -122,126 +122,13 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
 }
 
 /** One chunk's hits: the candidates j0 + off[u] (u < n, increasing) with
- *  r2[u], and with AVX-512 the same as one hit mask per eight candidates,
- *  which sd_near_take_fields() uses to copy fields without per-hit
- *  loads. */
+ *  r2[u]. */
 typedef struct sd_near_hits {
   size_t j0;
   int n, nc; /* hits, candidates */
   int32_t off[SD_NEAR_CAP];
   double r2[SD_NEAR_CAP];
-  uint8_t mask[SD_NEAR_CHUNK / 8];
 } sd_near_hits;
-
-/**
- * For each of nf fields f: dst[f stride + u] = ref[f] - src[f][j] for
- * f < nref (the neighbour's field relative to the particle's: dx, dv as
- * the pair terms use them, differences taken in double) and src[f][j]
- * after, j = H->j0 + H->off[u], for the chunk's hits u < H->n.  Each
- * destination needs room for H->n + 8 values: the AVX-512 path stores
- * whole vectors, compressed in registers from contiguous loads of the
- * hits' lanes only, all the fields of one eight candidates together (one
- * mask and count for them all).  Both paths copy the same values.
- * sd_near_take_fields() stores doubles, sd_near_take_fields_f32() rounds
- * them to float (the single-precision pair loop).
- */
-static inline __attribute__((always_inline)) void
-sd_near_take_to_(const double *const src[], const int nf, const double *ref,
-                 const int nref, const sd_near_hits *restrict H,
-                 double *restrict d64, float *restrict d32,
-                 const size_t stride) {
-  /* one of d64, d32 is NULL, a constant once inlined: no branch is left */
-#ifdef SD_NEAR_AVX512
-  int k = 0;
-  for (int b = 0; k < H->n; b++) {
-    const __mmask8 in = H->mask[b];
-    const size_t j = H->j0 + 8 * (size_t)b;
-    for (int f = 0; f < nf; f++) {
-      __m512d v =
-          _mm512_maskz_compress_pd(in, _mm512_maskz_loadu_pd(in, src[f] + j));
-      if (f < nref)
-        v = _mm512_sub_pd(_mm512_set1_pd(ref[f]), v);
-      if (d32)
-        _mm256_storeu_ps(d32 + f * stride + k, _mm512_cvtpd_ps(v));
-      else
-        _mm512_storeu_pd(d64 + f * stride + k, v);
-    }
-    k += __builtin_popcount((unsigned)in);
-  }
-#else
-  for (int f = 0; f < nf; f++)
-    for (int u = 0; u < H->n; u++) {
-      /* off[0..n) are set by the filter (the analyser cannot follow its
-       * branch-free compaction) */
-      // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-      const double v = src[f][H->j0 + (size_t)H->off[u]];
-      const double w = f < nref ? ref[f] - v : v;
-      if (d32)
-        d32[f * stride + (size_t)u] = (float)w;
-      else
-        d64[f * stride + (size_t)u] = w;
-    }
-#endif
-}
-
-static inline __attribute__((always_inline)) void
-sd_near_take_fields(const double *const src[], const int nf, const double *ref,
-                    const int nref, const sd_near_hits *restrict H,
-                    double *restrict dst, const size_t stride) {
-  sd_near_take_to_(src, nf, ref, nref, H, dst, NULL, stride);
-}
-
-static inline __attribute__((always_inline)) void sd_near_take_fields_f32(
-    const double *const src[], const int nf, const double *ref, const int nref,
-    const sd_near_hits *restrict H, float *restrict dst, const size_t stride) {
-  sd_near_take_to_(src, nf, ref, nref, H, NULL, dst, stride);
-}
-
-/**
- * The same from float fields, sixteen candidates per step with AVX-512:
- * dst[f stride + u] = ref[f] - src[f][j] for f < nref, src[f][j] after
- * (differences in float: for fields whose values, not their differences,
- * set the scale, e.g. velocities; a density is better held as rho - rho0).
- * Room for H->n + 16 in each destination.
- */
-static inline __attribute__((always_inline)) void
-sd_near_take_floats(const float *const src[], const int nf, const float *ref,
-                    const int nref, const sd_near_hits *restrict H,
-                    float *restrict dst, const size_t stride) {
-#ifdef SD_NEAR_AVX512
-  int k = 0;
-  for (int b = 0; k < H->n; b += 2) {
-    /* the second eight only where the chunk has them (mask[] past the
-     * chunk's candidates is not set) */
-    const unsigned hi = 8 * (b + 1) < H->nc ? H->mask[b + 1] : 0u;
-    const __mmask16 in = (__mmask16)(H->mask[b] | hi << 8);
-    const size_t j = H->j0 + 8 * (size_t)b;
-    for (int f = 0; f < nf; f++) {
-      __m512 v =
-          _mm512_maskz_compress_ps(in, _mm512_maskz_loadu_ps(in, src[f] + j));
-      if (f < nref)
-        v = _mm512_sub_ps(_mm512_set1_ps(ref[f]), v);
-      _mm512_storeu_ps(dst + f * stride + k, v);
-    }
-    k += __builtin_popcount((unsigned)in);
-  }
-#else
-  for (int f = 0; f < nf; f++)
-    for (int u = 0; u < H->n; u++) {
-      // NOLINTNEXTLINE(clang-analyzer-core.UndefinedBinaryOperatorResult)
-      const float v = src[f][H->j0 + (size_t)H->off[u]];
-      dst[f * stride + (size_t)u] = f < nref ? ref[f] - v : v;
-    }
-#endif
-}
-
-/** The same for one field. */
-static inline __attribute__((always_inline)) void
-sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
-             double *restrict dst) {
-  const double *const one[1] = {src};
-  sd_near_take_fields(one, 1, NULL, 0, H, dst, 0);
-}
 
 /* The iterator one range at a time (see the top of the file): `body`
  * runs with J0 and J1 (size_t) for every non-empty range [J0, J1) of
@@ -294,7 +181,7 @@ sd_near_take(const double *restrict src, const sd_near_hits *restrict H,
                                                          : SD_NEAR_CHUNK);     \
         sd_h_.n = sd_near_filter((XS)[0], (XS)[1], (XS)[2], (P)[0], (P)[1],    \
                                  (P)[2], sd_r2max_, sd_r2min_, sd_jc_,         \
-                                 sd_h_.nc, sd_h_.off, sd_h_.r2, sd_h_.mask);   \
+                                 sd_h_.nc, sd_h_.off, sd_h_.r2);               \
         if (sd_h_.n == 0)                                                      \
           continue;                                                            \
         const sd_near_hits *const H = &sd_h_;                                  \

@@ -15,7 +15,7 @@ cpu=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2 | sed 's/^ *//')
 if grep -m1 '^flags' /proc/cpuinfo | grep -qw avx512vl; then
   cpu="$cpu (AVX-512 F/VL: the AVX-512 paths)"
 elif grep -m1 '^flags' /proc/cpuinfo | grep -qw avx2; then
-  cpu="$cpu (AVX2, no AVX-512: the portable paths, 32-byte vectors)"
+  cpu="$cpu (AVX2, no AVX-512: core/simd.h's AVX2 path, 8 floats or 4 doubles a vector; the filter's portable path)"
 fi
 echo "neighbour search: $N random particles in 3D, radius 2h = 3.4641 dp, median of $REPS"
 for t in 1 2; do
@@ -47,6 +47,17 @@ basebin=$(worktree_bin "$BASE" out/bench/base)
 # stage shares before and after.
 BEFORE=${BEFORE:-a11fc5d}
 beforebin=$(worktree_bin "$BEFORE" out/bench/before)
+# The pair loop of commit PREV (neighbours gathered into a tile, shares
+# scattered one by one), alternated too: the contiguous-range lever alone.
+PREV=${PREV:-347042d}
+prevbin=$(worktree_bin "$PREV" out/bench/prev)
+# This machine built for AVX2 (x86-64-v3) where it has AVX-512: the other
+# vector path, timed on the same cores.
+v3bin=""
+if grep -m1 '^flags' /proc/cpuinfo | grep -qw avx512vl &&
+  make BUILD=out/bench/v3 OPT="-O3 -g -march=x86-64-v3" out/bench/v3/sphdem >/dev/null 2>&1; then
+  v3bin=out/bench/v3/sphdem
+fi
 # Side by side with the peer (../shared/peers/dualsphysics, DualSPHysics 5.4's
 # CPU solver on its own CaseDambreak): three pairs, alternated, medians.
 PEER=${PEER:-../shared/peers/dualsphysics}
@@ -92,7 +103,22 @@ for k in 1 2 3; do
     wall out/bench/before_$k >>"$tmp.before"
     echo "  before ($BEFORE) run $k: $(tail -n 1 "$tmp.before") s wall"
   fi
+  if [ -n "$prevbin" ]; then
+    $prevbin run out/bench/prev/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/prev_$k
+    wall out/bench/prev_$k >>"$tmp.prev"
+    echo "  gathered tile ($PREV) run $k: $(tail -n 1 "$tmp.prev") s wall"
+  fi
+  if [ -n "$v3bin" ]; then
+    $v3bin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/v3_$k
+    wall out/bench/v3_$k >>"$tmp.v3"
+    echo "  built for x86-64-v3 (AVX2) run $k: $(tail -n 1 "$tmp.v3") s wall"
+  fi
 done
+prev_med=""
+[ -f "$tmp.prev" ] && prev_med=$(sort -n "$tmp.prev" | sed -n 2p)
+[ -n "$prevbin" ] && { git worktree remove --force out/bench/prev >/dev/null 2>&1 || true; }
+v3_med=""
+[ -f "$tmp.v3" ] && v3_med=$(sort -n "$tmp.v3" | sed -n 2p)
 before_med=""
 before_shares=""
 now_shares=""
@@ -138,27 +164,19 @@ if command -v perf >/dev/null 2>&1 &&
     sed -n 's/^ *\([0-9.]*\)%  *\(.*[^ ]\) *$/| \2 | \1 |/p' | head -n 12)
 fi
 rm -f "$tmp.prof"
-# The compiler's vectorisation report of sph.forces' pair loops (the
-# `omp simd` loop of pair_terms) for AVX2 (x86-64-v3),
-# AVX-512 (x86-64-v4) and this machine (-march=native).
+# The vector path core/simd.h takes for each target: its name and lanes.
 vec_report=""
-simd_lines=$(grep -n 'pragma omp simd' plugins/sph/sph_forces_pairs.h | cut -d: -f1 | tr '\n' ' ')
-for arch in x86-64-v3 x86-64-v4 native; do
-  rep=$($CC_BENCH -std=c11 -D_GNU_SOURCE -O3 -march=$arch -fopenmp -fno-math-errno -Icore \
-    $(pkg-config --cflags hdf5 libcjson gsl 2>/dev/null) -c plugins/sph/sph_forces.c -o /dev/null \
-    -fopt-info-vec-optimized 2>&1)
-  row="| $arch |"
-  for l in $simd_lines; do
-    v=$(printf '%s\n' "$rep" | sed -n "s/.*sph_forces_pairs.h:$l:[0-9]*: optimized: loop vectorized using \([0-9]*\) byte vectors.*/\1/p" |
-      sort -n | tail -n 1)
-    row="$row ${v:-not vectorised} |"
-  done
-  vec_report="$vec_report$row
+for arch in x86-64 x86-64-v3 x86-64-v4 native; do
+  defs=$($CC_BENCH -march=$arch -E -dM -Icore core/simd.h 2>/dev/null)
+  name=$(printf '%s\n' "$defs" | sed -n 's/^#define SD_SIMD_NAME "\(.*\)"/\1/p')
+  wf=$(printf '%s\n' "$defs" | sed -n 's/^#define SD_WF \([0-9]*\)/\1/p')
+  wd=$(printf '%s\n' "$defs" | sed -n 's/^#define SD_WD \([0-9]*\)/\1/p')
+  vec_report="$vec_report| $arch | $name | $wf | $wd |
 "
 done
-echo "vectorisation of the pair loops (lines $simd_lines):"
+echo "vector paths:"
 printf '%s' "$vec_report"
-rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$tmp.t1"
+rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$tmp.t1" "$tmp.prev" "$tmp.v3"
 {
   echo "# Benchmarks"
   echo
@@ -220,10 +238,23 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   if [ -n "$db_med" ]; then
     echo "bench_dambreak3d runs sph.forces with \`precision\` = $prec. The same build and case with"
     echo "\`precision\` = $other, alternated with the runs above: median $(printf '%.1f' "$prec_med") s against"
-    echo "$(printf '%.1f' "$db_med") s ($prec), so single precision is $(awk "BEGIN{r = $prec_med / $db_med; if (\"$prec\" == \"double\") r = 1 / r; printf \"%.2f\", r}")x the speed of double. In single the tile holds"
-    echo "float: sixteen lanes per vector instead of eight, and half the bytes copied per neighbour (dx"
-    echo "subtracted in double first, sums over particles in double). What it does to the validated figures:"
+    echo "$(printf '%.1f' "$db_med") s ($prec), so single precision is $(awk "BEGIN{r = $prec_med / $db_med; if (\"$prec\" == \"double\") r = 1 / r; printf \"%.2f\", r}")x the speed of double. In single the arithmetic"
+    echo "is float: sixteen lanes per AVX-512 vector instead of eight, and half the bytes read per neighbour"
+    echo "for all but its position (dx subtracted in double first, sums over particles in double). What it does to the validated figures:"
     echo "[studies/precision.md](studies/precision.md) (\`python3 tools/study.py studies/precision.json\`)."
+  fi
+  echo
+  echo "## Contiguous ranges against a gathered tile, alone"
+  echo
+  if [ -n "$prev_med" ] && [ -n "$db_med" ]; then
+    echo "The pair loop at commit $PREV copied each particle's neighbours side by side into a tile (compressed"
+    echo "from the filter's hits), ran the pair terms over the tile and added each neighbour's share back one by"
+    echo "one. Now the terms run straight over each row's contiguous range in whole vectors (core/simd.h), with"
+    echo "contiguous loads and adds, a candidate beyond the radius costing a lane, a vector without one skipped."
+    echo "bench_dambreak3d alternated with the runs above: median $(printf '%.1f' "$prev_med") s there against"
+    echo "$(printf '%.1f' "$db_med") s now, speed-up $(awk "BEGIN{printf \"%.2f\", $prev_med / $db_med}")."
+  else
+    echo "Not measured (commit $PREV not available)."
   fi
   echo
   echo "## DEM at rest: a stack of three cubes"
@@ -234,20 +265,23 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   echo "(sphere pairs and sphere-wall pairs within reach plus a skin of r/5) and makes them again only"
   echo "when two bodies together may have closed the skin; a sub-step places only the listed spheres."
   echo
-  echo "## Vectorisation of the pair loop"
+  echo "## Vector paths"
   echo
-  echo "gcc's report (\`-fopt-info-vec-optimized\`) on sph.forces' pair loop (plugins/sph/sph_forces_pairs.h,"
-  echo "the \`#pragma omp simd\` loop of pair_terms at line $simd_lines, both sides of each pair, fluid-fluid and"
-  echo "fluid-boundary): the widest vectors it was vectorised with, per target (64 bytes: 8 doubles or 16"
-  echo "floats). The loop is instantiated per precision, kernel and diffusion/XSPH variant: a version with"
-  echo "those as run-time branches inside the"
-  echo "loop GCC 12 reported vectorised, yet the run took its scalar copy (seen in a profile,"
-  echo "\`perf record -e cpu-clock\`), so a width here is necessary, not sufficient."
+  echo "sph.forces' pair terms are written once on core/simd.h's vectors; the path is chosen when the"
+  echo "solver is compiled (\`-march=native\` by default, \`make PORTABLE=1\` for none), and the AVX-512"
+  echo "neighbour filter (core/grid_filter.h) likewise. Lanes per vector, float and double, per target:"
   echo
-  echo "| -march | pair_terms (bytes) |"
-  echo "|---|---|"
+  echo "| -march | path | float lanes | double lanes |"
+  echo "|---|---|---|---|"
   printf '%s' "$vec_report"
   echo
+  if [ -n "$v3_med" ] && [ -n "$db_med" ]; then
+    echo "This machine's AVX-512 build against its build for x86-64-v3 (the AVX2 path, as on an AMD EPYC"
+    echo "without AVX-512), bench_dambreak3d alternated with the runs above: median $(printf '%.1f' "$v3_med") s"
+    echo "(AVX2) against $(printf '%.1f' "$db_med") s (native): the AVX2 path at $(awk "BEGIN{printf \"%.2f\", $db_med / $v3_med}") of the native speed."
+    echo "Its ratio to the peer is not measured here; on a machine without AVX-512 \`make bench\` measures it."
+    echo
+  fi
   echo "## Hardware counters"
   echo
   echo "perf stat (cycles, instructions, cache misses) of bench_dambreak3d to t = 0.1 s: $perf_line."
@@ -255,8 +289,8 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   if [ -n "$profile" ]; then
     echo "A sampling profile instead (\`perf record -e cpu-clock\`, software clock) of bench_dambreak3d to"
     echo "t = 0.1 s on 1 thread: the source lines with the most samples (inlined code counts at its own"
-    echo "line: avx512fintrin.h's are the intrinsics of the filter and of \`sd_near_take_fields\`, the"
-    echo "loads and stores that copy the neighbours' fields into the tile)."
+    echo "line: the intrinsics' headers, avx512fintrin.h and the like, are core/simd.h's vector operations in"
+    echo "the pair terms; a division's or square root's wait is counted at the instruction after it)."
     echo
     echo "| source line | samples (%) |"
     echo "|---|---|"

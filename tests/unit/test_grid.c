@@ -243,9 +243,6 @@ static void near_filter_matches_plain_loop(void **state) {
     z[i] = sd_test_rand(&seed);
   }
   x[11] = x[10], y[11] = y[10], z[11] = z[10]; /* on top of point 10 */
-  float fx[N], fy[N];
-  for (int i = 0; i < N; i++)
-    fx[i] = (float)x[i], fy[i] = (float)y[i];
   const double r2max = 0.16;
   for (int start = 0; start < 9; start++)
     for (int nc = 0; nc <= SD_NEAR_CHUNK; nc++) {
@@ -263,32 +260,8 @@ static void near_filter_matches_plain_loop(void **state) {
           w2[nw++] = d2;
         }
       }
-      sd_near_hits H;
       const int n1 = sd_near_filter(x, y, z, xi, yi, zi, r2max, 1e-24 * r2max,
-                                    j0, nc, o1, r1, H.mask);
-      /* sd_near_take copies the hits' values of a field, whichever path */
-      H.j0 = j0;
-      H.n = n1;
-      H.nc = nc;
-      memcpy(H.off, o1, (size_t)n1 * sizeof *o1);
-      double took[SD_NEAR_CAP + 8];
-      sd_near_take(z, &H, took);
-      /* several fields, the first relative to the particle's, in double,
-       * rounded to float, and from float fields (sixteen at a time) */
-      const double *const two[2] = {x, y}, ref[1] = {xi};
-      const float *const ftwo[2] = {fx, fy}, fref[1] = {(float)xi};
-      double t2[2][SD_NEAR_CAP + 16];
-      float t2f[2][SD_NEAR_CAP + 16], t2ff[2][SD_NEAR_CAP + 16];
-      sd_near_take_fields(two, 2, ref, 1, &H, t2[0], SD_NEAR_CAP + 16);
-      sd_near_take_fields_f32(two, 2, ref, 1, &H, t2f[0], SD_NEAR_CAP + 16);
-      sd_near_take_floats(ftwo, 2, fref, 1, &H, t2ff[0], SD_NEAR_CAP + 16);
-      for (int u = 0; u < n1; u++) {
-        const size_t j = j0 + (size_t)o1[u];
-        assert_true(t2[0][u] == xi - x[j] && t2[1][u] == y[j]);
-        assert_true(t2f[0][u] == (float)(xi - x[j]) &&
-                    t2f[1][u] == (float)y[j]);
-        assert_true(t2ff[0][u] == (float)xi - fx[j] && t2ff[1][u] == fy[j]);
-      }
+                                    j0, nc, o1, r1);
       const int n2 = sd_near_filter_scalar(x, y, z, xi, yi, zi, r2max,
                                            1e-24 * r2max, j0, nc, o2, r2);
       assert_int_equal(n1, nw);
@@ -296,7 +269,6 @@ static void near_filter_matches_plain_loop(void **state) {
       for (int u = 0; u < nw; u++) {
         assert_int_equal(o1[u], want[u]);
         assert_int_equal(o2[u], want[u]);
-        assert_true(took[u] == z[j0 + (size_t)want[u]]);
         assert_true(fabs(r1[u] - w2[u]) <= 1e-15 * r2max);
         assert_true(r2[u] == w2[u]);
       }
