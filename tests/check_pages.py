@@ -6,6 +6,7 @@
 - plot_bodies.py: made-up bodies, the top one reaching z < 0.1 m at 1.2 s
   and turned 90 degrees: top_down_t 1.2, top_down_by 1 (by 1.6 s),
   top_down_err 0.2 (against 1.4 s), tilt_max 90;
+- fsi_check.py apart: the same bodies moved by a known offset at one time;
 - report.pareto on points whose front is known;
 - accuracy.py end to end on a short Koshizuka & Oka run: it is made,
   archived with its case's hash and figures, its targets judged (one met,
@@ -71,6 +72,23 @@ assert f["top_down_by"] == 1 and abs(f["top_down_err"] - 0.19) < 1e-9, f
 assert abs(f["bodies"]["1"]["tilt_max"] - 90) < 1e-6 and f["bodies"]["0"]["tilt_max"] == 0, f
 f = json.loads(tool("tools/plot_bodies.py", d, os.path.join(tmp, "b.png"), "--by", "1.1").stdout.strip().splitlines()[-1])
 assert f["top_down_by"] == 0 and "top_down_err" not in f, f
+
+# fsi_check.py apart: a copy of those bodies with body 1 moved 0.03 m in y
+# at t = 1.5 s only (and a time the other run lacks)
+d2 = os.path.join(tmp, "bodies2")
+os.makedirs(d2, exist_ok=True)
+with open(os.path.join(d, "bodies.csv")) as fi, open(os.path.join(d2, "bodies.csv"), "w") as fo:
+    rows = list(csv.reader(fi))
+    w = csv.writer(fo)
+    w.writerow(rows[0])
+    for r in rows[1:]:
+        if r[1] == "1" and abs(float(r[0]) - 1.5) < 1e-9:
+            r[3] = str(float(r[3]) + 0.03)
+        w.writerow(r)
+    w.writerow(["2.5", "0", "9", "9", "9", 1, 0, 0, 0] + [0] * 6)
+f = json.loads(tool("tools/fsi_check.py", "apart", d, d2).stdout.strip().splitlines()[-1])
+assert abs(f["apart_max_m"] - 0.03) < 1e-12 and abs(f["bodies"]["1"]["t"] - 1.5) < 1e-9, f
+assert f["bodies"]["0"]["m"] == 0, f
 
 # report.pareto: (setting, dp, cost, error, status); b is beaten by a on both, d has no figure
 pts = [("a", "1", 10, 0.5, "done"), ("b", "2", 20, 0.6, "done"), ("c", "3", 30, 0.1, "done"),

@@ -188,7 +188,7 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   echo
   echo "$N particles uniformly at random in the unit cube (dp = N^(-1/3)), radius 2h with"
   echo "h = sqrt(3) dp (about 168 neighbours each), cells of half the radius (reach 2, as the solver uses). *Build*: bounding box, binning, stable"
-  echo "counting sort (all fluid first, then the other kinds, each part by cell) and reordering of every core field. *Visit*: every particle loops over"
+  echo "counting sort (all fluid first, then the other kinds, each part by cell, each cell by x) and reordering of every core field. *Visit*: every particle loops over"
   echo "the 25 contiguous rows of the 5x5x5 cells around it and tests each candidate, as an SPH pair stage does."
   echo
   echo "| threads | build (s) | visit (s) | build + visit (s) | ordered pairs | command |"

@@ -11,6 +11,10 @@
                                      every step: largest difference over
                                      the largest |F| at most TOL (exit 1 if
                                      not)
+  fsi_check.py apart DIR_A DIR_B    two runs of one case: for each body,
+                                     the largest distance between its
+                                     centres at the times both wrote
+                                     (bodies.csv), and when
   fsi_check.py draft DIR L S T0      floating box of height L, relative
                                      density S: mean draft (level probe minus
                                      the bottom of the box) after T0 s
@@ -31,6 +35,23 @@ def bodies(d):
     rows = list(csv.DictReader(open(d + "/bodies.csv")))
     return np.array([[float(r[k]) for k in ("t", "x", "y", "z", "qw", "qx", "qy", "qz", "vx", "vy", "vz")]
                      for r in rows if r["body"] == "0"])
+
+
+def apart(a, b):
+    """Per body: (largest centre distance (m), its time (s)) over the times
+    both runs' bodies.csv hold (to 1e-9 s)."""
+    def rows(d):
+        out = {}
+        for r in csv.DictReader(open(d + "/bodies.csv")):
+            out[(int(r["body"]), round(float(r["t"]), 9))] = np.array([float(r[k]) for k in ("x", "y", "z")])
+        return out
+    ra, rb = rows(a), rows(b)
+    worst = {}
+    for key in sorted(set(ra) & set(rb)):
+        d = float(np.linalg.norm(ra[key] - rb[key]))
+        if key[0] not in worst or d > worst[key[0]][0]:
+            worst[key[0]] = (d, key[1])
+    return worst
 
 
 def momentum(d):
@@ -165,6 +186,13 @@ def outside(d, lo, hi):
 
 
 if __name__ == "__main__":
+    if sys.argv[1] == "apart":
+        w = apart(sys.argv[2], sys.argv[3])
+        for k in sorted(w):
+            print("body %d: largest distance %.4g m at t = %.4g s" % (k, w[k][0], w[k][1]))
+        print(json.dumps({"apart_max_m": max(v[0] for v in w.values()) if w else None,
+                          "bodies": {str(k): {"m": v[0], "t": v[1]} for k, v in w.items()}}))
+        sys.exit(0 if w else 1)
     if sys.argv[1] == "momentum":
         sys.exit(int(momentum(sys.argv[2]) > float(sys.argv[3])))
     if sys.argv[1] == "load":
