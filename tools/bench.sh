@@ -307,6 +307,17 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   echo "figure robust to that. A run that out/ no longer holds is read from its copy in docs/runs/fsi"
   echo "(summary and log, kept by \`/usr/bin/python3 tools/runs.py archive docs/runs/fsi RUN_DIR\` once it is done)."
   echo
-  $PY tools/bench_long.py --archive docs/runs/fsi out/validate/fsi/canelas3_mdbc_dp0.02 out/validate/fsi/canelas6_mdbc_dp0.02
+  echo "speed/canelas3_mdbc_dp0.02 is the same case (studies/base/canelas3.json, the settings of"
+  echo "validate/fsi's run) made again with the pair loop over contiguous ranges (commit ecff1f4 on, command"
+  echo "\`build/sphdem run studies/base/canelas3.json --set dp=0.02 --checkpoint-every 600 --threads 2 --quiet"
+  echo "--out out/speed/canelas3_mdbc_dp0.02\`), archived in docs/runs/speed; its cubes against the"
+  echo "validate/fsi run: \`python3 tools/fsi_check.py apart\` (the two runs' largest centre distance)."
+  echo
+  $PY tools/bench_long.py --archive docs/runs/fsi out/validate/fsi/canelas3_mdbc_dp0.02 out/validate/fsi/canelas6_mdbc_dp0.02 \
+    --archive docs/runs/speed out/speed/canelas3_mdbc_dp0.02
+  if [ -f docs/runs/speed/canelas3_mdbc_dp0.02/bodies.csv ]; then
+    echo
+    $PY tools/fsi_check.py apart docs/runs/fsi/canelas3_mdbc_dp0.02 docs/runs/speed/canelas3_mdbc_dp0.02 | sed -n 's/^body/- body/p'
+  fi
 } >"$out"
 echo "wrote $out"

@@ -2,9 +2,9 @@
 """Wall time of long runs (hours, with restarts), for docs/benchmarks.md:
 one Markdown table row per run folder given.
 
-  bench_long.py [--archive DIR] RUN_DIR...
+  bench_long.py [--archive DIR] RUN_DIR... [--archive DIR2 RUN_DIR...]
 
-With --archive, a RUN_DIR that holds no run (out/ of a fresh checkout) is
+With --archive, a RUN_DIR after it that holds no run (out/ of a fresh checkout) is
 read from DIR/<its name>, the copy of its summary and log that
 `tools/runs.py archive` (or the page that ran it) kept, and the row says
 so, and whether the case file has changed since the run.
@@ -79,15 +79,22 @@ if __name__ == "__main__":
     print("| run | status | steps | particles | threads | wall, whole run (s) | median rate x steps (s) "
           "| particle-steps/s |")
     print("|---|---|---|---|---|---|---|---|")
-    args, archive = sys.argv[1:], None
-    if args[:1] == ["--archive"]:
-        archive, args = args[1], args[2:]
-    for d in args:
-        name = os.path.basename(os.path.normpath(d))
+    args, archive, runs = sys.argv[1:], None, []
+    while args:  # --archive DIR applies to the run folders after it
+        if args[0] == "--archive":
+            archive, args = args[1], args[2:]
+        else:
+            runs.append((args[0], archive))
+            args = args[1:]
+    for d, archive in runs:
+        # the folder under out/ (validate/fsi/..., speed/...): runs of one
+        # case in two places are told apart
+        name = os.path.relpath(os.path.normpath(d), "out") if os.path.normpath(d).startswith("out" + os.sep) \
+            else os.path.basename(os.path.normpath(d))
         kept = archived_copy(archive, d) if archive else None
         if kept and not os.path.exists(os.path.join(d, "log.txt")) and os.path.exists(os.path.join(kept, "log.txt")):
             changed = archived_case_changed(kept)
             print(row(kept, "%s (archived in %s%s)" % (
                 name, kept, {True: "; its case file has changed since", None: "; case file unknown"}.get(changed, ""))))
         else:
-            print(row(d))
+            print(row(d, name))
