@@ -20,17 +20,37 @@
 #include "version.h"
 
 static void usage(FILE *f) {
-  fprintf(f,
-          "sphdem %s: SPH fluid with DEM rigid bodies\n"
-          "usage:\n"
-          "  sphdem run CASE.json [--out DIR] [--set KEY=VALUE]... "
-          "[--threads N]\n"
-          "             [--restart FILE] [--checkpoint-every SECONDS] "
-          "[--max-steps N] [--quiet]\n"
-          "  sphdem check CASE.json [--set KEY=VALUE]...\n"
-          "  sphdem plugins [--markdown]\n"
-          "exit status: 0 done, 1 other failure, 2 bad input, 3 unphysical\n",
-          SD_VERSION);
+  fprintf(
+      f,
+      "sphdem %s: SPH fluid with DEM rigid bodies\n"
+      "usage:\n"
+      "  sphdem run CASE.json [options]    run a case\n"
+      "  sphdem check CASE.json [--set KEY=VALUE]...\n"
+      "                                    check it, print its cost, run "
+      "nothing\n"
+      "  sphdem plugins [--markdown]       the stages and their options\n"
+      "options of run (defaults in brackets):\n"
+      "  --out DIR               output folder [out/NAME, NAME the case "
+      "file's\n"
+      "                          name without .json]\n"
+      "  --set KEY=VALUE         override a case value, repeatable "
+      "(docs/case-format.md)\n"
+      "                          [none]\n"
+      "  --threads N             OpenMP threads [OMP_NUM_THREADS, else every "
+      "core]\n"
+      "  --restart FILE          continue from a checkpoint (DIR/"
+      "checkpoint.h5) [start\n"
+      "                          at t = 0]\n"
+      "  --checkpoint-every S    a checkpoint every S wall seconds [0: none; "
+      "one is\n"
+      "                          written on SIGINT/SIGTERM and at "
+      "--max-steps]\n"
+      "  --max-steps N           stop after N steps, checkpointed [no limit]\n"
+      "  --quiet                 no progress line or messages; warnings and "
+      "errors\n"
+      "                          still shown [off]\n"
+      "exit status: 0 done, 1 other failure, 2 bad input, 3 unphysical\n",
+      SD_VERSION);
 }
 
 typedef struct cli {

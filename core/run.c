@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/ioctl.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -419,17 +420,61 @@ static void format_hms(double s, char *buf, size_t n) {
   snprintf(buf, n, "%ld:%02ld:%02ld", t / 3600, (t / 60) % 60, t % 60);
 }
 
+int sd_run_progress_text(double t, double t_end, double frac, double eta_s,
+                         double steps_per_s, long step, double dt,
+                         const char *why, int cols, char *buf, size_t n) {
+  char eta[32], f[6][96];
+  format_hms(eta_s, eta, sizeof eta);
+  snprintf(f[0], sizeof f[0], "  t = %.4f / %.4f s", t, t_end);
+  snprintf(f[1], sizeof f[1], "  %5.1f%%", 100.0 * frac);
+  snprintf(f[2], sizeof f[2], "  ETA %s", eta);
+  snprintf(f[3], sizeof f[3], "  %.0f steps/s", steps_per_s);
+  snprintf(f[4], sizeof f[4], "  step %ld", step);
+  snprintf(f[5], sizeof f[5], "  dt %.2e (%s)", dt, why);
+  int len = 0;
+  if (n)
+    buf[0] = 0;
+  for (int k = 0; k < 6; k++) {
+    const int w = (int)strlen(f[k]);
+    /* whole fields only, the first always (cut to the width if need be) */
+    if (k > 0 && len + w > cols - 1)
+      break;
+    len += snprintf(buf + len, n - (size_t)len, "%s", f[k]);
+    if ((size_t)len >= n) {
+      len = (int)n - 1;
+      break;
+    }
+  }
+  if (cols > 1 && len > cols - 1) {
+    len = cols - 1;
+    buf[len] = 0;
+  }
+  return len;
+}
+
+/* The terminal's width: the window's, else $COLUMNS, else 80. */
+static int terminal_cols(void) {
+  struct winsize ws;
+  if (ioctl(2, TIOCGWINSZ, &ws) == 0 && ws.ws_col > 0)
+    return ws.ws_col;
+  const char *c = getenv("COLUMNS");
+  const int v = c ? atoi(c) : 0;
+  return v > 0 ? v : 80;
+}
+
+/* Rewritten in place: carriage return, the text, clear to the line's end
+ * (a line longer than the terminal would wrap and leave a line per
+ * update). */
 static void progress_line(const sd_sim *sim, double t0, double wall0,
                           long steps) {
   double el = wall_now() - wall0;
   double frac = (sim->t - t0) / (sim->t_end - t0 > 0 ? sim->t_end - t0 : 1);
-  char eta[32];
-  format_hms(frac > 0 ? el * (1 - frac) / frac : 0, eta, sizeof eta);
-  fprintf(stderr,
-          "\r  t = %.4f / %.4f s  %5.1f%%  step %ld  %.0f steps/s  ETA %s  "
-          "dt %.2e (%s)   ",
-          sim->t, sim->t_end, 100.0 * (sim->t / sim->t_end), sim->step,
-          steps / (el > 0 ? el : 1), eta, sim->dt, sim->dt_reason_used);
+  char line[512];
+  sd_run_progress_text(sim->t, sim->t_end, sim->t / sim->t_end,
+                       frac > 0 ? el * (1 - frac) / frac : 0,
+                       steps / (el > 0 ? el : 1), sim->step, sim->dt,
+                       sim->dt_reason_used, terminal_cols(), line, sizeof line);
+  fprintf(stderr, "\r%s\033[K", line);
   fflush(stderr);
 }
 

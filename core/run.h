@@ -44,4 +44,14 @@ int sd_sim_run_outputs(sd_sim *sim, int force);
  */
 double sd_sim_time_steps(sd_sim *sim, int n, double max_wall);
 
+/**
+ * The progress line's text for a terminal `cols` characters wide: the
+ * clock, the share done, the time left, the rate, the step and the dt, in
+ * that order, cut at whole fields so that it fits in cols - 1 (the cursor
+ * stays on the line).  Writes at most n bytes to buf; returns its length.
+ */
+int sd_run_progress_text(double t, double t_end, double frac, double eta_s,
+                         double steps_per_s, long step, double dt,
+                         const char *why, int cols, char *buf, size_t n);
+
 #endif
