@@ -296,10 +296,11 @@ static void near_iterator_matches_plain_rows(void **state) {
       if (lattice) /* a cubic lattice of spacing dp, as geometry.c lays */
         for (size_t i = 0; i < N; i++) {
           const size_t nxl = 12, nyl = dim == 3 ? 12 : 1;
-          sd_f64(&p, SD_POS, 0)[i] = dp * (double)(i % nxl);
-          sd_f64(&p, SD_POS, 1)[i] =
-              dim == 3 ? dp * (double)(i / nxl % nyl) : 0;
-          sd_f64(&p, SD_POS, 2)[i] = dp * (double)(i / (nxl * nyl));
+          /* the lattice indices, whole by intent */
+          const size_t ix = i % nxl, iy = i / nxl % nyl, iz = i / (nxl * nyl);
+          sd_f64(&p, SD_POS, 0)[i] = dp * (double)ix;
+          sd_f64(&p, SD_POS, 1)[i] = dim == 3 ? dp * (double)iy : 0;
+          sd_f64(&p, SD_POS, 2)[i] = dp * (double)iz;
         }
       for (size_t i = 0; i < N; i += 4)
         sd_i8(&p, SD_KINDF)[i] = SD_KIND_WALL;
