@@ -26,13 +26,28 @@
 
 #include <stddef.h>
 
-#if defined(__AVX512F__) && defined(__AVX512VL__) && !defined(SD_SIMD_PORTABLE)
+#if defined(__AVX512F__) && defined(__AVX512VL__)
 #define SD_SIMD_AVX512 1
-#elif defined(__AVX2__) && defined(__FMA__) && !defined(SD_SIMD_PORTABLE)
+#elif defined(__AVX2__) && defined(__FMA__)
 #define SD_SIMD_AVX2 1
 #endif
 
 #define SD_SIMD_FN static inline __attribute__((always_inline))
+
+/* The arithmetic the two x86 backends share, from the intrinsics' names
+ * _mm<W>_<op>_<P>: family suffix S, vector V, scalar T, width W (512 or
+ * 256), ps or pd. */
+#define SD_SIMD_X86_ARITH(S, V, T, W, P)                                       \
+  SD_SIMD_FN V sd_add##S(V a, V b) { return _mm##W##_add_##P(a, b); }          \
+  SD_SIMD_FN V sd_sub##S(V a, V b) { return _mm##W##_sub_##P(a, b); }          \
+  SD_SIMD_FN V sd_mul##S(V a, V b) { return _mm##W##_mul_##P(a, b); }          \
+  SD_SIMD_FN V sd_div##S(V a, V b) { return _mm##W##_div_##P(a, b); }          \
+  SD_SIMD_FN V sd_max##S(V a, V b) { return _mm##W##_max_##P(a, b); }          \
+  SD_SIMD_FN V sd_sqrt##S(V a) { return _mm##W##_sqrt_##P(a); }                \
+  SD_SIMD_FN V sd_fma##S(V a, V b, V c) {                                      \
+    return _mm##W##_fmadd_##P(a, b, c);                                        \
+  }                                                                            \
+  SD_SIMD_FN V sd_set##S(T a) { return _mm##W##_set1_##P(a); }
 
 #if SD_SIMD_AVX512
 #include <immintrin.h>
@@ -44,20 +59,9 @@ typedef __m512d sd_vd;
 typedef __mmask16 sd_mf;
 typedef __mmask8 sd_md;
 
-#define SD_SIMD_ARITH(S, V, P)                                                 \
-  SD_SIMD_FN V sd_add##S(V a, V b) { return _mm512_add_##P(a, b); }            \
-  SD_SIMD_FN V sd_sub##S(V a, V b) { return _mm512_sub_##P(a, b); }            \
-  SD_SIMD_FN V sd_mul##S(V a, V b) { return _mm512_mul_##P(a, b); }            \
-  SD_SIMD_FN V sd_div##S(V a, V b) { return _mm512_div_##P(a, b); }            \
-  SD_SIMD_FN V sd_max##S(V a, V b) { return _mm512_max_##P(a, b); }            \
-  SD_SIMD_FN V sd_sqrt##S(V a) { return _mm512_sqrt_##P(a); }                  \
-  SD_SIMD_FN V sd_fma##S(V a, V b, V c) { return _mm512_fmadd_##P(a, b, c); }
-SD_SIMD_ARITH(_f, sd_vf, ps)
-SD_SIMD_ARITH(_d, sd_vd, pd)
-#undef SD_SIMD_ARITH
+SD_SIMD_X86_ARITH(_f, sd_vf, float, 512, ps)
+SD_SIMD_X86_ARITH(_d, sd_vd, double, 512, pd)
 
-SD_SIMD_FN sd_vf sd_set_f(float a) { return _mm512_set1_ps(a); }
-SD_SIMD_FN sd_vd sd_set_d(double a) { return _mm512_set1_pd(a); }
 SD_SIMD_FN sd_mf sd_lt_f(sd_vf a, sd_vf b) {
   return _mm512_cmp_ps_mask(a, b, _CMP_LT_OQ);
 }
@@ -125,27 +129,21 @@ typedef __m256d sd_vd;
 typedef __m256 sd_mf; /* all ones or all zeros per lane */
 typedef __m256d sd_md;
 
-#define SD_SIMD_ARITH(S, V, P)                                                 \
-  SD_SIMD_FN V sd_add##S(V a, V b) { return _mm256_add_##P(a, b); }            \
-  SD_SIMD_FN V sd_sub##S(V a, V b) { return _mm256_sub_##P(a, b); }            \
-  SD_SIMD_FN V sd_mul##S(V a, V b) { return _mm256_mul_##P(a, b); }            \
-  SD_SIMD_FN V sd_div##S(V a, V b) { return _mm256_div_##P(a, b); }            \
-  SD_SIMD_FN V sd_max##S(V a, V b) { return _mm256_max_##P(a, b); }            \
-  SD_SIMD_FN V sd_sqrt##S(V a) { return _mm256_sqrt_##P(a); }                  \
-  SD_SIMD_FN V sd_fma##S(V a, V b, V c) { return _mm256_fmadd_##P(a, b, c); }  \
+/* masks are vectors here: compares, and, blend */
+#define SD_SIMD_AVX2_MASKS(S, V, P)                                            \
   SD_SIMD_FN V sd_lt##S(V a, V b) { return _mm256_cmp_##P(a, b, _CMP_LT_OQ); } \
   SD_SIMD_FN V sd_and_m##S(V a, V b) { return _mm256_and_##P(a, b); }          \
   SD_SIMD_FN V sd_sel##S(V m, V a, V b) { return _mm256_blendv_##P(b, a, m); }
-SD_SIMD_ARITH(_f, sd_vf, ps)
-SD_SIMD_ARITH(_d, sd_vd, pd)
-#undef SD_SIMD_ARITH
+SD_SIMD_X86_ARITH(_f, sd_vf, float, 256, ps)
+SD_SIMD_X86_ARITH(_d, sd_vd, double, 256, pd)
+SD_SIMD_AVX2_MASKS(_f, sd_vf, ps)
+SD_SIMD_AVX2_MASKS(_d, sd_vd, pd)
+#undef SD_SIMD_AVX2_MASKS
 #define sd_and_mf sd_and_m_f
 #define sd_and_md sd_and_m_d
 SD_SIMD_FN int sd_any_mf(sd_mf a) { return _mm256_movemask_ps(a) != 0; }
 SD_SIMD_FN int sd_any_md(sd_md a) { return _mm256_movemask_pd(a) != 0; }
 
-SD_SIMD_FN sd_vf sd_set_f(float a) { return _mm256_set1_ps(a); }
-SD_SIMD_FN sd_vd sd_set_d(double a) { return _mm256_set1_pd(a); }
 SD_SIMD_FN sd_mf sd_tail_f(int n) {
   return _mm256_castsi256_ps(_mm256_cmpgt_epi32(
       _mm256_set1_epi32(n), _mm256_setr_epi32(0, 1, 2, 3, 4, 5, 6, 7)));
@@ -260,5 +258,7 @@ SD_SIMD_FN void sd_accum_f(double *p, float v, int m) {
     *p += v;
 }
 #endif
+
+#undef SD_SIMD_X86_ARITH
 
 #endif

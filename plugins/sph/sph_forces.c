@@ -239,15 +239,15 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
   /* the passes in the precision's type (SINGLE is a constant: one branch
    * is compiled per instantiation) */
 #define FLUID_PARTICLE(I, ONCE)                                                \
-  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, r2max, &pk, KT, &io, \
+  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
                              &visc_max)                                        \
-          : fluid_particle_d((I), (ONCE), !walls_once, g, r2max, &pk, KT, &io, \
+          : fluid_particle_d((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
                              &visc_max))
 #define BOUNDARY_PARTICLE(B, BOTH, OWN, BODY)                                  \
-  (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, r2max, &pk, KT, \
-                                &io, acc, &visc_max)                           \
-          : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, r2max, &pk, KT, \
-                                &io, acc, &visc_max))
+  (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
+                                acc, &visc_max)                                \
+          : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
+                                acc, &visc_max))
 
 #pragma omp parallel reduction(max : amax2, vmax2, visc_max)
   {

@@ -10,12 +10,12 @@
  * precision applies to dx itself, not to x), dv in float from the stage's
  * float copy of the fields (sph_forces.c), and the density as rho_i -
  * rho_j of rho - rho0 (float would round rho itself to 6e-5 kg/m^3, the
- * difference of two densities near rho0 far worse).  Sums over one range
- * of candidates are in the arithmetic's type, over ranges and particles
- * in double.
+ * difference of two densities near rho0 far worse).  A particle's sums
+ * are kept lane by lane in the arithmetic's type over all its ranges, then
+ * reduced and added in double; each neighbour's share is added to its
+ * double sums.
  */
 #if PAIRS_SINGLE
-#define PAIRS_REAL float
 #define PAIRS_SFX _f
 #define PAIRS_LANES SD_WF
 #define VR sd_vf
@@ -23,7 +23,6 @@
 #define VAND sd_and_mf
 #define VANY sd_any_mf
 #else
-#define PAIRS_REAL double
 #define PAIRS_SFX _d
 #define PAIRS_LANES SD_WD
 #define VR sd_vd
@@ -195,20 +194,20 @@ FN(reduce)(const FN(vsums) *restrict v, pair_sums *restrict o) {
  * those pairs, both sides: boundary_particle). */
 static inline __attribute__((always_inline)) void
 FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
-                   double r2max, const pair_k *restrict k, const int KT,
+                   const pair_k *restrict k, const int KT,
                    const forces_io *restrict io, double *restrict visc_max) {
   const pair_i pi = pair_i_of(io, i);
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
   const size_t nfluid = g->nfluid;
-  /* each variant its own vector loop: the compiler leaves a loop with
-   * branches on these unvectorised (seen with GCC 12) */
+  /* each diffusion/XSPH variant its own loop, DIFF and XS constants in
+   * it: no branch on them per vector */
 #define FLUID_PAIRS(DF, X)                                                     \
   case (DF)*2 + (X):                                                           \
     FN(pair_range)(j0, j1, k, KT, (DF), (X), once, k->alpha, &pi, io, &v);     \
     break
   const int variant = k->diffusion * 2 + (k->xs > 0);
-  SD_FOR_NEAR_RANGES(g, pi.x, r2max, walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID,
+  SD_FOR_NEAR_RANGES(g, pi.x, k->r2max, walls_too ? SD_NEAR_ALL : SD_NEAR_FLUID,
                      once ? i + 1 : 0, j0, j1, {
                        if (j0 >= nfluid) /* i's side only */
                          FN(pair_range)
@@ -247,13 +246,13 @@ FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
  * particle. */
 static inline __attribute__((always_inline)) void
 FN(boundary_particle)(size_t b, const int both, int own, int body,
-                      const sd_grid *g, double r2max, const pair_k *restrict k,
-                      const int KT, const forces_io *restrict io,
-                      double *restrict acc[3], double *restrict visc_max) {
+                      const sd_grid *g, const pair_k *restrict k, const int KT,
+                      const forces_io *restrict io, double *restrict acc[3],
+                      double *restrict visc_max) {
   const pair_i pb = pair_i_of(io, b);
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
-  SD_FOR_NEAR_RANGES(g, pb.x, r2max, SD_NEAR_FLUID, 0, j0, j1, {
+  SD_FOR_NEAR_RANGES(g, pb.x, k->r2max, SD_NEAR_FLUID, 0, j0, j1, {
     FN(pair_range)(j0, j1, k, KT, DIFF_NONE, 0, both, k->alpha_b, &pb, io, &v);
   });
   pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
@@ -276,6 +275,5 @@ FN(boundary_particle)(size_t b, const int both, int own, int body,
 #undef FN
 #undef PAIRS_CAT
 #undef PAIRS_CAT_
-#undef PAIRS_REAL
 #undef PAIRS_SFX
 #undef PAIRS_LANES
