@@ -43,9 +43,13 @@
   SD_SIMD_FN V sd_mul##S(V a, V b) { return _mm##W##_mul_##P(a, b); }          \
   SD_SIMD_FN V sd_div##S(V a, V b) { return _mm##W##_div_##P(a, b); }          \
   SD_SIMD_FN V sd_max##S(V a, V b) { return _mm##W##_max_##P(a, b); }          \
+  SD_SIMD_FN V sd_min##S(V a, V b) { return _mm##W##_min_##P(a, b); }          \
   SD_SIMD_FN V sd_sqrt##S(V a) { return _mm##W##_sqrt_##P(a); }                \
   SD_SIMD_FN V sd_fma##S(V a, V b, V c) {                                      \
     return _mm##W##_fmadd_##P(a, b, c);                                        \
+  }                                                                            \
+  SD_SIMD_FN V sd_fnma##S(V a, V b, V c) {                                     \
+    return _mm##W##_fnmadd_##P(a, b, c);                                       \
   }                                                                            \
   SD_SIMD_FN V sd_set##S(T a) { return _mm##W##_set1_##P(a); }
 
@@ -106,6 +110,10 @@ SD_SIMD_FN sd_vf sd_rsub_f(double a, const double *p, sd_mf m) {
 }
 SD_SIMD_FN void sd_accum_d(double *p, sd_vd v, sd_md m) {
   _mm512_mask_storeu_pd(p, m, _mm512_add_pd(_mm512_maskz_loadu_pd(m, p), v));
+}
+SD_SIMD_FN void sd_accum_mul_d(double *p, sd_vd a, sd_vd b, sd_md m) {
+  _mm512_mask_storeu_pd(p, m,
+                        _mm512_fmadd_pd(a, b, _mm512_maskz_loadu_pd(m, p)));
 }
 SD_SIMD_FN void sd_accum_f(double *p, sd_vf v, sd_mf m) {
   const __m512d lo = _mm512_cvtps_pd(_mm512_castps512_ps256(v));
@@ -184,6 +192,14 @@ SD_SIMD_FN void sd_accum_d(double *p, sd_vd v, sd_md m) {
   const __m256i mi = _mm256_castpd_si256(m);
   _mm256_maskstore_pd(p, mi, _mm256_add_pd(_mm256_maskload_pd(p, mi), v));
 }
+SD_SIMD_FN void sd_accum_mul_d(double *p, sd_vd a, sd_vd b, sd_md m) {
+  if (_mm256_movemask_pd(m) == 0xF) {
+    _mm256_storeu_pd(p, _mm256_fmadd_pd(a, b, _mm256_loadu_pd(p)));
+    return;
+  }
+  const __m256i mi = _mm256_castpd_si256(m);
+  _mm256_maskstore_pd(p, mi, _mm256_fmadd_pd(a, b, _mm256_maskload_pd(p, mi)));
+}
 SD_SIMD_FN void sd_accum_f(double *p, sd_vf v, sd_mf m) {
   sd_md lo, hi;
   sd_split_m(m, &lo, &hi);
@@ -227,8 +243,10 @@ typedef int sd_md;
   SD_SIMD_FN V sd_mul##S(V a, V b) { return a * b; }                           \
   SD_SIMD_FN V sd_div##S(V a, V b) { return a / b; }                           \
   SD_SIMD_FN V sd_max##S(V a, V b) { return a > b ? a : b; }                   \
+  SD_SIMD_FN V sd_min##S(V a, V b) { return a < b ? a : b; }                   \
   SD_SIMD_FN V sd_sqrt##S(V a) { return SQ(a); }                               \
   SD_SIMD_FN V sd_fma##S(V a, V b, V c) { return a * b + c; }                  \
+  SD_SIMD_FN V sd_fnma##S(V a, V b, V c) { return c - a * b; }                 \
   SD_SIMD_FN V sd_set##S(V a) { return a; }                                    \
   SD_SIMD_FN int sd_lt##S(V a, V b) { return a < b; }                          \
   SD_SIMD_FN V sd_sel##S(int m, V a, V b) { return m ? a : b; }                \
@@ -257,7 +275,17 @@ SD_SIMD_FN void sd_accum_f(double *p, float v, int m) {
   if (m)
     *p += v;
 }
+SD_SIMD_FN void sd_accum_mul_d(double *p, double a, double b, int m) {
+  if (m)
+    *p += a * b;
+}
 #endif
+
+/** p[u] += a[u] b[u] in the lanes of m: fused in double, the product
+ *  rounded to float first in float. */
+SD_SIMD_FN void sd_accum_mul_f(double *p, sd_vf a, sd_vf b, sd_mf m) {
+  sd_accum_f(p, sd_mul_f(a, b), m);
+}
 
 #undef SD_SIMD_X86_ARITH
 

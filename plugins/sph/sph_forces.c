@@ -111,7 +111,7 @@ static int sph_forces_init(sd_sim *sim, void *priv, sd_error *err) {
 }
 
 typedef struct loop_out {
-  double amax2, vmax2, visc_max;
+  double amax2, vmax2, mu_max;
 } loop_out;
 
 /* The fields the pair terms read, as forces_io.in holds them. */
@@ -129,7 +129,7 @@ typedef struct pair_i {
   double x[3], v[3], rho, prho2, m, vol;
 } pair_i;
 typedef struct pair_sums {
-  double D, fx, fy, fz, sx, sy, sz, visc_max;
+  double D, fx, fy, fz, sx, sy, sz, mu_max;
 } pair_sums;
 
 /* The core's fields the loop reads and writes. */
@@ -235,21 +235,21 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
   sd_blocks_plan(BW, g, SD_GRID_OTHER, 0);
   const int once = once_pays(BF, f->pairs),
             walls_once = once_pays(BW, f->pairs);
-  double amax2 = 0, vmax2 = 0, visc_max = 0;
+  double amax2 = 0, vmax2 = 0, mu_max = 0;
   /* the passes in the precision's type (SINGLE is a constant: one branch
    * is compiled per instantiation) */
 #define FLUID_PARTICLE(I, ONCE)                                                \
   (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
-                             &visc_max)                                        \
+                             &mu_max)                                        \
           : fluid_particle_d((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
-                             &visc_max))
+                             &mu_max))
 #define BOUNDARY_PARTICLE(B, BOTH, OWN, BODY)                                  \
   (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
-                                acc, &visc_max)                                \
+                                acc, &mu_max)                                \
           : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
-                                acc, &visc_max))
+                                acc, &mu_max))
 
-#pragma omp parallel reduction(max : amax2, vmax2, visc_max)
+#pragma omp parallel reduction(max : amax2, vmax2, mu_max)
   {
 #pragma omp for schedule(static)
     for (size_t i = 0; i < nfluid; i++) {
@@ -316,7 +316,7 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
 #undef BOUNDARY_PARTICLE
   out->amax2 = amax2;
   out->vmax2 = vmax2;
-  out->visc_max = visc_max;
+  out->mu_max = mu_max;
 }
 
 static int sph_forces_run(sd_sim *sim, void *priv) {
@@ -379,7 +379,7 @@ static int sph_forces_run(sd_sim *sim, void *priv) {
     forces_loop(sim, f, SD_KERNEL_WENDLAND, 0, &o);
   const double h = sim->h;
   const double dt_f = o.amax2 > 0 ? sqrt(h / sqrt(o.amax2)) : INFINITY;
-  const double cs = fmax(sim->c0, 10.0 * sqrt(o.vmax2)), vis = h * o.visc_max;
+  const double cs = fmax(sim->c0, 10.0 * sqrt(o.vmax2)), vis = o.mu_max;
   const double dt_cv = h / (cs + vis);
   if (dt_f < dt_cv)
     sd_sim_limit_dt(sim, f->cfl * dt_f, "cfl.force");

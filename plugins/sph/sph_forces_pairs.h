@@ -39,7 +39,7 @@
 /* A particle's sums over its ranges, lane by lane (reduced once, at its
  * end). */
 typedef struct FN(vsums) {
-  VR D, fx, fy, fz, sx, sy, sz, vmax;
+  VR D, fx, fy, fz, sx, sy, sz, mu_min; /* mu_min: least mu (<= 0) */
 } FN(vsums);
 
 /* Eqs. (2.3)-(2.5) for particle i and the candidates [j0, j1) of one row
@@ -58,7 +58,7 @@ typedef struct FN(vsums) {
  * The candidates are a contiguous range of the store, so a vector of them
  * is read with contiguous loads and their shares added with contiguous
  * stores: no gather, no scatter.  A candidate beyond the radius (or on top
- * of i) is evaluated at r = 2h with F = W = 0 and v.r taken as 0: it adds
+ * of i) is evaluated at r = 2.2h with F = W = 0 and v.r taken as 0: it adds
  * exactly nothing.  Its lane costs what a neighbour's does, which the rows
  * trimmed to the sphere's chords keep to about one in two. */
 static inline __attribute__((always_inline)) void
@@ -72,7 +72,7 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
            eta2 = V(set)(k->eta2), dcoef = V(set)(k->dcoef),
            hyd = V(set)(k->hyd), beta = V(set)(k->beta),
            ac0 = V(set)(alpha_ * k->c0), r2max = V(set)(k->r2max),
-           r2min = V(set)(1e-24 * k->r2max);
+           r2min = V(set)(1e-24 * k->r2max), r2far = V(set)(1.21 * k->r2max);
   const VR h1 = V(set)(k->h1), h2 = V(set)(k->h2), h3 = V(set)(k->h3);
   const VR pi2 = V(set)(pi->prho2), mi = V(set)(pi->m), voli = V(set)(pi->vol);
   const double *restrict X = io->in[T_X], *restrict Y = io->in[T_Y],
@@ -104,12 +104,15 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
     const VM near = VAND(tail, VAND(V(lt)(e2, r2max), V(lt)(r2min, e2)));
     if (!VANY(near)) /* a vector wholly beyond the radius adds nothing */
       continue;
-    const VR r2 = V(sel)(near, e2, r2max);
-    /* Three divisions and a square root per lane: 1/r, 1/(r^2 + eta^2),
+    /* a lane not near is taken at r = 2.2 h, where both kernels and
+     * their gradients are exactly 0 (their factor max(2 - q, 0) or
+     * max(1 - q/2, 0)), so it adds exactly nothing */
+    const VR r2 = V(sel)(near, e2, r2far);
+    /* Three divisions and a square root per lane: h/r, 1/(r^2 + eta^2),
      * 1/rho_ij (volumes m/rho precomputed).  Their estimates and a Newton
      * step (rcp14, rsqrt14) measured slower on an AMD EPYC (Zen 4). */
-    const VR r = V(sqrt)(r2), rinv = V(div)(V(set)(1), r), q = V(mul)(r, inv_h);
-    const VR F = V(sel)(near, V(kernel_fv)(KT, a_h2, q, V(mul)(h, rinv)), zero);
+    const VR r = V(sqrt)(r2), q = V(mul)(r, inv_h);
+    const VR F = V(kernel_fv)(KT, a_h2, q, V(div)(h, r));
     const VR dvx = V(sub)(vxi, V(load)(VX + j, tail)),
              dvy = V(sub)(vyi, V(load)(VY + j, tail)),
              dvz = V(sub)(vzi, V(load)(VZ + j, tail));
@@ -126,14 +129,14 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
     /* Monaghan's viscosity for approaching neighbours only (v.r < 0) */
     const VR vn = V(sel)(VAND(near, V(lt)(vr, zero)), vr, zero);
     const VR mu = V(mul)(V(mul)(h, vn), ieta);
-    const VR Pi = V(mul)(V(mul)(mu, V(sub)(V(mul)(beta, mu), ac0)), inv_rm);
-    o->vmax = V(max)(o->vmax, V(mul)(V(sub)(zero, vn), ieta));
+    const VR Pi = V(mul)(V(mul)(mu, V(fma)(beta, mu, V(sub)(zero, ac0))), inv_rm);
+    o->mu_min = V(min)(o->mu_min, mu);
     const VR c =
         V(mul)(V(add)(V(add)(pi2, V(load)(PR + j, tail)), Pi), F); /* (2.4) */
     const VR mjc = V(mul)(mj, c);
-    o->fx = V(sub)(o->fx, V(mul)(mjc, dx));
-    o->fy = V(sub)(o->fy, V(mul)(mjc, dy));
-    o->fz = V(sub)(o->fz, V(mul)(mjc, dz));
+    o->fx = V(fnma)(mjc, dx, o->fx);
+    o->fy = V(fnma)(mjc, dy, o->fy);
+    o->fz = V(fnma)(mjc, dz, o->fz);
     const VR vrF = V(mul)(vr, F); /* eq. (2.3) */
     VR Di = V(mul)(mj, vrF), Dj = V(mul)(mi, vrF);
     if (DIFF != DIFF_NONE) {
@@ -150,23 +153,22 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
     o->D = V(add)(o->D, Di);
     if (SCATTER) { /* 0 where not near: c = Dj = 0 there */
       const VR mic = V(mul)(mi, c);
-      V(accum)(io->sfx + j, V(mul)(mic, dx), tail);
-      V(accum)(io->sfy + j, V(mul)(mic, dy), tail);
-      V(accum)(io->sfz + j, V(mul)(mic, dz), tail);
+      V(accum_mul)(io->sfx + j, mic, dx, tail);
+      V(accum_mul)(io->sfy + j, mic, dy, tail);
+      V(accum_mul)(io->sfz + j, mic, dz, tail);
       V(accum)(io->sD + j, Dj, tail);
     }
     if (XS) { /* eq. (2.5) */
-      const VR w =
-          V(mul)(V(sel)(near, V(kernel_wv)(KT, alpha_k, q), zero), inv_rm);
+      const VR w = V(mul)(V(kernel_wv)(KT, alpha_k, q), inv_rm);
       const VR mjw = V(mul)(mj, w);
-      o->sx = V(sub)(o->sx, V(mul)(mjw, dvx));
-      o->sy = V(sub)(o->sy, V(mul)(mjw, dvy));
-      o->sz = V(sub)(o->sz, V(mul)(mjw, dvz));
+      o->sx = V(fnma)(mjw, dvx, o->sx);
+      o->sy = V(fnma)(mjw, dvy, o->sy);
+      o->sz = V(fnma)(mjw, dvz, o->sz);
       if (SCATTER) {
         const VR miw = V(mul)(mi, w);
-        V(accum)(io->xsx + j, V(mul)(miw, dvx), tail);
-        V(accum)(io->xsy + j, V(mul)(miw, dvy), tail);
-        V(accum)(io->xsz + j, V(mul)(miw, dvz), tail);
+        V(accum_mul)(io->xsx + j, miw, dvx, tail);
+        V(accum_mul)(io->xsy + j, miw, dvy, tail);
+        V(accum_mul)(io->xsz + j, miw, dvz, tail);
       }
     }
   }
@@ -182,8 +184,8 @@ FN(reduce)(const FN(vsums) *restrict v, pair_sums *restrict o) {
   o->sx += V(hsum)(v->sx);
   o->sy += V(hsum)(v->sy);
   o->sz += V(hsum)(v->sz);
-  const double m = V(hmax)(v->vmax);
-  o->visc_max = m > o->visc_max ? m : o->visc_max;
+  const double m = V(hmax)(V(sub)(V(set)(0), v->mu_min));
+  o->mu_max = m > o->mu_max ? m : o->mu_max;
 }
 
 /* The pairs of fluid particle i.  With `once`, with its fluid neighbours
@@ -195,7 +197,7 @@ FN(reduce)(const FN(vsums) *restrict v, pair_sums *restrict o) {
 static inline __attribute__((always_inline)) void
 FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
                    const pair_k *restrict k, const int KT,
-                   const forces_io *restrict io, double *restrict visc_max) {
+                   const forces_io *restrict io, double *restrict mu_max) {
   const pair_i pi = pair_i_of(io, i);
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
@@ -225,9 +227,9 @@ FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
                        }
                      });
 #undef FLUID_PAIRS
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *mu_max};
   FN(reduce)(&v, &o);
-  *visc_max = o.visc_max;
+  *mu_max = o.mu_max;
   io->sfx[i] += o.fx;
   io->sfy[i] += o.fy;
   io->sfz[i] += o.fz;
@@ -248,16 +250,16 @@ static inline __attribute__((always_inline)) void
 FN(boundary_particle)(size_t b, const int both, int own, int body,
                       const sd_grid *g, const pair_k *restrict k, const int KT,
                       const forces_io *restrict io, double *restrict acc[3],
-                      double *restrict visc_max) {
+                      double *restrict mu_max) {
   const pair_i pb = pair_i_of(io, b);
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
   SD_FOR_NEAR_RANGES(g, pb.x, k->r2max, SD_NEAR_FLUID, 0, j0, j1, {
     FN(pair_range)(j0, j1, k, KT, DIFF_NONE, 0, both, k->alpha_b, &pb, io, &v);
   });
-  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *visc_max};
+  pair_sums o = {0, 0, 0, 0, 0, 0, 0, *mu_max};
   FN(reduce)(&v, &o);
-  *visc_max = o.visc_max;
+  *mu_max = o.mu_max;
   if (own)
     io->drho[b] += o.D; /* eq. (2.3) */
   if (body) {
