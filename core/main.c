@@ -276,6 +276,16 @@ static int cmd_check(const cli *c, sd_error *err) {
       printf("bodies      %zu\n", sim.bodies.n);
       printf("memory      about %.1f MiB estimated (%.1f GiB free)\n",
              need / 1048576.0, have / 1073741824.0);
+      /* What each particle holds, field by field: the store's share of the
+       * memory, and the checkpointed part the guard copies again. */
+      printf("fields      %zu B per particle:",
+             sd_particles_bytes_per_particle(&sim.P, 0));
+      for (int f = 0; f < sim.P.nfields; f++)
+        printf("%s %s %zu", f ? "," : "", sim.P.field[f].name,
+               sd_dtype_size(sim.P.field[f].type) *
+                   (size_t)sim.P.field[f].ncomp);
+      printf("; checkpointed (and kept again as the last good state) %zu B\n",
+             sd_particles_bytes_per_particle(&sim.P, SD_FIELD_CHECKPOINT));
       printf("first dt    %.4g s (%s)\n", sim.dt, sim.dt_reason_used);
       printf("end time    %g s\nintegrator  %s\n", sim.t_end,
              sim.integrator->name);

@@ -97,16 +97,21 @@ static inline int sd_near_rows(const sd_grid *g, const double P[3],
       !sd_near_span(g, 1, P[1], R, &y0, &y1))
     return 0;
   const int nx = g->nc[0], ny = g->nc[1], nz = g->nc[2];
+  /* the rows from (z, y) = (zmin, ymin) on, the first z row from ymin */
+  const int zmin = (int)(row_min / (size_t)ny),
+            ymin = (int)(row_min % (size_t)ny);
+  double a, b, dy2[SD_NEAR_MAX_ROWS]; /* each y's squared gap, once */
+  for (int y = y0; y <= y1; y++) {
+    sd_near_slab(g->origin[1], g->cell, y, ny, &a, &b);
+    const double dy = sd_near_gap(P[1], a, b);
+    dy2[y - y0] = dy * dy;
+  }
   int k = 0;
-  for (int z = z0; z <= z1; z++) {
-    double a, b;
+  for (int z = z0 > zmin ? z0 : zmin; z <= z1; z++) {
     sd_near_slab(g->origin[2], g->cell, z, nz, &a, &b);
-    const double dz = sd_near_gap(P[2], a, b);
-    for (int y = y0; y <= y1; y++) {
-      if ((size_t)z * ny + y < row_min)
-        continue;
-      sd_near_slab(g->origin[1], g->cell, y, ny, &a, &b);
-      const double dy = sd_near_gap(P[1], a, b), d2 = dz * dz + dy * dy;
+    const double dz = sd_near_gap(P[2], a, b), dz2 = dz * dz;
+    for (int y = z == zmin && ymin > y0 ? ymin : y0; y <= y1; y++) {
+      const double d2 = dz2 + dy2[y - y0];
       int c0, c1; /* the chord's cells: within P[0] -+ R, the spans being
                      monotone in their half-width */
       if (d2 >= R2 || k == SD_NEAR_MAX_ROWS ||

@@ -7,6 +7,10 @@ independent readers (h5py, xml.etree) and checks them.
                                             the HDF5 file
   check_output.py ballistic OUT_DIR CASE    positions and probes follow
                                             x0 + v0 t + g t^2 / 2
+  check_output.py fields CHECK_OUTPUT       sphdem check's fields line: its
+                                            total is the sum of its fields,
+                                            the core's among them at their
+                                            size, the checkpointed part less
 
 Prints one line per check and exits 1 on the first failure.
 """
@@ -91,6 +95,28 @@ def check_xdmf(out, index="particles.xdmf"):
     return steps
 
 
+def check_fields(path):
+    """The per-particle account `sphdem check` prints (see the usage)."""
+    import re
+    line = [ln for ln in open(path) if ln.startswith("fields")]
+    if len(line) != 1:
+        fail("%s: no fields line" % path)
+    m = re.match(r"fields\s+(\d+) B per particle:(.*); checkpointed .* (\d+) B$", line[0].strip())
+    if not m:
+        fail("fields line not understood: " + line[0])
+    total, kept = int(m.group(1)), int(m.group(3))
+    parts = dict((k, int(b)) for k, b in (f.strip().rsplit(" ", 1) for f in m.group(2).split(",")))
+    core = {"position": 24, "velocity": 24, "acceleration": 24, "density": 8, "mass": 8, "kind": 1, "id": 8}
+    for k, b in core.items():
+        if parts.get(k) != b:
+            fail("field %s: %s B, expected %d" % (k, parts.get(k), b))
+    if sum(parts.values()) != total:
+        fail("fields add up to %d B, the line says %d" % (sum(parts.values()), total))
+    if not 0 < kept < total:
+        fail("checkpointed %d B of %d" % (kept, total))
+    print("ok: %d fields, %d B per particle, %d checkpointed" % (len(parts), total, kept))
+
+
 def check_ballistic(out, case_path):
     case = json.load(open(case_path))
     g = np.array(case.get("physics", {}).get("gravity", [0, 0, -9.81]), float)
@@ -141,5 +167,7 @@ if __name__ == "__main__":
         check_xdmf(*sys.argv[2:4])
     elif sys.argv[1] == "ballistic":
         check_ballistic(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "fields":
+        check_fields(sys.argv[2])
     else:
         fail("unknown mode " + sys.argv[1])

@@ -56,6 +56,8 @@ done < tests/cases_bad/EXPECT.tsv
 # want it) but warned of, since the water will not move them.
 run "check warns: bodies in fluid, no coupling" sh -c "'$SD' check cases/floating_box.json --set dp=0.03 --set 'pipeline.rates[fsi.boundary_particles]=null' --set 'pipeline.rates[boundary.mdbc]=null' 2>&1 >/dev/null | grep -q 'no stage couples them'"
 run "check: a coupled case is not warned" sh -c "! '$SD' check cases/floating_box.json --set dp=0.03 2>&1 >/dev/null | grep -q 'couples'"
+"$SD" check cases/floating_box.json --set dp=0.03 > "$TMP/check_fields.txt" 2>/dev/null
+run "check: its fields line adds up" "$PY" tests/check_output.py fields "$TMP/check_fields.txt"
 # Bad command lines too.
 err=$("$SD" run cases/ballistic.json --set 'time.end' 2>&1); rc=$?
 [ $rc -eq 2 ] && printf '%s' "$err" | grep -qF "expected KEY=VALUE" && ok "bad/--set without =" || ko "bad/--set without =" "$rc $err"

@@ -201,7 +201,7 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
     echo "| $t | $b | $v | $s | $p | \`$cmd\` |"
   done <"$tmp"
   echo
-  $PY tools/bench_peer.py --page "$peer_json" "$w1" "$mem_json"
+  $PY tools/bench_peer.py --page "$peer_json" "$w1" "$mem_json" "${db_med:-}"
   echo
   echo "## A case without bodies costs what it did before the bodies"
   echo
@@ -321,3 +321,4 @@ rm -f "$tmp.db" "$tmp.base" "$tmp.perf" "$tmp.before" "$tmp.both" "$tmp.prec" "$
   fi
 } >"$out"
 echo "wrote $out"
+sh tools/bench_split.sh

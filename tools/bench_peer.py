@@ -155,7 +155,7 @@ def memory(sd, peer, out, dp1, dp2, tmax):
     print(json.dumps(out_res))
 
 
-def page(res, w1, mem=None):
+def page(res, w1, mem=None, w2=None):
     sd = res["sphdem"]
     w = print
     w("## Dam break 3D beside the peer")
@@ -199,9 +199,12 @@ def page(res, w1, mem=None):
                     name, r["particles"][0], r["particles"][1], r["peak_bytes"][0] / 2**20,
                     r["peak_bytes"][1] / 2**20, r["bytes_per_added_particle"]))
         w()
+    # on 2 threads: the runs alternated with the 1-thread ones (the next
+    # sections'), else this section's
+    w2 = w2 or sd["wall_s"]
     w("1 to 2 threads: %.1f s on 1 thread (median of 3, alternated with the 2-thread runs of the next"
-      " sections) against %.1f s (median) on 2: speed-up %.2f (target 1.85)."
-      % (w1, sd["wall_s"], w1 / sd["wall_s"]))
+      " sections) against %.1f s, the median of those 2-thread runs: speed-up %.2f (target 1.85)."
+      % (w1, w2, w1 / w2))
     w()
     w("Where sphdem's time goes (the median run): " + ", ".join(
         "%s %.1f %%" % (k, 100 * v) for k, v in sorted(sd["shares"].items(), key=lambda kv: -kv[1])
@@ -211,7 +214,8 @@ def page(res, w1, mem=None):
 if __name__ == "__main__":
     if sys.argv[1] == "--page":
         page(json.loads(sys.argv[2]), float(sys.argv[3]),
-             json.loads(sys.argv[4]) if len(sys.argv) > 4 else None)
+             json.loads(sys.argv[4]) if len(sys.argv) > 4 else None,
+             float(sys.argv[5]) if len(sys.argv) > 5 and sys.argv[5] else None)
     elif sys.argv[1] == "--shares":  # the stage shares of the median of some runs
         ss = [json.load(open(os.path.join(d, "summary.json"))) for d in sys.argv[2:]]
         med = sorted(ss, key=lambda s: s["wall_s"])[len(ss) // 2]

@@ -239,13 +239,12 @@ forces_loop(sd_sim *sim, sph_forces *f, const int KT, const int SINGLE,
   /* the passes in the precision's type (SINGLE is a constant: one branch
    * is compiled per instantiation) */
 #define FLUID_PARTICLE(I, ONCE)                                                \
-  (SINGLE ? fluid_particle_f((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
-                             &mu_max)                                        \
-          : fluid_particle_d((I), (ONCE), !walls_once, g, &pk, KT, &io,        \
-                             &mu_max))
+  (SINGLE                                                                      \
+       ? fluid_particle_f((I), (ONCE), !walls_once, g, &pk, KT, &io, &mu_max)  \
+       : fluid_particle_d((I), (ONCE), !walls_once, g, &pk, KT, &io, &mu_max))
 #define BOUNDARY_PARTICLE(B, BOTH, OWN, BODY)                                  \
   (SINGLE ? boundary_particle_f((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
-                                acc, &mu_max)                                \
+                                acc, &mu_max)                                  \
           : boundary_particle_d((B), (BOTH), (OWN), (BODY), g, &pk, KT, &io,   \
                                 acc, &mu_max))
 

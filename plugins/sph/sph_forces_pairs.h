@@ -15,6 +15,14 @@
  * reduced and added in double; each neighbour's share is added to its
  * double sums.
  */
+/* SD_FORCES_PROBE (a build option, tools/bench_split.sh; 0 in every real
+ * build) stops the loop part way, to time its layers: 3, no neighbours
+ * looked for; 2, the ranges found, none entered; 1, each vector's
+ * candidates tested against the radius, none evaluated.  The physics is
+ * then wrong: such a build only times. */
+#ifndef SD_FORCES_PROBE
+#define SD_FORCES_PROBE 0
+#endif
 #if PAIRS_SINGLE
 #define PAIRS_SFX _f
 #define PAIRS_LANES SD_WF
@@ -95,6 +103,10 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
 #endif
   const VR vxi = V(set)(pi->v[0]), vyi = V(set)(pi->v[1]),
            vzi = V(set)(pi->v[2]);
+  if (SD_FORCES_PROBE == 2) { /* keep the range's ends live */
+    o->D = V(add)(o->D, V(set)((double)(j1 - j0)));
+    return;
+  }
   for (size_t j = j0; j < j1; j += PAIRS_LANES) {
     const VM tail = V(tail)(j1 - j < PAIRS_LANES ? (int)(j1 - j) : PAIRS_LANES);
     const VR dx = V(rsub)(pi->x[0], X + j, tail),
@@ -104,6 +116,10 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
     const VM near = VAND(tail, VAND(V(lt)(e2, r2max), V(lt)(r2min, e2)));
     if (!VANY(near)) /* a vector wholly beyond the radius adds nothing */
       continue;
+    if (SD_FORCES_PROBE == 1) { /* keep the test live */
+      o->D = V(add)(o->D, e2);
+      continue;
+    }
     /* a lane not near is taken at r = 2.2 h, where both kernels and
      * their gradients are exactly 0 (their factor max(2 - q, 0) or
      * max(1 - q/2, 0)), so it adds exactly nothing */
@@ -129,7 +145,8 @@ FN(pair_range)(size_t j0, size_t j1, const pair_k *restrict k, const int KT,
     /* Monaghan's viscosity for approaching neighbours only (v.r < 0) */
     const VR vn = V(sel)(VAND(near, V(lt)(vr, zero)), vr, zero);
     const VR mu = V(mul)(V(mul)(h, vn), ieta);
-    const VR Pi = V(mul)(V(mul)(mu, V(fma)(beta, mu, V(sub)(zero, ac0))), inv_rm);
+    const VR Pi =
+        V(mul)(V(mul)(mu, V(fma)(beta, mu, V(sub)(zero, ac0))), inv_rm);
     o->mu_min = V(min)(o->mu_min, mu);
     const VR c =
         V(mul)(V(add)(V(add)(pi2, V(load)(PR + j, tail)), Pi), F); /* (2.4) */
@@ -199,6 +216,8 @@ FN(fluid_particle)(size_t i, const int once, int walls_too, const sd_grid *g,
                    const pair_k *restrict k, const int KT,
                    const forces_io *restrict io, double *restrict mu_max) {
   const pair_i pi = pair_i_of(io, i);
+  if (SD_FORCES_PROBE == 3)
+    return;
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
   const size_t nfluid = g->nfluid;
@@ -252,6 +271,8 @@ FN(boundary_particle)(size_t b, const int both, int own, int body,
                       const forces_io *restrict io, double *restrict acc[3],
                       double *restrict mu_max) {
   const pair_i pb = pair_i_of(io, b);
+  if (SD_FORCES_PROBE == 3)
+    return;
   const VR z = V(set)(0);
   FN(vsums) v = {z, z, z, z, z, z, z, z};
   SD_FOR_NEAR_RANGES(g, pb.x, k->r2max, SD_NEAR_FLUID, 0, j0, j1, {
