@@ -1,6 +1,8 @@
 # sphdem build.  `make` builds build/sphdem; see README.md for the rest.
 #   make test        all unit and case-level tests (installs missing packages)
 #   make SAN=1 test  the same under AddressSanitizer + UBSan (build-san/)
+#   make fuzz        the case and STL readers fuzzed (clang's libFuzzer, ASan,
+#                    UBSan; FUZZ_SECONDS each, default 60; build-fuzz/)
 #   make bench       benchmarks, figures into docs/benchmarks.md
 #   make demo        the default case, output in out/demo
 #   make validate    validation runs and ParaView checks, docs/validation.md
@@ -15,6 +17,13 @@ PY      := /usr/bin/python3
 ifeq ($(SAN),1)
 BUILD   := build-san
 OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
+LDSAN   := -fsanitize=address,undefined
+else ifeq ($(FUZZ),1)
+# libFuzzer's coverage in every object, ASan + UBSan (make fuzz)
+CC      := clang
+BUILD   := build-fuzz
+OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
+           -fno-sanitize-recover=undefined -Wno-unknown-warning-option
 LDSAN   := -fsanitize=address,undefined
 else
 BUILD   := build
@@ -39,7 +48,7 @@ LIB_OBJ    := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(PLUGIN_SRC)) \
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 UNIT_BIN   := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
-.PHONY: all deps deps-validate test bench demo validate docs accuracy report format tidy clean
+.PHONY: all deps deps-validate test fuzz bench demo validate docs accuracy report format tidy clean
 all: $(BUILD)/sphdem
 
 $(BUILD)/obj/%.o: %.c $(wildcard core/*.h plugins/*/*.h)
@@ -84,6 +93,17 @@ test: deps
 	$(MAKE) $(BUILD)/sphdem $(UNIT_BIN) $(BUILD)/tests/libsdtest.so
 	BUILD=$(BUILD) PY=$(PY) sh tests/run_tests.sh
 
+# The fuzz targets (tests/fuzz/*.c), linked with libFuzzer's main.
+FUZZ_TARGETS := case stl
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(BUILD)/libsphdem.a
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) -fsanitize=fuzzer $< $(BUILD)/libsphdem.a $(LDFLAGS) $(LDLIBS) -o $@
+
+FUZZ_SECONDS ?= 60
+fuzz: deps
+	$(MAKE) FUZZ=1 $(patsubst %,build-fuzz/fuzz/fuzz_%,$(FUZZ_TARGETS))
+	BUILD=build-fuzz FUZZ_SECONDS=$(FUZZ_SECONDS) sh tests/fuzz/run.sh $(FUZZ_TARGETS)
+
 bench: deps
 	$(MAKE) $(BUILD)/sphdem $(BUILD)/bench_neighbours
 	BUILD=$(BUILD) sh tools/bench.sh
@@ -122,13 +142,13 @@ accuracy: deps
 	SPHDEM=$(BUILD)/sphdem $(PY) tools/accuracy.py studies/accuracy.json $(if $(REPORT),--report)
 
 format:
-	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tools/bench/*.c
+	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tests/fuzz/*.c tools/bench/*.c
 
 # clang-tidy (checks in .clang-tidy) with the flags clang knows: no gcc-only
 # warnings, no -march.
 TIDY_FLAGS = $(filter-out -Werror -Wno-format-truncation -march=native $(OPT),$(CFLAGS))
 tidy:
-	clang-tidy -quiet core/*.c plugins/*/*.c -- $(TIDY_FLAGS) -I$(BUILD)
+	clang-tidy -quiet core/*.c plugins/*/*.c tests/fuzz/*.c -- $(TIDY_FLAGS) -I$(BUILD)
 
 clean:
 	rm -rf build build-san

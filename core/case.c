@@ -147,6 +147,14 @@ int sd_case_read(const char *path, cJSON **out, sd_error *err) {
   size_t got = fread(text, 1, (size_t)len, f);
   fclose(f);
   text[got] = '\0';
+  const int rc = sd_case_parse(text, path, out, err);
+  free(text);
+  return rc;
+}
+
+int sd_case_parse(const char *text, const char *path, cJSON **out,
+                  sd_error *err) {
+  *out = NULL;
   const char *end = NULL;
   cJSON *root = cJSON_ParseWithOpts(text, &end, 1);
   if (!root) {
@@ -161,14 +169,11 @@ int sd_case_read(const char *path, cJSON **out, sd_error *err) {
     for (int k = 0; end && end[k] && k < 20; k++)
       near[k] =
           (end[k] == '\n' || end[k] == '\t' || end[k] == '\r') ? ' ' : end[k];
-    sd_error_set(err, SD_ERR_INPUT,
-                 "%s:%d:%d: invalid JSON near \"%s\" (a missing comma or "
-                 "quote?)",
-                 path, line, col, near);
-    free(text);
-    return SD_ERR_INPUT;
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s:%d:%d: invalid JSON near \"%s\" (a missing comma "
+                        "or quote?)",
+                        path, line, col, near);
   }
-  free(text);
   if (!cJSON_IsObject(root)) {
     cJSON_Delete(root);
     return sd_error_set(err, SD_ERR_INPUT,

@@ -28,6 +28,11 @@ const sd_option *sd_geom_options(void);
 /** Parse a case file.  Returns SD_OK or SD_ERR_INPUT. */
 int sd_case_read(const char *path, struct cJSON **out, sd_error *err);
 
+/** Parse a case's text (NUL-terminated; `path` names it in messages).
+ *  Returns SD_OK or SD_ERR_INPUT. */
+int sd_case_parse(const char *text, const char *path, struct cJSON **out,
+                  sd_error *err);
+
 /** Apply one "KEY=VALUE" override by dotted path (a.b[2].c or a.b.2.c);
  *  VALUE is JSON, or a plain string when it is not valid JSON. */
 int sd_case_set(struct cJSON *root, const char *assignment, sd_error *err);

@@ -487,6 +487,12 @@ run "tools/accuracy, report and their metrics" "$PY" tests/check_pages.py "$SD" 
 # The README's table of shipped cases, written between its markers from sphdem check.
 run "tools/cases_table writes the shipped cases" sh -c "cp README.md '$TMP/README.md' && '$PY' tools/cases_table.py '$SD' '$TMP/README.md' >/dev/null && grep -q '^| .canelas1. | .* | 3 | 0.02 | 242,324 | ' '$TMP/README.md' && [ \$(grep -c '^| .dem/' '$TMP/README.md') -eq 7 ]"
 
+echo "== the readers fuzzed, briefly (make fuzz runs them longer)"
+# The case reader (text, --set, validation) and the STL reader under
+# libFuzzer with ASan and UBSan, 10 s each, after replaying every kept
+# reproducer (tests/fuzz/run.sh); its own build, build-fuzz/.
+run "fuzz: case and STL readers, 10 s each" sh -c "make -s FUZZ=1 build-fuzz/fuzz/fuzz_case build-fuzz/fuzz/fuzz_stl >'$TMP/fuzz_build.log' 2>&1 && BUILD=build-fuzz FUZZ_SECONDS=10 sh tests/fuzz/run.sh case stl"
+
 echo
 echo "$pass passed, $failn failed"
 [ "$failn" -eq 0 ] || { echo "failed:$failed"; exit 1; }

@@ -1,11 +1,11 @@
 #!/bin/sh
 # Installs the Debian packages sphdem needs, only those missing.
-#   tools/install_deps.sh             build and test: compilers' libraries, h5py
+#   tools/install_deps.sh             build and test: compilers' libraries, h5py; clang with libFuzzer and libomp (make fuzz, and its short run in make test)
 #   tools/install_deps.sh --validate  also ParaView (for make validate)
 # Python tools run on /usr/bin/python3 with Debian's python3-* packages
 # (the first python3 on PATH may be a separate build that cannot see them).
 set -eu
-pkgs="gcc make pkg-config libgsl-dev libhdf5-dev libcjson-dev libcmocka-dev python3 python3-numpy python3-h5py python3-matplotlib"
+pkgs="gcc make pkg-config libgsl-dev libhdf5-dev libcjson-dev libcmocka-dev python3 python3-numpy python3-h5py python3-matplotlib clang libclang-rt-14-dev libomp-14-dev"
 if [ "${1:-}" = "--validate" ]; then
   pkgs="paraview python3-paraview xvfb xauth"
 fi

@@ -139,7 +139,7 @@ w("|---|---|---|---|---|---|---|")
 m_ex, I_ex = 800 * 0.15 ** 3, 800 * 0.15 ** 5 / 6
 for dim in (8, 16, 32, 64):
     d, wall = run("cases/dem/cube_rest.json", "clump_dim%d" % dim,
-                  ["bodies[0].dim=%d" % dim, "time.end=0.001"], threads=2)
+                  ["bodies[0].dim=%d" % dim, "bodies[0].mass_from=clump", "time.end=0.001"], threads=2)
     b = json.load(open(d + "/summary.json"))["bodies"][0]
     log = open(d + "/log.txt").read()
     ns = log.split("P(dim %d, R 1): " % dim)[1].split(" spheres")[0]
@@ -147,8 +147,8 @@ for dim in (8, 16, 32, 64):
     w("| %d | %s (%s) | %.5f | %s | %.6f | %s | %.1f |" % (
         dim, ns, nsurf, b["mass"], rel(b["mass"], m_ex), b["inertia"][0], rel(b["inertia"][0], I_ex), wall))
 w()
-w("With `\"mass_from\": \"shape\"` a body takes the exact shape's mass and inertia instead (the")
-w("clump then only carries the contacts).")
+w("These are the clump's own (`\"mass_from\": \"clump\"`); by default a body takes the exact shape's mass")
+w("and inertia (`\"mass_from\": \"shape\"`: the clump then only carries the contacts).")
 w()
 
 # ---- rest ----

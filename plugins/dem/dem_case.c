@@ -43,8 +43,10 @@ typedef struct body_opts {
   double position[3], axis[3], angle_deg, velocity[3], omega[3];
   int dim;
   double sparsity;
-  int mass_from;
+  int mass_from; /* MASS_FROM_* (option mass_from) */
 } body_opts;
+
+enum { MASS_FROM_SHAPE, MASS_FROM_CLUMP };
 
 static const sd_option body_table[] = {
     {"name", "the body's name (summary.json)", "", SD_OPT_STRING, offsetof(body_opts, name), 0, 0, 0, 1, "", {0}},
@@ -64,7 +66,7 @@ static const sd_option body_table[] = {
     {"omega", "initial angular velocity (world)", "rad/s", SD_OPT_VEC3, offsetof(body_opts, omega), 0, -1e5, 1e5, 0, NULL, {0, 0, 0}},
     {"dim", "clump resolution: voxels along the largest extent (0: extent / dp)", "1", SD_OPT_INT, offsetof(body_opts, dim), 0, 0, 512, 0, NULL, {0}},
     {"sparsity", "clump sparsity R: centre spacing / sphere radius (2: touching)", "1", SD_OPT_DOUBLE, offsetof(body_opts, sparsity), 1, 0.05, 4, 0, NULL, {0}},
-    {"mass_from", "mass and inertia of the union of the spheres (clump) or of the exact shape", "", SD_OPT_CHOICE, offsetof(body_opts, mass_from), 0, 0, 0, 0, "clump|shape", {0}},
+    {"mass_from", "mass and inertia of the exact shape, or of the union of the spheres (clump: a box's comes out light, the more so the coarser the clump)", "", SD_OPT_CHOICE, offsetof(body_opts, mass_from), 0, 0, 0, 0, "shape|clump", {0}},
     {NULL, NULL, NULL, 0, 0, 0, 0, 0, 0, NULL, {0}}};
 
 typedef struct wall_opts {
@@ -563,7 +565,7 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
   }
   dem_massprops mp;
   const double rho_calc = rho > 0 ? rho : 1.0;
-  if (o.mass_from == 0)
+  if (o.mass_from == MASS_FROM_CLUMP)
     dem_clump_union_mass(&c, rho_calc, &mp);
   else
     dem_shape_mass(&shape, rho_calc, &mp);
@@ -636,8 +638,9 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
                 "of radius %.6g m; mass %.6g kg, volume %.6g m^3 (%s), "
                 "principal inertia %.6g %.6g %.6g kg m^2",
                 p, o.name, dim, o.sparsity, c.n, nsurf, c.r, mp.mass, mp.volume,
-                o.mass_from ? "exact shape" : "union of spheres", Ip[0], Ip[1],
-                Ip[2]);
+                o.mass_from == MASS_FROM_CLUMP ? "union of spheres"
+                                               : "exact shape",
+                Ip[0], Ip[1], Ip[2]);
   dem_clump_free(&c);
   sb->pt_volume = pow(L / dim, 3);
   fluid_and_particles(D, sim, &shape, qc, o.position, R0, mp.com, i);
