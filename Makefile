@@ -114,7 +114,7 @@ bench: deps
 DEMO_DP ?= 0.05
 demo: deps
 	$(MAKE) $(BUILD)/sphdem
-	$(BUILD)/sphdem run cases/canelas3.json --set dp=$(DEMO_DP) --out out/demo
+	$(BUILD)/sphdem run cases/canelas3.json --set dp=$(DEMO_DP) --out out/demo --overwrite
 	$(PY) tools/plot_bodies.py out/demo out/demo/cubes.png --x0 3.5 --title "canelas3, dp = $(DEMO_DP) m"
 	$(PY) tools/quicklook.py out/demo --every 2
 	@echo "A look: out/demo/quicklook.png (the last frame; all in out/demo/quicklook/, an MP4 where ffmpeg is);"

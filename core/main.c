@@ -5,10 +5,12 @@
  */
 #include <cJSON.h>
 #include <errno.h>
+#include <limits.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#include <unistd.h>
 #ifdef _OPENMP
 #include <omp.h>
 #endif
@@ -46,6 +48,9 @@ static void usage(FILE *f) {
       "                          written on SIGINT/SIGTERM and at "
       "--max-steps]\n"
       "  --max-steps N           stop after N steps, checkpointed [no limit]\n"
+      "  --overwrite             replace an earlier run's output in the "
+      "--out folder\n"
+      "                          [off: such a folder is refused, exit 2]\n"
       "  --quiet                 no progress line or messages; warnings and "
       "errors\n"
       "                          still shown [off]\n"
@@ -56,7 +61,7 @@ static void usage(FILE *f) {
 typedef struct cli {
   const char *cmd, *case_path, *out, *restart;
   const char *sets[256];
-  int nsets, threads, quiet, markdown;
+  int nsets, threads, quiet, markdown, overwrite;
   double checkpoint_every;
   long max_steps;
 } cli;
@@ -115,6 +120,8 @@ static int parse_cli(int argc, char **argv, cli *c, sd_error *err) {
       i++;
     } else if (!strcmp(a, "--quiet")) {
       c->quiet = 1;
+    } else if (!strcmp(a, "--overwrite")) {
+      c->overwrite = 1;
     } else if (!strcmp(a, "--markdown")) {
       c->markdown = 1;
     } else if (a[0] != '-' && !c->case_path) {
@@ -322,6 +329,55 @@ static int cmd_check(const cli *c, sd_error *err) {
   return rc;
 }
 
+/* The files a run leaves in its folder whatever its stages: the marks of
+ * an earlier run there. */
+static const char *const run_marks[] = {"summary.json", "checkpoint.h5",
+                                        "log.txt", "case.sha256"};
+
+/* Whether checkpoint file `ck` lies in folder `dir` (the same folder by
+ * its real path). */
+static int ck_in_dir(const char *ck, const char *dir) {
+  char d[4096], *slash, rd[PATH_MAX], rc[PATH_MAX];
+  snprintf(d, sizeof d, "%s", ck);
+  slash = strrchr(d, '/');
+  if (slash)
+    *slash = '\0';
+  else
+    snprintf(d, sizeof d, ".");
+  return realpath(d, rc) && realpath(dir, rd) && !strcmp(rc, rd);
+}
+
+/* A run's output folder: refused while it holds an earlier run's output,
+ * unless the run continues that run (--restart from its checkpoint) or is
+ * told to replace it (--overwrite: the marks are removed first; each
+ * output file is written anew). */
+static int claim_out(const char *out, const cli *c, sd_error *err) {
+  const size_t nm = sizeof run_marks / sizeof *run_marks;
+  char found[256] = "", p[1200];
+  for (size_t k = 0; k < nm; k++) {
+    snprintf(p, sizeof p, "%s/%s", out, run_marks[k]);
+    if (access(p, F_OK) == 0)
+      snprintf(found + strlen(found), sizeof found - strlen(found), "%s%s",
+               *found ? ", " : "", run_marks[k]);
+  }
+  if (!*found || (c->restart && ck_in_dir(c->restart, out)))
+    return SD_OK;
+  if (!c->overwrite) {
+    snprintf(p, sizeof p, "%s/checkpoint.h5", out);
+    const int ck = access(p, F_OK) == 0;
+    return sd_error_set(
+        err, SD_ERR_INPUT,
+        "--out %s holds an earlier run's output (%s): add --overwrite to "
+        "replace it%s%s, or choose another --out",
+        out, found, ck ? ", continue it with --restart " : "", ck ? p : "");
+  }
+  for (size_t k = 0; k < nm; k++) {
+    snprintf(p, sizeof p, "%s/%s", out, run_marks[k]);
+    remove(p);
+  }
+  return SD_OK;
+}
+
 static int cmd_run(const cli *c, sd_error *err) {
   sd_sim sim;
   int rc = load(c, &sim, err);
@@ -342,6 +398,10 @@ static int cmd_run(const cli *c, sd_error *err) {
     sd_sim_free(&sim);
     return sd_error_set(err, SD_ERR_FAIL, "--out %s: cannot create: %s", out,
                         strerror(errno));
+  }
+  if ((rc = claim_out(out, c, err))) {
+    sd_sim_free(&sim);
+    return rc;
   }
   snprintf(sim.out_dir, sizeof sim.out_dir, "%s", out);
   char logp[1100];

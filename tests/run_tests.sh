@@ -56,6 +56,13 @@ done < tests/cases_bad/EXPECT.tsv
 # want it) but warned of, since the water will not move them.
 run "check warns: bodies in fluid, no coupling" sh -c "'$SD' check cases/floating_box.json --set dp=0.03 --set 'pipeline.rates[fsi.boundary_particles]=null' --set 'pipeline.rates[boundary.mdbc]=null' 2>&1 >/dev/null | grep -q 'no stage couples them'"
 run "check: a coupled case is not warned" sh -c "! '$SD' check cases/floating_box.json --set dp=0.03 2>&1 >/dev/null | grep -q 'couples'"
+# A folder holding a run is refused (exit 2, saying how to replace or
+# continue it), replaced with --overwrite (the old summary gone first), and
+# continued by --restart from its own checkpoint.
+"$SD" run cases/ballistic.json --set time.end=0.01 --out "$TMP/occupied" --quiet --max-steps 3 >/dev/null 2>&1
+run "run: an occupied --out is refused with exit 2" sh -c "'$SD' run cases/ballistic.json --out '$TMP/occupied' --quiet 2>'$TMP/occupied.err'; [ \$? -eq 2 ] && grep -q 'holds an earlier run.s output (summary.json, checkpoint.h5, log.txt): add --overwrite to replace it, continue it with --restart $TMP/occupied/checkpoint.h5' '$TMP/occupied.err'"
+run "run: --overwrite replaces it" sh -c "'$SD' run cases/ballistic.json --set time.end=0.02 --out '$TMP/occupied' --quiet --overwrite && grep -q '\"status\":.*\"done\"' '$TMP/occupied/summary.json'"
+run "run: --restart continues in its own folder" sh -c "'$SD' run cases/ballistic.json --set time.end=0.02 --out '$TMP/occupied2' --quiet --max-steps 2 && '$SD' run --restart '$TMP/occupied2/checkpoint.h5' --out '$TMP/occupied2' --quiet"
 "$SD" check cases/floating_box.json --set dp=0.03 > "$TMP/check_fields.txt" 2>/dev/null
 run "check: its fields line adds up" "$PY" tests/check_output.py fields "$TMP/check_fields.txt"
 # Bad command lines too.
@@ -332,9 +339,9 @@ run "dem/nudged cube: energy never rises" $CHECK energy "$TMP/nu" 1e-12
 run "dem/egg-box slide run" "$SD" run tests/cases/dem_slide_over.json --out "$TMP/so" --quiet
 run "dem/egg-box slide: energy never rises" $CHECK energy "$TMP/so" 1e-12
 run "dem/egg-box slide: no hop (< 1 mm)" $CHECK nohop "$TMP/so" 1 1e-3
-run "dem/misaligned stack run" "$SD" run cases/dem/stack3_rest.json --set time.end=1 --out "$TMP/ms" --quiet \
+run "dem/misaligned stack run" "$SD" run cases/dem/stack3_rest.json --set time.end=1 --out "$TMP/misaligned" --quiet \
   --set 'bodies[1].axis=[0,0,1]' --set bodies[1].angle_deg=10
-run "dem/misaligned stack: energy never rises" $CHECK energy "$TMP/ms" 1e-12
+run "dem/misaligned stack: energy never rises" $CHECK energy "$TMP/misaligned" 1e-12
 run "dem/stack of 3: energy never rises" $CHECK energy "$TMP/s3" 1e-12
 err=$("$SD" run cases/dem/chung_ooi_t1.json --out "$TMP/esc" --quiet --set 'bodies[0].velocity=[2000,0,0]' 2>&1); rc=$?
 [ $rc -eq 3 ] && printf '%s' "$err" | grep -qF "left the domain" && [ -f "$TMP/esc/checkpoint.h5" ] && ok "dem/a body leaving the domain: exit 3" || ko "dem/a body leaving the domain: exit 3" "$rc $err"

@@ -79,23 +79,23 @@ for k in 1 2 3; do
     $basebin run out/bench/base/cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/base_$k
     wall out/bench/base_$k >>"$tmp.base"
     echo "  base ($BASE) run $k: $(tail -n 1 "$tmp.base") s wall"
-    "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/dambreak3d_$k
+    "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --overwrite --out out/bench/dambreak3d_$k
     wall out/bench/dambreak3d_$k >>"$tmp.db"
     echo "  current run $k: $(tail -n 1 "$tmp.db") s wall"
   fi
   # the same binary with each pair evaluated from both sides: the
   # Newton's-third-law lever alone (sph.forces' option pairs)
   "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set 'pipeline.rates[sph.forces].pairs=both' \
-    --threads 2 --quiet --out out/bench/pairs_both_$k
+    --threads 2 --quiet --overwrite --out out/bench/pairs_both_$k
   wall out/bench/pairs_both_$k >>"$tmp.both"
   echo "  pairs both run $k: $(tail -n 1 "$tmp.both") s wall"
   # the pair arithmetic in the other precision: that lever alone
   "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --set "pipeline.rates[sph.forces].precision=$other" \
-    --threads 2 --quiet --out out/bench/precision_$k
+    --threads 2 --quiet --overwrite --out out/bench/precision_$k
   wall out/bench/precision_$k >>"$tmp.prec"
   echo "  precision $other run $k: $(tail -n 1 "$tmp.prec") s wall"
   # the same case on 1 thread, alternated too: the speed-up from 1 to 2 threads
-  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --out out/bench/dambreak3d_t1_$k
+  "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.5 --threads 1 --quiet --overwrite --out out/bench/dambreak3d_t1_$k
   wall out/bench/dambreak3d_t1_$k >>"$tmp.t1"
   echo "  1 thread run $k: $(tail -n 1 "$tmp.t1") s wall"
   if [ -n "$beforebin" ]; then
@@ -109,7 +109,7 @@ for k in 1 2 3; do
     echo "  gathered tile ($PREV) run $k: $(tail -n 1 "$tmp.prev") s wall"
   fi
   if [ -n "$v3bin" ]; then
-    $v3bin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --out out/bench/v3_$k
+    $v3bin run cases/bench_dambreak3d.json --set time.end=0.5 --threads 2 --quiet --overwrite --out out/bench/v3_$k
     wall out/bench/v3_$k >>"$tmp.v3"
     echo "  built for x86-64-v3 (AVX2) run $k: $(tail -n 1 "$tmp.v3") s wall"
   fi
@@ -140,14 +140,14 @@ if [ -f "$tmp.base" ]; then
   git worktree remove --force out/bench/base >/dev/null 2>&1 || true
 fi
 # DEM at rest: the stack of three cubes for 10 s (dem.bodies' broad phase).
-stackcmd="$BUILD/sphdem run cases/dem/stack3_rest.json --threads 2 --quiet --out out/bench/stack3_rest"
+stackcmd="$BUILD/sphdem run cases/dem/stack3_rest.json --threads 2 --quiet --overwrite --out out/bench/stack3_rest"
 $stackcmd
 stack_w=$(wall out/bench/stack3_rest)
 stack_drift=$($PY tools/dem_check.py rest out/bench/stack3_rest 1e-4 0.01 | sed -n 's/.*drift \([0-9.e+-]*\) m.*/\1/p' | sort -g | tail -n 1)
 echo "stack3_rest (10 s, 2 threads): $stack_w s wall, largest drift $stack_drift m"
 # Hardware counters, where the machine gives them.
 if perf stat -e instructions true >/dev/null 2>&1 && ! perf stat -e instructions true 2>&1 | grep -q "not supported"; then
-  perf stat -e cycles,instructions,cache-misses -x, -o "$tmp.perf" "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.1 --threads 2 --quiet --out out/bench/perf
+  perf stat -e cycles,instructions,cache-misses -x, -o "$tmp.perf" "$BUILD/sphdem" run cases/bench_dambreak3d.json --set time.end=0.1 --threads 2 --quiet --overwrite --out out/bench/perf
   perf_line=$(awk -F, '{printf "%s %s; ", $3, $1}' "$tmp.perf")
 else
   perf_line="not supported on this machine (perf stat -e instructions says so): no hardware counters"
@@ -159,7 +159,7 @@ echo "perf stat: $perf_line"
 profile=""
 if command -v perf >/dev/null 2>&1 &&
   perf record -e cpu-clock -q -o "$tmp.prof" "$BUILD/sphdem" run cases/bench_dambreak3d.json \
-    --set time.end=0.1 --threads 1 --quiet --out out/bench/profile >/dev/null 2>&1; then
+    --set time.end=0.1 --threads 1 --quiet --overwrite --out out/bench/profile >/dev/null 2>&1; then
   profile=$(perf report -i "$tmp.prof" --no-children --stdio --sort srcline 2>/dev/null |
     sed -n 's/^ *\([0-9.]*\)%  *\(.*[^ ]\) *$/| \2 | \1 |/p' | head -n 12)
 fi

@@ -100,7 +100,7 @@ def main():
                       % (k, w, st, n, 1024.0 * kib / n))
         d = os.path.join(out, "sphdem_%d" % k)
         cmd = [sd, "run", "cases/bench_dambreak3d.json", "--set", "dp=" + dp, "--set",
-               "time.end=" + tmax, "--threads", threads, "--quiet", "--out", d]
+               "time.end=" + tmax, "--threads", threads, "--quiet", "--overwrite", "--out", d]
         rc, text, kib = watch(cmd)
         if rc:
             sys.exit("sphdem run %d failed: %s" % (k, text.strip()[-300:]))
@@ -136,7 +136,7 @@ def memory(sd, peer, out, dp1, dp2, tmax):
     for dp in (dp1, dp2):
         d = os.path.join(out, "mem_sphdem_%s" % dp)
         rc, text, kib = watch([sd, "run", "cases/bench_dambreak3d.json", "--set", "dp=" + dp, "--set",
-                               "time.end=" + tmax, "--quiet", "--out", d])
+                               "time.end=" + tmax, "--quiet", "--overwrite", "--out", d])
         s = json.load(open(os.path.join(d, "summary.json")))
         res.setdefault("sphdem", []).append((s["n_fluid"] + s["n_boundary"], 1024.0 * kib))
         if os.path.isfile(run_sh):

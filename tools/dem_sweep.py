@@ -22,7 +22,7 @@ MATERIALS = {  # E, nu, density (tests/data/README.md, test 3)
 
 
 def run(sd, case, out, sets):
-    cmd = [sd, "run", case, "--out", out, "--quiet", "--threads", "1"]
+    cmd = [sd, "run", case, "--out", out, "--quiet", "--threads", "1", "--overwrite"]
     for s in sets:
         cmd += ["--set", s]
     subprocess.run(cmd, check=True)

@@ -79,7 +79,7 @@ def made_run(c, st, dp, mode):
             return None
         cmd = [SD, "run", case_file, "--out", out, "--quiet"] + sum((["--set", s] for s in sets), [])
         print("report: " + " ".join(cmd), file=sys.stderr, flush=True)
-        subprocess.run(cmd, cwd=ROOT)
+        subprocess.run(cmd + ["--overwrite"], cwd=ROOT)  # a run left unfinished there
     os.makedirs(arch, exist_ok=True)
     for f in ARCHIVED:
         if os.path.exists(os.path.join(out, f)):

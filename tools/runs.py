@@ -83,7 +83,8 @@ class Runs:
         if self.reuse and partial_ok and os.path.exists(ck):
             cmd = [self.sd, "run", "--restart", ck, "--out", out, "--quiet"] + list(extra)
             self.doc.command(cmd)
-        subprocess.run(cmd)
+        # a fresh run replaces what the folder holds (the page shows the plain command)
+        subprocess.run(cmd if "--restart" in cmd else cmd + ["--overwrite"])
         return self._archived(out, name, case_file) if status(out)[0] == "done" else out
 
     def _archived(self, out, name, case_file):

@@ -60,7 +60,9 @@ def run_case(case, variant, sets, d, threads):
                "--checkpoint-every", "600"]
     print("study: %s / %s: %s" % (case["name"], variant, " ".join(cmd)), file=sys.stderr, flush=True)
     open(stamp, "w").write(key)
-    subprocess.run(cmd, check=False)
+    # a fresh run replaces an earlier one of another command (the stamp is
+    # the command without this flag)
+    subprocess.run(cmd if "--restart" in cmd else cmd + ["--overwrite"], check=False)
     return summary(d)
 
 

@@ -28,7 +28,7 @@ def run(case, name, sets=(), threads=None):
     if threads:
         cmd += ["--threads", str(threads)]
     t0 = time.time()
-    subprocess.run(cmd, check=True)
+    subprocess.run(cmd + ["--overwrite"], check=True)  # the page shows the plain command
     doc.command(cmd)
     return out, time.time() - t0
 

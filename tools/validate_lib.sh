@@ -27,7 +27,7 @@ run() {
     return
   fi
   echo "  $SD run $cf --set dp=$dp $* --out $dir --quiet" >&2
-  "$SD" run "$cf" --set "dp=$dp" "$@" --out "$dir" --quiet >&2 || true
+  "$SD" run "$cf" --set "dp=$dp" "$@" --out "$dir" --quiet --overwrite >&2 || true
   # runs.py archive keeps only a finished run (it says why it refuses another)
   if [ -n "${KEEP:-}" ]; then $PY tools/runs.py archive "$FLUID_ARCHIVE" "$dir" >&2 || true; fi
   echo "$dir"
