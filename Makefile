@@ -14,16 +14,17 @@ CC      ?= gcc
 PKGS    := hdf5 libcjson gsl
 PY      := /usr/bin/python3
 
-ifeq ($(SAN),1)
-BUILD   := build-san
-OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
-LDSAN   := -fsanitize=address,undefined
-else ifeq ($(FUZZ),1)
+# FUZZ first: make SAN=1 test passes SAN=1 on to the fuzz build it makes
+ifeq ($(FUZZ),1)
 # libFuzzer's coverage in every object, ASan + UBSan (make fuzz)
 CC      := clang
 BUILD   := build-fuzz
 OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=fuzzer-no-link,address,undefined \
            -fno-sanitize-recover=undefined -Wno-unknown-warning-option
+LDSAN   := -fsanitize=address,undefined
+else ifeq ($(SAN),1)
+BUILD   := build-san
+OPT     := -O1 -g -fno-omit-frame-pointer -fsanitize=address,undefined -fno-sanitize-recover=undefined
 LDSAN   := -fsanitize=address,undefined
 else
 BUILD   := build
