@@ -329,8 +329,9 @@ static int cmd_check(const cli *c, sd_error *err) {
   return rc;
 }
 
-/* The files a run leaves in its folder whatever its stages: the marks of
- * an earlier run there. */
+/* The marks of an earlier run in a folder: the files every run leaves
+ * whatever its stages, and the case's hash a tool keeps beside an
+ * archived one. */
 static const char *const run_marks[] = {"summary.json", "checkpoint.h5",
                                         "log.txt", "case.sha256"};
 
@@ -353,24 +354,24 @@ static int ck_in_dir(const char *ck, const char *dir) {
  * output file is written anew). */
 static int claim_out(const char *out, const cli *c, sd_error *err) {
   const size_t nm = sizeof run_marks / sizeof *run_marks;
-  char found[256] = "", p[1200];
+  char found[256] = "", p[1200], ck[1200] = "";
   for (size_t k = 0; k < nm; k++) {
     snprintf(p, sizeof p, "%s/%s", out, run_marks[k]);
-    if (access(p, F_OK) == 0)
-      snprintf(found + strlen(found), sizeof found - strlen(found), "%s%s",
-               *found ? ", " : "", run_marks[k]);
+    if (access(p, F_OK) != 0)
+      continue;
+    snprintf(found + strlen(found), sizeof found - strlen(found), "%s%s",
+             *found ? ", " : "", run_marks[k]);
+    if (!strcmp(run_marks[k], "checkpoint.h5"))
+      snprintf(ck, sizeof ck, "%s", p);
   }
   if (!*found || (c->restart && ck_in_dir(c->restart, out)))
     return SD_OK;
-  if (!c->overwrite) {
-    snprintf(p, sizeof p, "%s/checkpoint.h5", out);
-    const int ck = access(p, F_OK) == 0;
+  if (!c->overwrite)
     return sd_error_set(
         err, SD_ERR_INPUT,
         "--out %s holds an earlier run's output (%s): add --overwrite to "
         "replace it%s%s, or choose another --out",
-        out, found, ck ? ", continue it with --restart " : "", ck ? p : "");
-  }
+        out, found, *ck ? ", continue it with --restart " : "", ck);
   for (size_t k = 0; k < nm; k++) {
     snprintf(p, sizeof p, "%s/%s", out, run_marks[k]);
     remove(p);
@@ -405,9 +406,8 @@ static int cmd_run(const cli *c, sd_error *err) {
   }
   snprintf(sim.out_dir, sizeof sim.out_dir, "%s", out);
   char logp[1100];
+  /* appended to on a restart; a fresh run finds none (claim_out) */
   snprintf(logp, sizeof logp, "%s/log.txt", out);
-  if (!c->restart)
-    remove(logp);
   sd_log_set_file(logp);
 #ifdef _OPENMP
   if (c->threads)

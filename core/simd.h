@@ -184,14 +184,6 @@ SD_SIMD_FN sd_vf sd_rsub_f(double a, const double *p, sd_mf m) {
 }
 /* Masked stores are slow on AMD's cores (tens of cycles): a whole vector
  * is stored plainly. */
-SD_SIMD_FN void sd_accum_d(double *p, sd_vd v, sd_md m) {
-  if (_mm256_movemask_pd(m) == 0xF) {
-    _mm256_storeu_pd(p, _mm256_add_pd(_mm256_loadu_pd(p), v));
-    return;
-  }
-  const __m256i mi = _mm256_castpd_si256(m);
-  _mm256_maskstore_pd(p, mi, _mm256_add_pd(_mm256_maskload_pd(p, mi), v));
-}
 SD_SIMD_FN void sd_accum_mul_d(double *p, sd_vd a, sd_vd b, sd_md m) {
   if (_mm256_movemask_pd(m) == 0xF) {
     _mm256_storeu_pd(p, _mm256_fmadd_pd(a, b, _mm256_loadu_pd(p)));
@@ -199,6 +191,10 @@ SD_SIMD_FN void sd_accum_mul_d(double *p, sd_vd a, sd_vd b, sd_md m) {
   }
   const __m256i mi = _mm256_castpd_si256(m);
   _mm256_maskstore_pd(p, mi, _mm256_fmadd_pd(a, b, _mm256_maskload_pd(p, mi)));
+}
+/* v x 1 is exact, so the fused add rounds once, as an add does */
+SD_SIMD_FN void sd_accum_d(double *p, sd_vd v, sd_md m) {
+  sd_accum_mul_d(p, v, _mm256_set1_pd(1.0), m);
 }
 SD_SIMD_FN void sd_accum_f(double *p, sd_vf v, sd_mf m) {
   sd_md lo, hi;

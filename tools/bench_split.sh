@@ -23,7 +23,6 @@ done
 r=1
 while [ "$r" -le "$ROUNDS" ]; do
   for k in 0 1 2 3; do
-    rm -rf "$dir/run$k"
     "$dir/build$k/sphdem" run "$CASE" --max-steps "$STEPS" --threads 1 --quiet --overwrite --out "$dir/run$k" >/dev/null
     echo "$k $("$PY" -c 'import json,sys; d=json.load(open(sys.argv[1])); print([s["wall_s"] for s in d["stages"] if s["stage"] == "sph.forces"][0])' "$dir/run$k/summary.json")" >>"$dir/walls"
   done

@@ -16,7 +16,35 @@
 
 enum { PAD = 8 };
 
-/* Each tail length: loads, rsub and accum touch the first n lanes only. */
+/* For each tail length n of the family with suffix S (_f, _d), letter L
+ * (f, d), lane type T and width W, loading from src: loads, rsub, accum
+ * and accum_mul touch the first n lanes only (a sentinel past them stays),
+ * rsub rounds the double difference to T. */
+#define CHECK_FAMILY(S, L, T, W, src)                                          \
+  for (int n = 0; n <= (W); n++) {                                             \
+    const sd_m##L m = sd_tail##S(n);                                           \
+    const sd_v##L l = sd_load##S(src, m), r = sd_rsub##S(2.5, xd, m);          \
+    T la[W], ra[W];                                                            \
+    memcpy(la, &l, sizeof la);                                                 \
+    memcpy(ra, &r, sizeof ra);                                                 \
+    for (int u = 0; u < (W); u++) {                                            \
+      assert_true(la[u] == (u < n ? (src)[u] : (T)0));                         \
+      if (u < n)                                                               \
+        assert_true(ra[u] == (T)(2.5 - xd[u]));                                \
+    }                                                                          \
+    for (int u = 0; u < (W) + PAD; u++)                                        \
+      acc[u] = want[u] = -7.0 * u; /* sentinel past n */                       \
+    sd_accum##S(acc, l, m);                                                    \
+    for (int u = 0; u < n; u++)                                                \
+      want[u] += (double)(src)[u];                                             \
+    assert_memory_equal(acc, want, sizeof acc);                                \
+    sd_accum_mul##S(acc, l, sd_set##S((T)2), m);                               \
+    for (int u = 0; u < n; u++)                                                \
+      want[u] += (double)((T)2 * (src)[u]);                                    \
+    assert_memory_equal(acc, want, sizeof acc);                                \
+    assert_int_equal(sd_any_m##L(m), n > 0);                                   \
+  }
+
 static void masked_lanes_only(void **state) {
   (void)state;
   double xd[SD_WF + PAD], acc[SD_WF + PAD], want[SD_WF + PAD];
@@ -25,47 +53,10 @@ static void masked_lanes_only(void **state) {
     xd[u] = 0.1 * u + 1.0 / 3.0;
     xf[u] = (float)(0.5 * u - 1.0);
   }
-  for (int n = 0; n <= SD_WF; n++) {
-    /* float family */
-    const sd_mf mf = sd_tail_f(n);
-    const sd_vf lf = sd_load_f(xf, mf), rf = sd_rsub_f(2.5, xd, mf);
-    float lfa[SD_WF], rfa[SD_WF];
-    memcpy(lfa, &lf, sizeof lfa);
-    memcpy(rfa, &rf, sizeof rfa);
-    for (int u = 0; u < SD_WF; u++) {
-      assert_true(lfa[u] == (u < n ? xf[u] : 0.0f));
-      if (u < n)
-        assert_true(rfa[u] == (float)(2.5 - xd[u]));
-    }
-    for (int u = 0; u < SD_WF + PAD; u++)
-      acc[u] = want[u] = -7.0 * u; /* sentinel past n */
-    sd_accum_f(acc, lf, mf);
-    for (int u = 0; u < n; u++)
-      want[u] += (double)xf[u];
-    assert_memory_equal(acc, want, sizeof acc);
-    assert_int_equal(sd_any_mf(mf), n > 0);
-  }
-  for (int n = 0; n <= SD_WD; n++) {
-    /* double family */
-    const sd_md md = sd_tail_d(n);
-    const sd_vd ld = sd_load_d(xd, md), rd = sd_rsub_d(2.5, xd, md);
-    double lda[SD_WD], rda[SD_WD];
-    memcpy(lda, &ld, sizeof lda);
-    memcpy(rda, &rd, sizeof rda);
-    for (int u = 0; u < SD_WD; u++) {
-      assert_true(lda[u] == (u < n ? xd[u] : 0.0));
-      if (u < n)
-        assert_true(rda[u] == 2.5 - xd[u]);
-    }
-    for (int u = 0; u < SD_WD + PAD; u++)
-      acc[u] = want[u] = -7.0 * u;
-    sd_accum_d(acc, ld, md);
-    for (int u = 0; u < n; u++)
-      want[u] += xd[u];
-    assert_memory_equal(acc, want, sizeof acc);
-    assert_int_equal(sd_any_md(md), n > 0);
-  }
+  CHECK_FAMILY(_f, f, float, SD_WF, xf)
+  CHECK_FAMILY(_d, d, double, SD_WD, xd)
 }
+#undef CHECK_FAMILY
 
 /* Reductions, selects and comparisons lane by lane. */
 static void reduce_select_compare(void **state) {
