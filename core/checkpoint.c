@@ -2,6 +2,8 @@
 #include "checkpoint.h"
 
 #include <cJSON.h>
+#include <inttypes.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -59,6 +61,18 @@ static void body_unpack(sd_body *b, const double *o, int nums) {
     b->jt_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
 }
 
+/* A 64-bit FNV-1a hash over the bytes of every array the state is read
+ * from, in the order written: a flipped or lost byte anywhere in the data
+ * (which HDF5 itself does not check) is then caught on restart instead of
+ * being continued from. */
+static uint64_t hash_bytes(uint64_t h, const void *data, size_t n) {
+  const unsigned char *b = data;
+  for (size_t i = 0; i < n; i++)
+    h = (h ^ b[i]) * 0x100000001b3ULL;
+  return h;
+}
+#define HASH_START 0xcbf29ce484222325ULL
+
 int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
                         long step, const char *path, sd_error *err) {
   char tmp[1100];
@@ -78,6 +92,7 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   bad |= sd_h5_attr_write_double(f, "wall_s", sd_sim_wall_total(sim));
   char *text = cJSON_PrintUnformatted(sim->case_json);
   bad |= sd_h5_write_string(f, "case", text);
+  uint64_t hash = hash_bytes(HASH_START, text, strlen(text));
   cJSON_free(text);
   hid_t g = H5Gcreate2(f, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   bad |= g < 0;
@@ -90,6 +105,7 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
       char nm[8];
       snprintf(nm, sizeof nm, "c%d", c);
       bad |= sd_h5_write(gf, nm, fd->type, P->n, 1, fd->comp[c]);
+      hash = hash_bytes(hash, fd->comp[c], P->n * sd_dtype_size(fd->type));
     }
     H5Gclose(gf);
   }
@@ -101,6 +117,7 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   for (size_t i = 0; i < nb; i++)
     body_pack(&bodies[i], buf + i * BODY_NUMS);
   bad |= sd_h5_write(f, "bodies", SD_F64, nb, BODY_NUMS, buf);
+  hash = hash_bytes(hash, buf, nb * BODY_NUMS * sizeof *buf);
   free(buf);
   /* Stage state (V2 hooks) belongs to the current state only: the guard's
    * last good copy has none, and a restart from it starts those stages
@@ -119,11 +136,15 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
         char nm[32];
         snprintf(nm, sizeof nm, "p%d_%d", ph, k);
         bad |= sd_h5_write(gs, nm, SD_F64, m, 1, sb);
+        hash = hash_bytes(hash, sb, m * sizeof *sb);
         free(sb);
       }
     if (gs >= 0)
       H5Gclose(gs);
   }
+  char hex[20];
+  snprintf(hex, sizeof hex, "%016" PRIx64, hash);
+  bad |= sd_h5_write_string(f, "checksum", hex);
   bad |= H5Fclose(f) < 0;
   if (bad) {
     unlink(tmp);
@@ -148,7 +169,9 @@ static hid_t open_checkpoint(const char *path, sd_error *err) {
     if (f >= 0)
       H5Fclose(f);
     sd_error_set(err, SD_ERR_INPUT,
-                 "--restart %s: not a sphdem checkpoint (format 1)", path);
+                 "--restart %s: not a readable sphdem checkpoint (format "
+                 "1): cut short, corrupted or another file",
+                 path);
     return -1;
   }
   return f;
@@ -195,6 +218,11 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   sd_particles *P = &sim->P;
   if (!bad)
     sd_particles_resize(P, (size_t)n);
+  /* The case was parsed from this file already; read again for the sum. */
+  char *text = sd_h5_read_string(f, "case");
+  uint64_t hash =
+      hash_bytes(HASH_START, text ? text : "", text ? strlen(text) : 0);
+  free(text);
   hid_t g = bad ? -1 : H5Gopen2(f, "fields", H5P_DEFAULT);
   for (int k = 0; g >= 0 && !bad && k < P->nfields; k++) {
     sd_field *fd = &P->field[k];
@@ -213,6 +241,7 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
       char nm[8];
       snprintf(nm, sizeof nm, "c%d", c);
       bad |= sd_h5_read(gf, nm, fd->type, fd->comp[c], P->n) != (long)P->n;
+      hash = hash_bytes(hash, fd->comp[c], P->n * sd_dtype_size(fd->type));
     }
     H5Gclose(gf);
   }
@@ -226,6 +255,7 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   if (!bad && nb > 0 && (size_t)nb == nbody * (size_t)nums) {
     double *buf = sd_malloc((size_t)nb * sizeof *buf);
     bad |= sd_h5_read(f, "bodies", SD_F64, buf, (size_t)nb) != nb;
+    hash = hash_bytes(hash, buf, (size_t)nb * sizeof *buf);
     for (size_t i = 0; !bad && i < nbody; i++)
       body_unpack(&sim->bodies.b[i], buf + i * (size_t)nums, nums);
     free(buf);
@@ -245,6 +275,8 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
       long m = sd_h5_size(gs, nm);
       double *sb = sd_malloc((size_t)(m > 0 ? m : 1) * sizeof *sb);
       bad |= m < 0 || sd_h5_read(gs, nm, SD_F64, sb, (size_t)m) != m;
+      if (!bad)
+        hash = hash_bytes(hash, sb, (size_t)m * sizeof *sb);
       if (!bad && in->stage->load(sim, in->priv, sb, (size_t)m) != SD_OK)
         bad = 1;
       free(sb);
@@ -255,7 +287,21 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   double wall_before = -1;
   if (sd_h5_attr_read_double(f, "wall_s", &wall_before))
     wall_before = -1;
+  /* Checkpoints from before the checksum have none to compare. */
+  char *stored = H5Lexists(f, "checksum", H5P_DEFAULT) > 0
+                     ? sd_h5_read_string(f, "checksum")
+                     : NULL;
   H5Fclose(f);
+  char hex[20];
+  snprintf(hex, sizeof hex, "%016" PRIx64, hash);
+  const int corrupt = !bad && stored && strcmp(stored, hex) != 0;
+  free(stored);
+  if (corrupt)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: its data do not match its checksum "
+                        "(the file is corrupted): restart from an earlier "
+                        "checkpoint or from t = 0",
+                        path);
   if (bad)
     return sd_error_set(err, SD_ERR_INPUT,
                         "--restart %s: unreadable or does "

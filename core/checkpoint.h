@@ -4,10 +4,12 @@
  * file, then rename), and read back for --restart.
  *
  * A checkpoint holds the resolved case (so a restart needs nothing else),
- * the clock, every field flagged SD_FIELD_CHECKPOINT in storage order, and
- * the bodies.  The core writes them itself, on --checkpoint-every, on
- * SIGINT/SIGTERM and when a run turns unphysical (then from the last good
- * state), which is why they live in the core and not in a stage.
+ * the clock, every field flagged SD_FIELD_CHECKPOINT in storage order, the
+ * bodies, the stages' own state and a checksum of all these, which a
+ * restart compares before it continues.  The core writes them itself, on
+ * --checkpoint-every, on SIGINT/SIGTERM and when a run turns unphysical (then
+ * from the last good state), which is why they live in the core and not in a
+ * stage.
  */
 #ifndef SD_CHECKPOINT_H
 #define SD_CHECKPOINT_H

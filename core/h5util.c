@@ -22,7 +22,15 @@ hid_t sd_h5_type(sd_dtype t) {
   return H5T_NATIVE_DOUBLE;
 }
 
-void sd_h5_quiet(void) { H5Eset_auto2(H5E_DEFAULT, NULL, NULL); }
+/* HDF5 1.10 closes, at exit, a file whose H5Fclose failed (a full disk) and
+ * crashes in doing so: a run that had reported the failure would then die
+ * of a signal.  Every file is closed by its writer, so the library's own
+ * exit handler has nothing to do; H5dont_atexit takes effect only before
+ * the library's first use, which is why main calls this first. */
+void sd_h5_quiet(void) {
+  H5dont_atexit();
+  H5Eset_auto2(H5E_DEFAULT, NULL, NULL);
+}
 
 int sd_h5_write(hid_t loc, const char *name, sd_dtype t, size_t rows,
                 size_t cols, const void *data) {

@@ -26,7 +26,8 @@ int sd_h5_attr_read_double(hid_t loc, const char *name, double *v);
 int sd_h5_write_string(hid_t loc, const char *name, const char *s);
 /** Read a string dataset; returns a malloc'd string or NULL. */
 char *sd_h5_read_string(hid_t loc, const char *name);
-/** Silence HDF5's own error stack printing (we report errors ourselves). */
+/** Silence HDF5's own error stack printing (we report errors ourselves) and
+ *  keep its exit handler off (h5util.c says why); main calls it first. */
 void sd_h5_quiet(void);
 
 #endif

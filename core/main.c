@@ -17,6 +17,7 @@
 
 #include "case.h"
 #include "checkpoint.h"
+#include "h5util.h"
 #include "run.h"
 #include "summary.h"
 #include "version.h"
@@ -438,7 +439,16 @@ static int cmd_run(const cli *c, sd_error *err) {
     sd_run_opts ro = {.checkpoint_every = c->checkpoint_every,
                       .max_steps = c->max_steps,
                       .progress = !c->quiet};
-    rc = sd_sim_run(&sim, &ro, &res, err);
+    /* Written now so that a run that dies (or whose disk fills) leaves a
+     * summary that is not "done", and the room for the last one. */
+    const sd_run_result running = {.status = "running", .wall_s_total = -1};
+    char sp0[1100];
+    snprintf(sp0, sizeof sp0, "%s/summary.json", out);
+    if (sd_summary_write(&sim, &running, NULL, sp0) != SD_OK)
+      rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", sp0,
+                        strerror(errno));
+    if (rc == SD_OK)
+      rc = sd_sim_run(&sim, &ro, &res, err);
     sd_message("%s after %ld steps, t = %.6g s, %.2f s wall, %.3g particle "
                "steps/s",
                res.status, res.steps, sim.t, res.wall_s,
@@ -454,13 +464,15 @@ static int cmd_run(const cli *c, sd_error *err) {
   snprintf(sp, sizeof sp, "%s/summary.json", out);
   if (sim.integrator && sd_summary_write(&sim, &res, err, sp) != SD_OK &&
       rc == SD_OK)
-    rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write", sp);
+    rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", sp,
+                      strerror(errno));
   sd_sim_free(&sim);
   sd_log_set_file(NULL);
   return rc;
 }
 
 int main(int argc, char **argv) {
+  sd_h5_quiet(); /* before any other HDF5 call (h5util.h) */
   cli c;
   sd_error err = {0};
   int rc = parse_cli(argc, argv, &c, &err);

@@ -5,6 +5,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
 
 #define MAX_PLUGINS 16
 
@@ -14,6 +16,39 @@ static struct {
   const sd_plugin_table *table;
 } plugins[MAX_PLUGINS];
 static int nplugins;
+
+/* A plugin runs as the user who runs the case, so one that someone else
+ * could have written or replaced is refused: the file writable by anyone or
+ * owned by another user (root aside), or a folder on its path writable by
+ * anyone without the sticky bit (which would let them swap the file).
+ * Returns 1 when safe, else 0 with the reason in why. */
+static int safe_to_load(const char *file, char *why, size_t n) {
+  char real[4096];
+  struct stat st;
+  if (!realpath(file, real) || stat(real, &st) != 0)
+    return 1; /* missing: dlopen says so */
+  if (st.st_mode & S_IWOTH) {
+    snprintf(why, n, "%s is writable by anyone", real);
+    return 0;
+  }
+  if (st.st_uid != getuid() && st.st_uid != 0) {
+    snprintf(why, n, "%s belongs to another user (uid %u)", real,
+             (unsigned)st.st_uid);
+    return 0;
+  }
+  for (char *slash = strrchr(real, '/'); slash; slash = strrchr(real, '/')) {
+    *slash = 0;
+    const char *dir = *real ? real : "/";
+    if (stat(dir, &st) == 0 && (st.st_mode & S_IWOTH) &&
+        !(st.st_mode & S_ISVTX)) {
+      snprintf(why, n, "its folder %s is writable by anyone", dir);
+      return 0;
+    }
+    if (!*real)
+      break;
+  }
+  return 1;
+}
 
 int sd_plugin_load(const char *file, const char *json_path, sd_error *err) {
   if (nplugins == MAX_PLUGINS)
@@ -26,6 +61,13 @@ int sd_plugin_load(const char *file, const char *json_path, sd_error *err) {
     snprintf(buf, sizeof buf, "./%s", file);
     file = buf;
   }
+  char why[300];
+  if (!safe_to_load(file, why, sizeof why))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "%s = \"%s\": refused: %s (a plugin is code that "
+                        "runs with your rights: keep it where only you can "
+                        "change it)",
+                        json_path, file, why);
   void *h = dlopen(file, RTLD_NOW | RTLD_LOCAL);
   if (!h)
     return sd_error_set(err, SD_ERR_INPUT, "%s = \"%s\": cannot load: %s",

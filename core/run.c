@@ -560,16 +560,22 @@ int sd_sim_run(sd_sim *sim, const sd_run_opts *o, sd_run_result *res,
     if (got_signal) {
       rc = SD_ERR_FAIL;
       res->status = "interrupted";
-      sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, err);
-      sd_error_set(err, SD_ERR_FAIL,
-                   "interrupted by signal %d at t = %.9g s (step %ld); state "
-                   "saved: continue with --restart %s",
-                   (int)got_signal, sim->t, sim->step, ck);
+      sd_error ck_err = {0};
+      if (sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, &ck_err))
+        sd_error_set(err, SD_ERR_FAIL,
+                     "interrupted by signal %d at t = %.9g s (step %ld); "
+                     "the state could not be saved: %s",
+                     (int)got_signal, sim->t, sim->step, ck_err.msg);
+      else
+        sd_error_set(err, SD_ERR_FAIL,
+                     "interrupted by signal %d at t = %.9g s (step %ld); state "
+                     "saved: continue with --restart %s",
+                     (int)got_signal, sim->t, sim->step, ck);
       break;
     }
     if (o->max_steps > 0 && res->steps >= o->max_steps) {
-      res->status = "stopped";
       rc = sd_checkpoint_write(sim, &sim->P, sim->t, sim->step, ck, err);
+      res->status = rc ? "failed" : "stopped";
       if (!rc)
         sd_message("stopped after %ld steps at t = %.9g s; state saved in %s",
                    res->steps, sim->t, ck);

@@ -17,7 +17,8 @@ typedef struct sd_run_opts {
 /** Outcome of a run, for summary.json. */
 typedef struct sd_run_result {
   const char *status;  /**< "done", "interrupted", "stopped", "unphysical",
-                            "failed" */
+                            "failed"; "running" in the summary written at
+                            the start */
   double wall_s;       /**< this invocation's wall time (s) */
   double wall_s_total; /**< from the first start, across restarts (s); -1
                             after a checkpoint that did not record it */

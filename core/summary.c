@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include "version.h"
 
@@ -46,6 +47,15 @@ void sd_summary_time_line(const sd_sim *sim, double wall_s, char *buf,
   if (l < n)
     snprintf(buf + l, n - l, " cell sort %.1f%%, other %.1f%%",
              100 * sim->sort_wall_s / w, 100 * other_wall(sim, wall_s) / w);
+}
+
+/* Write text and a newline to path; 1 when all of it reached the file. */
+static int put_text(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
+  if (f)
+    ok &= fclose(f) == 0;
+  return ok;
 }
 
 int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
@@ -123,12 +133,14 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   cJSON_Delete(s);
   char tmp[1100];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
-  FILE *f = fopen(tmp, "w");
-  int ok = f && fputs(text, f) >= 0 && fputc('\n', f) != EOF;
-  if (f)
-    ok &= fclose(f) == 0;
+  int ok = put_text(tmp, text) && rename(tmp, path) == 0;
+  if (!ok) {
+    /* A full disk: the copy beside it has no room, but the summary this
+     * run wrote at its start has; rewritten in place it may be cut short
+     * (then no reader takes it for "done"), never left saying "running". */
+    unlink(tmp);
+    ok = put_text(path, text);
+  }
   cJSON_free(text);
-  if (!ok || rename(tmp, path) != 0)
-    return SD_ERR_FAIL;
-  return SD_OK;
+  return ok ? SD_OK : SD_ERR_FAIL;
 }

@@ -11,6 +11,9 @@ independent readers (h5py, xml.etree) and checks them.
                                             total is the sum of its fields,
                                             the core's among them at their
                                             size, the checkpointed part less
+  check_output.py corrupt CHECKPOINT        overwrite 8 bytes in the middle
+                                            of its first field's data (a
+                                            fault for the restart to catch)
 
 Prints one line per check and exits 1 on the first failure.
 """
@@ -87,12 +90,27 @@ def check_xdmf(out, index="particles.xdmf"):
                         fail("connectivity is not 0..N-1")
                 elif ds.shape != dims:
                     fail(f"{ref}: declared {dims}, stored {ds.shape}")
+                elif name == "position" and not np.isfinite(ds[()]).all():
+                    fail(f"{ref}: positions not all finite")
             # the step group holds the time (bodies/ is a group inside it)
             grp = f["/" + items["position"].text.strip().split(":", 1)[1].split("/")[1]]
             if abs(grp.attrs["time"] - t) > 0:
                 fail(f"{grp.name}: time attribute {grp.attrs['time']} != index {t}")
     print(f"ok: xdmf index of {len(steps)} steps matches the HDF5 file (times {times[0]}..{times[-1]})")
     return steps
+
+
+def corrupt(path):
+    with h5py.File(path, "r") as f:
+        g = f["fields"]
+        ds = g[sorted(g)[0]]["c0"]
+        off, size = ds.id.get_offset(), ds.id.get_storage_size()
+    if off is None or size < 16:
+        fail(f"{path}: no contiguous field data to corrupt")
+    with open(path, "r+b") as o:
+        o.seek(off + size // 2)
+        o.write(b"\xde\xad\xbe\xef" * 2)
+    print(f"ok: 8 bytes overwritten at {off + size // 2} of {path}")
 
 
 def check_fields(path):
@@ -169,5 +187,7 @@ if __name__ == "__main__":
         check_ballistic(sys.argv[2], sys.argv[3])
     elif sys.argv[1] == "fields":
         check_fields(sys.argv[2])
+    elif sys.argv[1] == "corrupt":
+        corrupt(sys.argv[2])
     else:
         fail("unknown mode " + sys.argv[1])

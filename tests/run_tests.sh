@@ -1,7 +1,8 @@
 #!/bin/sh
 # All tests of `make test`: the CMocka unit tests, then the case-level
 # tests (bad cases, every shipped case checks, ballistic trajectories,
-# output read back by h5py, restart equivalence, signals, the guard).
+# output read back by h5py, restart equivalence, signals, the guard,
+# faults: tests/faults.sh).
 # Ends with the line "N passed, M failed"; exits 1 if any failed.
 # Environment: BUILD (build folder, default build), PY (python with h5py).
 set -u
@@ -108,6 +109,16 @@ assert calls == {"gravity": 2000, "probe.position@z_mean": 101, "probe.position@
 parts = [x["wall_s"] for x in s["stages"]] + [s["sort_wall_s"]]
 assert min(parts) >= 0 and s["other_wall_s"] >= 0, s
 PYEOF
+
+# A plugin is code that runs: one that anyone could have written or swapped
+# is refused (exit 2, the reason), the same file kept safely loads.
+mkdir -p "$TMP/ww" && cp "$PLUGIN" "$TMP/ww/p.so" && chmod 777 "$TMP/ww"
+WW="plugins=[\"$TMP/ww/p.so\"]"
+run "plugins: refused from a folder anyone can write" sh -c "'$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 >/dev/null; [ \$? -eq 2 ] && '$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 | grep -q 'refused: its folder $TMP/ww is writable by anyone'"
+chmod 755 "$TMP/ww" && chmod 666 "$TMP/ww/p.so"
+run "plugins: refused when anyone can write the file" sh -c "'$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 >/dev/null; [ \$? -eq 2 ] && '$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 | grep -q 'p.so is writable by anyone (a plugin is code that runs'"
+chmod 644 "$TMP/ww/p.so"
+run "plugins: loaded once only its owner can change it" "$SD" check tests/cases/repulsion.json --set "$WW"
 
 echo "== restart equivalence (neighbour interactions from the dlopen'd test plugin)"
 REP="tests/cases/repulsion.json"
@@ -493,6 +504,8 @@ mkdir -p "$TMP/pages"
 run "tools/accuracy, report and their metrics" "$PY" tests/check_pages.py "$SD" "$TMP/pages"
 # The README's table of shipped cases, written between its markers from sphdem check.
 run "tools/cases_table writes the shipped cases" sh -c "cp README.md '$TMP/README.md' && '$PY' tools/cases_table.py '$SD' '$TMP/README.md' >/dev/null && grep -q '^| .canelas1. | .* | 3 | 0.02 | 242,324 | ' '$TMP/README.md' && [ \$(grep -c '^| .dem/' '$TMP/README.md') -eq 7 ]"
+
+. tests/faults.sh
 
 echo "== the readers fuzzed, briefly (make fuzz runs them longer)"
 # The case reader (text, --set, validation) and the STL reader under

@@ -1,6 +1,7 @@
 /** @file csv.c  CSV time series that survive a restart. */
 #include "csv.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -60,13 +61,14 @@ int sd_csv_stage_open(const sd_sim *sim, const char *name, const char *header,
   snprintf(path, sizeof path, "%s/%s", sim->out_dir, name);
   *f = sd_csv_open(path, header, sim->restarted, sim->t);
   if (!*f)
-    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot write", path);
+    return sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", path,
+                        strerror(errno));
   return SD_OK;
 }
 
 int sd_csv_stage_flush(sd_sim *sim, FILE *f, const char *name) {
   if (fflush(f) == 0 && !ferror(f))
     return SD_OK;
-  return sd_sim_fail(sim, SD_ERR_FAIL, "%s/%s: write failed", sim->out_dir,
-                     name);
+  return sd_sim_fail(sim, SD_ERR_FAIL, "%s/%s: write failed: %s", sim->out_dir,
+                     name, strerror(errno));
 }

@@ -12,11 +12,16 @@
  * atomically.  On restart, snapshots later than the checkpoint are
  * dropped and the series continues.
  */
+#include <errno.h>
+#include <fcntl.h>
 #include <hdf5.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
+#include <sys/statvfs.h>
+#include <unistd.h>
 
 #include "../../core/h5util.h"
 #include "../../core/sim.h"
@@ -56,8 +61,10 @@ static int reopen(out_hdf5 *o, const sd_sim *sim, sd_error *err) {
   hid_t f = H5Fopen(o->h5path, H5F_ACC_RDWR, H5P_DEFAULT);
   if (f < 0)
     return sd_error_set(err, SD_ERR_FAIL,
-                        "%s: cannot reopen the snapshots to continue them",
-                        o->h5path);
+                        "%s: cannot reopen the snapshots to continue them "
+                        "(cut short or corrupted?): move it aside and the "
+                        "run starts a new series at t = %g s",
+                        o->h5path, sim->t);
   hsize_t ng = 0;
   H5Gget_num_objs(f, &ng);
   char drop[256][32];
@@ -97,7 +104,9 @@ static int out_hdf5_init(sd_sim *sim, void *priv, sd_error *err) {
            o->file);
   if (!*sim->out_dir)
     return SD_OK; /* `sphdem check`: nothing is written */
-  if (sim->restarted)
+  /* A restart into a folder without snapshots (another folder, or the
+   * file moved aside) starts a new series at the checkpoint's time. */
+  if (sim->restarted && access(o->h5path, F_OK) == 0)
     return reopen(o, sim, err);
   hid_t f = H5Fcreate(o->h5path, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   if (f < 0)
@@ -161,6 +170,37 @@ static int write_bodies(out_hdf5 *o, hid_t f, const char *gname,
   return bad;
 }
 
+/* Reserve on disk the bytes one snapshot adds, before HDF5 writes it: 77
+ * per particle (position and velocity 24 each, density and pressure 8 each,
+ * kind 1, body 4, id 8), 60 per body sphere, the connectivity's growth and
+ * room for HDF5's own records.  HDF5 does not survive a write that fails
+ * part way: the file's records then point past its end and no reader opens
+ * it again, the snapshots already there included.  Space allocated
+ * beforehand cannot run out under it (another process filling the disk
+ * included); HDF5 appends inside it and cuts the file back to its own end
+ * when it closes.  Returns 0, or errno with the sizes in msg. */
+static int reserve_step(const char *path, const sd_sim *sim, size_t nbuf,
+                        char *msg, size_t nmsg) {
+  const off_t need =
+      (off_t)(77.0 * (double)sim->P.n + 60.0 * (double)sim->bodies.npts +
+              4.0 * (double)nbuf + 64.0 * 1024.0);
+  int fd = open(path, O_WRONLY);
+  if (fd < 0)
+    return 0; /* the open below reports it */
+  struct stat st;
+  int e = fstat(fd, &st) != 0 ? errno : posix_fallocate(fd, st.st_size, need);
+  close(fd);
+  if (e) {
+    struct statvfs fs;
+    const double have = statvfs(sim->out_dir, &fs) == 0
+                            ? (double)fs.f_bavail * (double)fs.f_frsize
+                            : NAN;
+    snprintf(msg, nmsg, "%s: %.3g MB needed, %.3g MB free", strerror(e),
+             (double)need / 1e6, have / 1e6);
+  }
+  return e;
+}
+
 static int out_hdf5_run(sd_sim *sim, void *priv) {
   out_hdf5 *o = priv;
   const sd_particles *P = &sim->P;
@@ -175,12 +215,17 @@ static int out_hdf5_run(sd_sim *sim, void *priv) {
   /* A repeated time would make ParaView merge two steps into an empty one. */
   if (o->nsteps && !(sim->t > o->steps[o->nsteps - 1].t))
     return SD_OK;
+  char gname[32], room[160];
+  snprintf(gname, sizeof gname, "step_%06d", index);
+  if (reserve_step(o->h5path, sim, nbuf, room, sizeof room))
+    return sd_sim_fail(sim, SD_ERR_FAIL,
+                       "%s: cannot write %s (%s); the snapshots before it "
+                       "are complete",
+                       o->h5path, gname, room);
   hid_t f = H5Fopen(o->h5path, H5F_ACC_RDWR, H5P_DEFAULT);
   if (f < 0)
     return sd_sim_fail(sim, SD_ERR_FAIL, "%s: cannot open for writing",
                        o->h5path);
-  char gname[32];
-  snprintf(gname, sizeof gname, "step_%06d", index);
   hid_t g = H5Gcreate2(f, gname, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   int bad = g < 0;
   if (!bad) {
