@@ -1,13 +1,14 @@
 # sphdem build.  `make` builds build/sphdem; see README.md for the rest.
 #   make test        all unit and case-level tests (installs missing packages)
 #   make SAN=1 test  the same under AddressSanitizer + UBSan (build-san/)
-#   make fuzz        the case and STL readers fuzzed (clang's libFuzzer, ASan,
+#   make fuzz        the case, STL and checkpoint readers fuzzed (clang's libFuzzer, ASan,
 #                    UBSan; FUZZ_SECONDS each, default 60; build-fuzz/)
 #   make bench       benchmarks, figures into docs/benchmarks.md
 #   make demo        the default case, output in out/demo
 #   make validate    validation runs and ParaView checks, docs/validation.md
 #   make accuracy    the shipped cases against their benchmarks, docs/accuracy.md
 #   make report      speed against error, docs/speed-vs-error.md (QUICK=1: minutes)
+#   make stress      the hard cases (cases/stress/suite.json), docs/stability.md
 #   PORTABLE=1       no -march=native
 
 CC      ?= gcc
@@ -49,7 +50,7 @@ LIB_OBJ    := $(patsubst %.c,$(BUILD)/obj/%.o,$(CORE_SRC) $(PLUGIN_SRC)) \
 UNIT_SRC   := $(wildcard tests/unit/test_*.c)
 UNIT_BIN   := $(patsubst tests/unit/%.c,$(BUILD)/tests/%,$(UNIT_SRC))
 
-.PHONY: all deps deps-validate test fuzz bench demo validate docs accuracy report format tidy clean
+.PHONY: all deps deps-validate test fuzz bench demo validate docs accuracy report stress format tidy clean
 all: $(BUILD)/sphdem
 
 $(BUILD)/obj/%.o: %.c $(wildcard core/*.h plugins/*/*.h)
@@ -95,7 +96,7 @@ test: deps
 	BUILD=$(BUILD) PY=$(PY) sh tests/run_tests.sh
 
 # The fuzz targets (tests/fuzz/*.c), linked with libFuzzer's main.
-FUZZ_TARGETS := case stl
+FUZZ_TARGETS := case stl checkpoint
 $(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(BUILD)/libsphdem.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -fsanitize=fuzzer $< $(BUILD)/libsphdem.a $(LDFLAGS) $(LDLIBS) -o $@
@@ -125,6 +126,12 @@ demo: deps
 validate: deps deps-validate
 	$(MAKE) $(BUILD)/sphdem
 	BUILD=$(BUILD) PY=$(PY) sh tools/validate.sh
+
+# docs/stability.md: every case of the stress suite run (about 30 min on 2
+# cores) and held to its bounds; fails if one misses them
+stress: deps
+	$(MAKE) $(BUILD)/sphdem
+	SPHDEM=$(BUILD)/sphdem $(PY) tools/stress.py cases/stress/suite.json --threads $${THREADS:-2}
 
 docs: $(BUILD)/sphdem
 	$(BUILD)/sphdem plugins --markdown > docs/options.md

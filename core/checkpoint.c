@@ -7,6 +7,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "h5util.h"
@@ -61,24 +62,103 @@ static void body_unpack(sd_body *b, const double *o, int nums) {
     b->jt_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
 }
 
-/* A 64-bit FNV-1a hash over the bytes of every array the state is read
- * from, in the order written: a flipped or lost byte anywhere in the data
- * (which HDF5 itself does not check) is then caught on restart instead of
- * being continued from. */
-static uint64_t hash_bytes(uint64_t h, const void *data, size_t n) {
-  const unsigned char *b = data;
+/* The checkpoint's header, in HDF5's user block (bytes HDF5 leaves to the
+ * application, before its own superblock): a magic line, the file's size
+ * and a 64-bit FNV-1a hash of every byte after the block.  A restart checks
+ * them before HDF5 reads a byte, because libhdf5 1.10 is not safe on a
+ * damaged file (fuzzing it found a heap overflow in its object-header
+ * parser, docs/errors.md): a file cut short or changed in any byte is
+ * refused with a message instead of being parsed. */
+#define USERBLOCK 512
+static const char MAGIC[] = "sphdem checkpoint 1\n";
+
+static uint64_t hash_bytes(uint64_t h, const unsigned char *b, size_t n) {
   for (size_t i = 0; i < n; i++)
     h = (h ^ b[i]) * 0x100000001b3ULL;
   return h;
 }
-#define HASH_START 0xcbf29ce484222325ULL
+
+/* Hash of f's bytes from USERBLOCK to its end, and their count. */
+static int hash_file(FILE *f, uint64_t *h, long long *size) {
+  unsigned char buf[1 << 16];
+  *h = 0xcbf29ce484222325ULL;
+  *size = USERBLOCK;
+  if (fseek(f, USERBLOCK, SEEK_SET) != 0)
+    return -1;
+  size_t got;
+  while ((got = fread(buf, 1, sizeof buf, f)) > 0) {
+    *h = hash_bytes(*h, buf, got);
+    *size += (long long)got;
+  }
+  return ferror(f) ? -1 : 0;
+}
+
+/* Write the header into the finished file's user block. */
+static int seal(const char *path) {
+  FILE *f = fopen(path, "r+b");
+  if (!f)
+    return -1;
+  uint64_t h;
+  long long size;
+  char head[USERBLOCK];
+  memset(head, 0, sizeof head);
+  int bad = hash_file(f, &h, &size) != 0;
+  snprintf(head, sizeof head, "%ssize %lld\nfnv1a64 %016" PRIx64 "\n", MAGIC,
+           size, h);
+  bad |= fseek(f, 0, SEEK_SET) != 0 ||
+         fwrite(head, 1, sizeof head, f) != sizeof head;
+  bad |= fclose(f) != 0;
+  return bad ? -1 : 0;
+}
+
+/* Check the header against the file: 0, or an error set. */
+static int verify(const char *path, sd_error *err) {
+  FILE *f = fopen(path, "rb");
+  if (!f)
+    return sd_error_set(err, SD_ERR_INPUT, "--restart %s: no such file", path);
+  char head[USERBLOCK + 1];
+  const size_t got = fread(head, 1, USERBLOCK, f);
+  head[got] = '\0';
+  long long want_size = -1, size;
+  unsigned long long want_h = 0;
+  uint64_t h;
+  const int ours = got == USERBLOCK && !strncmp(head, MAGIC, strlen(MAGIC)) &&
+                   sscanf(head + strlen(MAGIC), "size %lld\nfnv1a64 %llx",
+                          &want_size, &want_h) == 2;
+  const int read = ours && hash_file(f, &h, &size) == 0;
+  fclose(f);
+  if (!ours && got >= 8 && !memcmp(head, "\211HDF\r\n\032\n", 8))
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: written by an earlier sphdem, without "
+                        "the checksum header this one checks: continue it "
+                        "with that version, or start again",
+                        path);
+  if (!ours)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: not a sphdem checkpoint (no header)",
+                        path);
+  if (!read || size != want_size)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: cut short (%lld of its %lld bytes)",
+                        path, read ? size : 0, want_size);
+  if (h != (uint64_t)want_h)
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: its bytes do not match its checksum "
+                        "(the file is corrupted): restart from an earlier "
+                        "checkpoint or from t = 0",
+                        path);
+  return SD_OK;
+}
 
 int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
                         long step, const char *path, sd_error *err) {
   char tmp[1100];
   snprintf(tmp, sizeof tmp, "%s.tmp", path);
   sd_h5_quiet();
-  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t fcpl = H5Pcreate(H5P_FILE_CREATE);
+  H5Pset_userblock(fcpl, USERBLOCK);
+  hid_t f = H5Fcreate(tmp, H5F_ACC_TRUNC, fcpl, H5P_DEFAULT);
+  H5Pclose(fcpl);
   if (f < 0)
     return sd_error_set(err, SD_ERR_FAIL, "%s: cannot create checkpoint", tmp);
   int bad = 0;
@@ -87,12 +167,15 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   bad |= sd_h5_attr_write_double(f, "step", (double)step);
   bad |= sd_h5_attr_write_double(f, "n", (double)P->n);
   bad |= sd_h5_attr_write_double(f, "n_lost", (double)sim->n_lost);
+  bad |= sd_h5_attr_write_double(f, "n_lost_domain", (double)sim->n_lost_by[0]);
+  bad |= sd_h5_attr_write_double(f, "n_lost_speed", (double)sim->n_lost_by[1]);
+  bad |=
+      sd_h5_attr_write_double(f, "n_lost_density", (double)sim->n_lost_by[2]);
   /* Not state: the cost so far, so a restarted run's summary gives the
    * whole run's wall time (wall_s_total). */
   bad |= sd_h5_attr_write_double(f, "wall_s", sd_sim_wall_total(sim));
   char *text = cJSON_PrintUnformatted(sim->case_json);
   bad |= sd_h5_write_string(f, "case", text);
-  uint64_t hash = hash_bytes(HASH_START, text, strlen(text));
   cJSON_free(text);
   hid_t g = H5Gcreate2(f, "fields", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
   bad |= g < 0;
@@ -105,7 +188,6 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
       char nm[8];
       snprintf(nm, sizeof nm, "c%d", c);
       bad |= sd_h5_write(gf, nm, fd->type, P->n, 1, fd->comp[c]);
-      hash = hash_bytes(hash, fd->comp[c], P->n * sd_dtype_size(fd->type));
     }
     H5Gclose(gf);
   }
@@ -117,7 +199,6 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
   for (size_t i = 0; i < nb; i++)
     body_pack(&bodies[i], buf + i * BODY_NUMS);
   bad |= sd_h5_write(f, "bodies", SD_F64, nb, BODY_NUMS, buf);
-  hash = hash_bytes(hash, buf, nb * BODY_NUMS * sizeof *buf);
   free(buf);
   /* Stage state (V2 hooks) belongs to the current state only: the guard's
    * last good copy has none, and a restart from it starts those stages
@@ -136,16 +217,13 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
         char nm[32];
         snprintf(nm, sizeof nm, "p%d_%d", ph, k);
         bad |= sd_h5_write(gs, nm, SD_F64, m, 1, sb);
-        hash = hash_bytes(hash, sb, m * sizeof *sb);
         free(sb);
       }
     if (gs >= 0)
       H5Gclose(gs);
   }
-  char hex[20];
-  snprintf(hex, sizeof hex, "%016" PRIx64, hash);
-  bad |= sd_h5_write_string(f, "checksum", hex);
   bad |= H5Fclose(f) < 0;
+  bad |= !bad && seal(tmp) != 0;
   if (bad) {
     unlink(tmp);
     return sd_error_set(err, SD_ERR_FAIL, "%s: writing the checkpoint failed",
@@ -159,10 +237,8 @@ int sd_checkpoint_write(const sd_sim *sim, const sd_particles *P, double t,
 
 static hid_t open_checkpoint(const char *path, sd_error *err) {
   sd_h5_quiet();
-  if (access(path, R_OK) != 0) {
-    sd_error_set(err, SD_ERR_INPUT, "--restart %s: no such file", path);
+  if (verify(path, err) != SD_OK)
     return -1;
-  }
   hid_t f = H5Fopen(path, H5F_ACC_RDONLY, H5P_DEFAULT);
   double v;
   if (f < 0 || sd_h5_attr_read_double(f, "format_version", &v) || v != 1) {
@@ -216,13 +292,23 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
             sd_h5_attr_read_double(f, "n", &n) |
             sd_h5_attr_read_double(f, "n_lost", &lost);
   sd_particles *P = &sim->P;
+  /* Every particle's checkpointed fields are in the file, uncompressed: a
+   * count the file's size cannot hold is damage, refused before the store
+   * is sized to it. */
+  struct stat st;
+  const double need =
+      n * (double)sd_particles_bytes_per_particle(P, SD_FIELD_CHECKPOINT);
+  if (!bad &&
+      (!(n >= 0) || stat(path, &st) != 0 || need > (double)st.st_size)) {
+    H5Fclose(f);
+    return sd_error_set(err, SD_ERR_INPUT,
+                        "--restart %s: holds %g particles, more than its %lld "
+                        "bytes can (the file is damaged)",
+                        path, n,
+                        (long long)(stat(path, &st) == 0 ? st.st_size : 0));
+  }
   if (!bad)
     sd_particles_resize(P, (size_t)n);
-  /* The case was parsed from this file already; read again for the sum. */
-  char *text = sd_h5_read_string(f, "case");
-  uint64_t hash =
-      hash_bytes(HASH_START, text ? text : "", text ? strlen(text) : 0);
-  free(text);
   hid_t g = bad ? -1 : H5Gopen2(f, "fields", H5P_DEFAULT);
   for (int k = 0; g >= 0 && !bad && k < P->nfields; k++) {
     sd_field *fd = &P->field[k];
@@ -241,7 +327,6 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
       char nm[8];
       snprintf(nm, sizeof nm, "c%d", c);
       bad |= sd_h5_read(gf, nm, fd->type, fd->comp[c], P->n) != (long)P->n;
-      hash = hash_bytes(hash, fd->comp[c], P->n * sd_dtype_size(fd->type));
     }
     H5Gclose(gf);
   }
@@ -255,7 +340,6 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   if (!bad && nb > 0 && (size_t)nb == nbody * (size_t)nums) {
     double *buf = sd_malloc((size_t)nb * sizeof *buf);
     bad |= sd_h5_read(f, "bodies", SD_F64, buf, (size_t)nb) != nb;
-    hash = hash_bytes(hash, buf, (size_t)nb * sizeof *buf);
     for (size_t i = 0; !bad && i < nbody; i++)
       body_unpack(&sim->bodies.b[i], buf + i * (size_t)nums, nums);
     free(buf);
@@ -275,8 +359,6 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
       long m = sd_h5_size(gs, nm);
       double *sb = sd_malloc((size_t)(m > 0 ? m : 1) * sizeof *sb);
       bad |= m < 0 || sd_h5_read(gs, nm, SD_F64, sb, (size_t)m) != m;
-      if (!bad)
-        hash = hash_bytes(hash, sb, (size_t)m * sizeof *sb);
       if (!bad && in->stage->load(sim, in->priv, sb, (size_t)m) != SD_OK)
         bad = 1;
       free(sb);
@@ -287,21 +369,12 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   double wall_before = -1;
   if (sd_h5_attr_read_double(f, "wall_s", &wall_before))
     wall_before = -1;
-  /* Checkpoints from before the checksum have none to compare. */
-  char *stored = H5Lexists(f, "checksum", H5P_DEFAULT) > 0
-                     ? sd_h5_read_string(f, "checksum")
-                     : NULL;
+  static const char *const by_name[3] = {"n_lost_domain", "n_lost_speed",
+                                         "n_lost_density"};
+  double by[3] = {0, 0, 0};
+  for (int k = 0; k < 3; k++)
+    bad |= sd_h5_attr_read_double(f, by_name[k], &by[k]);
   H5Fclose(f);
-  char hex[20];
-  snprintf(hex, sizeof hex, "%016" PRIx64, hash);
-  const int corrupt = !bad && stored && strcmp(stored, hex) != 0;
-  free(stored);
-  if (corrupt)
-    return sd_error_set(err, SD_ERR_INPUT,
-                        "--restart %s: its data do not match its checksum "
-                        "(the file is corrupted): restart from an earlier "
-                        "checkpoint or from t = 0",
-                        path);
   if (bad)
     return sd_error_set(err, SD_ERR_INPUT,
                         "--restart %s: unreadable or does "
@@ -310,6 +383,8 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
   sim->t = t;
   sim->step = (long)step;
   sim->n_lost = (size_t)lost;
+  for (int k = 0; k < 3; k++)
+    sim->n_lost_by[k] = (size_t)by[k];
   sim->restarted = 1;
   sim->wall_before = wall_before;
   return SD_OK;

@@ -103,7 +103,13 @@ int sd_h5_write_string(hid_t loc, const char *name, const char *s) {
 
 char *sd_h5_read_string(hid_t loc, const char *name) {
   long n = sd_h5_size(loc, name);
-  if (n <= 0)
+  /* A damaged file may claim any length: none longer than the file. */
+  hid_t file = H5Iget_file_id(loc);
+  hsize_t fsize = 0;
+  const int sized = file >= 0 && H5Fget_filesize(file, &fsize) >= 0;
+  if (file >= 0)
+    H5Fclose(file);
+  if (n <= 0 || !sized || (hsize_t)n > fsize)
     return NULL;
   char *s = sd_malloc((size_t)n + 1);
   if (sd_h5_read(loc, name, SD_I8, s, (size_t)n) != n) {

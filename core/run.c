@@ -358,6 +358,9 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
       first[why] = i;
   }
   sim->n_lost += out + fast + thin;
+  sim->n_lost_by[0] += out;
+  sim->n_lost_by[1] += fast;
+  sim->n_lost_by[2] += thin;
   /* Where the fluid goes out says why (a splash over a wall, a leak
    * through one): named before the particles are gone. */
   char how[3][160];
@@ -384,16 +387,19 @@ static int guard_check(sd_sim *sim, size_t n_fluid0) {
   sd_particles_compact(P, keep);
   free(keep);
   sim->grid_fresh = 0;
-  if ((double)sim->n_lost > sim->guard_max_lost * (double)n_fluid0)
+  if ((double)sim->n_lost > sim->guard_max_lost * (double)n_fluid0) {
+    const size_t *by = sim->n_lost_by;
     return sd_sim_fail(
         sim, SD_ERR_UNPHYSICAL,
-        "%zu of %zu fluid particles have left the domain "
-        "[%g,%g]x[%g,%g]x[%g,%g], moved faster than guard.max_mach c0 or "
-        "fell to guard.min_density_ratio rho0 by t = %.9g s (step %ld), more "
-        "than guard.max_lost_fraction = %g",
-        sim->n_lost, n_fluid0, sim->domain_min[0], sim->domain_max[0],
-        sim->domain_min[1], sim->domain_max[1], sim->domain_min[2],
-        sim->domain_max[2], sim->t, sim->step, sim->guard_max_lost);
+        "%zu of %zu fluid particles lost by t = %.9g s (step %ld), more than "
+        "guard.max_lost_fraction = %g: %zu left the domain "
+        "[%g,%g]x[%g,%g]x[%g,%g], %zu moved faster than guard.max_mach c0, "
+        "%zu fell to a density at or below guard.min_density_ratio rho0",
+        sim->n_lost, n_fluid0, sim->t, sim->step, sim->guard_max_lost, by[0],
+        sim->domain_min[0], sim->domain_max[0], sim->domain_min[1],
+        sim->domain_max[1], sim->domain_min[2], sim->domain_max[2], by[1],
+        by[2]);
+  }
   return SD_OK;
 }
 

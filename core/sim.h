@@ -65,8 +65,11 @@ typedef struct sd_sim {
   int grid_fresh;     /**< 1 while no particle moved since the last sort */
   double sort_wall_s; /**< wall time in the cell sort during this run (s) */
   sd_bodies bodies;
-  size_t n_lost; /**< fluid removed by the guard: out of the domain,
-                       too fast or too thin (run.c guard_check) */
+  size_t n_lost;       /**< fluid removed by the guard: out of the domain,
+                             too fast or too thin (run.c guard_check) */
+  size_t n_lost_by[3]; /**< n_lost by cause: out of the domain, faster
+                            than guard.max_mach c0, at or below
+                            guard.min_density_ratio rho0 */
   /** Bit 1u << kind, set at init by a stage that writes the density of
    *  every boundary particle of that kind itself at each rates evaluation
    *  (boundary.mdbc or boundary.dry_walls on walls): the pair loop then

@@ -71,6 +71,7 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   cJSON_AddNumberToObject(s, "dim", sim->dim);
   cJSON_AddNumberToObject(s, "dp", sim->dp);
   cJSON_AddNumberToObject(s, "h", sim->h);
+  cJSON_AddNumberToObject(s, "c0", sim->c0);
   cJSON_AddNumberToObject(s, "steps", (double)sim->step);
   cJSON_AddNumberToObject(s, "steps_this_run", (double)res->steps);
   cJSON_AddNumberToObject(s, "t_end", sim->t);
@@ -87,6 +88,10 @@ int sd_summary_write(const sd_sim *sim, const sd_run_result *res,
   cJSON_AddNumberToObject(s, "n_boundary", (double)(counts[1] + counts[2]));
   cJSON_AddNumberToObject(s, "n_bodies", (double)sim->bodies.n);
   cJSON_AddNumberToObject(s, "n_lost", (double)sim->n_lost);
+  cJSON *by = cJSON_AddObjectToObject(s, "n_lost_by");
+  cJSON_AddNumberToObject(by, "domain", (double)sim->n_lost_by[0]);
+  cJSON_AddNumberToObject(by, "speed", (double)sim->n_lost_by[1]);
+  cJSON_AddNumberToObject(by, "density", (double)sim->n_lost_by[2]);
   double ps =
       res->wall_s > 0 ? (double)sim->P.n * (double)res->steps / res->wall_s : 0;
   cJSON_AddNumberToObject(s, "particle_steps_per_s", ps);

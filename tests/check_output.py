@@ -11,6 +11,10 @@ independent readers (h5py, xml.etree) and checks them.
                                             total is the sum of its fields,
                                             the core's among them at their
                                             size, the checkpointed part less
+  check_output.py energy OUT_DIR CASE       probe.energy and probe.speed on
+                                            the ballistic block: kinetic
+                                            M |v0 + g t|^2 / 2, total constant,
+                                            speed |v0 + g t|
   check_output.py corrupt CHECKPOINT        overwrite 8 bytes in the middle
                                             of its first field's data (a
                                             fault for the restart to catch)
@@ -100,6 +104,30 @@ def check_xdmf(out, index="particles.xdmf"):
     return steps
 
 
+def check_energy(out, case_path):
+    case = json.load(open(case_path))
+    summ = json.load(open(f"{out}/summary.json"))
+    v0 = np.array(case["particles"][0]["velocity"], float)
+    g = np.array(case["physics"]["gravity"], float)
+    mass = summ["n_fluid"] * case["physics"]["rho0"] * case["dp"] ** 3
+    rows = list(csv.DictReader(open(f"{out}/probes.csv")))
+    if len(rows) < 10:
+        fail(f"only {len(rows)} probe rows")
+    e0 = float(rows[0]["E_total"])
+    for r in rows:
+        t = float(r["t"])
+        v = v0 + g * t
+        ke = 0.5 * mass * v.dot(v)
+        # the same round-off bound as the trajectories': ~1e-12 relative
+        if abs(float(r["E_kinetic"]) - ke) > 1e-9 * ke:
+            fail(f"t={t}: kinetic {r['E_kinetic']} != M |v|^2/2 = {ke}")
+        if abs(float(r["E_total"]) - e0) > 1e-9 * abs(e0):
+            fail(f"t={t}: total {r['E_total']} drifted from {e0}")
+        if abs(float(r["speed_max"]) - np.linalg.norm(v)) > 1e-9 * np.linalg.norm(v):
+            fail(f"t={t}: speed_max {r['speed_max']} != |v0 + g t| = {np.linalg.norm(v)}")
+    print(f"ok: energy and speed probes over {len(rows)} rows (M = {mass} kg, E = {e0:.6g} J)")
+
+
 def corrupt(path):
     with h5py.File(path, "r") as f:
         g = f["fields"]
@@ -187,6 +215,8 @@ if __name__ == "__main__":
         check_ballistic(sys.argv[2], sys.argv[3])
     elif sys.argv[1] == "fields":
         check_fields(sys.argv[2])
+    elif sys.argv[1] == "energy":
+        check_energy(sys.argv[2], sys.argv[3])
     elif sys.argv[1] == "corrupt":
         corrupt(sys.argv[2])
     else:

@@ -68,14 +68,20 @@ for part in 2 5 9; do
   cp "$F/ck/checkpoint.h5" "$F/cut.h5"
   truncate -s $((sz * part / 10)) "$F/cut.h5"
   err=$("$SD" run --restart "$F/cut.h5" --out "$F/cut" --quiet 2>&1); frc=$?
-  [ $frc -eq 2 ] && printf '%s' "$err" | grep -qF "not a readable sphdem checkpoint" && [ ! -e "$F/cut" ] &&
+  [ $frc -eq 2 ] && printf '%s' "$err" | grep -qF "cut short" && [ ! -e "$F/cut" ] &&
     ok "faults: checkpoint cut to $part/10: exit 2" || ko "faults: checkpoint cut to $part/10: exit 2" "$frc $err"
 done
 cp -r "$F/ck" "$F/bad"
 "$PY" tests/check_output.py corrupt "$F/bad/checkpoint.h5" >/dev/null
 err=$("$SD" run --restart "$F/bad/checkpoint.h5" --out "$F/bad" --quiet 2>&1); frc=$?
-[ $frc -eq 2 ] && printf '%s' "$err" | grep -qF "do not match its checksum" &&
+[ $frc -eq 2 ] && printf '%s' "$err" | grep -qF "bytes do not match its checksum" &&
   ok "faults: corrupted checkpoint data: exit 2 (checksum)" || ko "faults: corrupted checkpoint data: exit 2 (checksum)" "$frc $err"
+# A checkpoint without the header (an earlier sphdem's: the same HDF5 file
+# without its user block) is refused, since libhdf5 would parse it unchecked.
+dd if="$F/ck/checkpoint.h5" of="$F/old.h5" bs=512 skip=1 2>/dev/null
+err=$("$SD" run --restart "$F/old.h5" --out "$F/old" --quiet 2>&1); frc=$?
+[ $frc -eq 2 ] && printf '%s' "$err" | grep -qF "written by an earlier sphdem, without the checksum header" &&
+  ok "faults: a checkpoint without the header: exit 2" || ko "faults: a checkpoint without the header: exit 2" "$frc $err"
 # A cut-short snapshot file: restart says how to go on; moved aside, a
 # new series starts and the run ends.
 cp -r "$F/ck" "$F/snap"

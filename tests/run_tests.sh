@@ -89,6 +89,21 @@ run "plugins/lists stages" sh -c "'$SD' plugins | grep -q '^out.hdf5' && '$SD' p
 echo "== ballistic trajectories (3D and 2D) and the output read back by h5py"
 run "ballistic/3d run" "$SD" run cases/ballistic.json --out "$TMP/b3" --quiet
 run "ballistic/3d check" "$PY" tests/check_output.py ballistic "$TMP/b3" cases/ballistic.json
+# probe.energy on a tumbling cube in flight (bodies' translation and
+# rotation, gravity) against dem.bodies' own energy probe, written apart:
+# the two agree and neither drifts (no contact while it flies).
+run "dem/probe.energy matches dem.bodies' energy in flight" sh -c "'$SD' run cases/dem/cube_rest.json --out '$TMP/ce' --quiet --set time.end=0.3 --set 'bodies[cube].position=[0,0,0.5]' --set 'bodies[cube].velocity=[1,0,2]' --set 'bodies[cube].omega=[1,2,3]' --set 'pipeline.output[1]={\"stage\":\"probe.energy\",\"name\":\"E_total\",\"part\":\"total\"}' --set 'pipeline.output[2]={\"stage\":\"out.probes\",\"every\":0.01}' && '$PY' -c \"
+import csv
+r = list(csv.DictReader(open('$TMP/ce/probes.csv')))
+e0 = float(r[0]['energy'])
+assert len(r) == 31 and e0 > 1, (len(r), e0)
+for x in r:
+    a, b = float(x['energy']), float(x['E_total'])
+    assert abs(a - b) <= 1e-9 * e0 and abs(b - e0) <= 1e-9 * e0, x
+\""
+# The energy and speed probes on the same block: kinetic energy and speed
+# as the trajectory gives them, the total (kinetic + potential) constant.
+run "ballistic/energy and speed probes" sh -c "'$SD' run cases/ballistic.json --out '$TMP/be' --quiet --set 'pipeline.output[2]={\"stage\":\"probe.energy\",\"name\":\"E_total\",\"part\":\"total\"}' --set 'pipeline.output[3]={\"stage\":\"probe.energy\",\"name\":\"E_kinetic\"}' --set 'pipeline.output[4]={\"stage\":\"probe.speed\",\"name\":\"speed_max\"}' --set 'pipeline.output[5]=out.probes' && '$PY' tests/check_output.py energy '$TMP/be' cases/ballistic.json"
 run "ballistic/2d run" "$SD" run cases/ballistic2d.json --out "$TMP/b2" --quiet
 run "ballistic/2d check" "$PY" tests/check_output.py ballistic "$TMP/b2" cases/ballistic2d.json
 run "summary.json contract" "$PY" - "$TMP/b3/summary.json" <<'PYEOF'
@@ -190,7 +205,7 @@ with h5py.File(sys.argv[1], "r") as f:
 PYEOF
 "$SD" run cases/ballistic.json --set 'domain.max=[2,1,10]' --out "$TMP/lost" --quiet >"$TMP/lost.log" 2>&1
 rc=$?
-[ $rc -eq 3 ] && grep -q "have left the domain" "$TMP/lost.log" && ok "guard/particles lost in bulk" || ko "guard/particles lost in bulk" "exit $rc: $(cat "$TMP/lost.log")"
+[ $rc -eq 3 ] && grep -q "100 of 1000 fluid particles lost by t = .*: 100 left the domain \[-1,2\]x\[-1,1\]x\[-10,10\], 0 moved faster than guard.max_mach c0, 0 fell to a density"  "$TMP/lost.log" && ok "guard/particles lost in bulk" || ko "guard/particles lost in bulk" "exit $rc: $(cat "$TMP/lost.log")"
 # Fluid faster than sound (here a block thrown at 5 m/s with c0 set to 2 m/s)
 # is removed like fluid out of the domain, all of it here, so the run stops;
 # with guard.max_mach = 0 it runs to the end.
@@ -508,10 +523,11 @@ run "tools/cases_table writes the shipped cases" sh -c "cp README.md '$TMP/READM
 . tests/faults.sh
 
 echo "== the readers fuzzed, briefly (make fuzz runs them longer)"
-# The case reader (text, --set, validation) and the STL reader under
+# The case reader (text, --set, validation), the STL reader and the
+# checkpoint reader under
 # libFuzzer with ASan and UBSan, 10 s each, after replaying every kept
 # reproducer (tests/fuzz/run.sh); its own build, build-fuzz/.
-run "fuzz: case and STL readers, 10 s each" sh -c "make -s FUZZ=1 build-fuzz/fuzz/fuzz_case build-fuzz/fuzz/fuzz_stl >'$TMP/fuzz_build.log' 2>&1 && BUILD=build-fuzz FUZZ_SECONDS=10 sh tests/fuzz/run.sh case stl"
+run "fuzz: case, STL and checkpoint readers, 10 s each" sh -c "make -s FUZZ=1 build-fuzz/fuzz/fuzz_case build-fuzz/fuzz/fuzz_stl build-fuzz/fuzz/fuzz_checkpoint >'$TMP/fuzz_build.log' 2>&1 && BUILD=build-fuzz FUZZ_SECONDS=10 sh tests/fuzz/run.sh case stl checkpoint"
 
 echo
 echo "$pass passed, $failn failed"
