@@ -497,14 +497,8 @@ static int read_plugins(const cJSON *list, const char *case_path,
     if (!cJSON_IsString(it))
       return sd_error_set(err, SD_ERR_INPUT, "%s = %s must be a file name", p,
                           sd_json_brief(it, b, sizeof b));
-    /* Relative to the case file, so a case and its plugin travel together. */
     char file[4096];
-    const char *slash = strrchr(case_path, '/');
-    if (it->valuestring[0] != '/' && slash)
-      snprintf(file, sizeof file, "%.*s/%s", (int)(slash - case_path),
-               case_path, it->valuestring);
-    else
-      snprintf(file, sizeof file, "%s", it->valuestring);
+    sd_case_relative(case_path, it->valuestring, file, sizeof file);
     int rc = sd_plugin_load(file, p, err);
     if (rc)
       return rc;
@@ -602,12 +596,13 @@ int sd_sim_setup(sd_sim *sim, cJSON *json, const char *case_path,
   for (int k = 0; k < sim->ngeom; k++) {
     char p[64];
     sd_path_index(p, sizeof p, "particles", k);
-    if ((rc = sd_geom_parse(cJSON_GetArrayItem(parts, k), p, sim->dim,
-                            &sim->geom[k], err)))
+    if ((rc = sd_geom_parse(cJSON_GetArrayItem(parts, k), p, sim, &sim->geom[k],
+                            err)))
       return rc;
   }
   if ((rc = sd_geom_check(sim->geom, sim->ngeom, sim, err)))
     return rc;
+  sd_geom_prepare(sim->geom, sim->ngeom, sim);
   sim->n_planned = 0;
   for (int k = 0; k < sim->ngeom; k++)
     sim->n_planned += sd_geom_generate(&sim->geom[k], sim, 0);
@@ -766,6 +761,8 @@ void sd_sim_free(sd_sim *sim) {
   if (sim->integrator && sim->integrator->uninit && sim->integrator_priv)
     sim->integrator->uninit(sim, sim->integrator_priv);
   free(sim->integrator_priv);
+  for (int k = 0; k < sim->ngeom; k++)
+    sd_geom_free(&sim->geom[k]);
   free(sim->geom);
   sd_bodies_free(&sim->bodies);
   free(sim->good_bodies);
@@ -774,4 +771,13 @@ void sd_sim_free(sd_sim *sim) {
   sd_grid_free(&sim->grid);
   cJSON_Delete(sim->case_json);
   memset(sim, 0, sizeof *sim);
+}
+
+void sd_case_relative(const char *case_path, const char *file, char *out,
+                      size_t n) {
+  const char *slash = strrchr(case_path, '/');
+  if (file[0] != '/' && slash)
+    snprintf(out, n, "%.*s/%s", (int)(slash - case_path), case_path, file);
+  else
+    snprintf(out, n, "%s", file);
 }

@@ -54,4 +54,9 @@ int sd_sim_allocate(sd_sim *sim, sd_error *err);
 /** uninit every stage and free everything (safe after a partial set-up). */
 void sd_sim_free(sd_sim *sim);
 
+/** A file a case names, as a path: relative ones are relative to the case
+ *  file's folder, so a case and its plugins and meshes travel together. */
+void sd_case_relative(const char *case_path, const char *file, char *out,
+                      size_t n);
+
 #endif

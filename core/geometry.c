@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "case.h"
+#include "mesh.h"
 #include "options.h"
 #include "sim.h"
 
@@ -16,13 +17,19 @@
 /* clang-format off */
 static const sd_option geom_options[] = {
     {"type", "what to build", "", SD_OPT_CHOICE, offsetof(sd_geom, type), 0, 0, 0, 1,
-      "fluid_box|tank|box_obstacle", {0}},
+      "fluid_box|tank|box_obstacle|mesh_obstacle", {0}},
     {"name", "label in messages and output", "", SD_OPT_STRING, offsetof(sd_geom, name), 0, 0, 0, 0,
       "", {0}},
-    {"min", "lower corner (inner corner for a tank)", "m", SD_OPT_VEC3, offsetof(sd_geom, min), 0,
-      -BIG, BIG, 1, NULL, {0}},
-    {"max", "upper corner (inner corner for a tank)", "m", SD_OPT_VEC3, offsetof(sd_geom, max), 0,
-      -BIG, BIG, 1, NULL, {0}},
+    {"min", "lower corner (inner corner for a tank); not for a mesh_obstacle", "m", SD_OPT_VEC3,
+      offsetof(sd_geom, min), 0, -BIG, BIG, 0, NULL, {0}},
+    {"max", "upper corner (inner corner for a tank); not for a mesh_obstacle", "m", SD_OPT_VEC3,
+      offsetof(sd_geom, max), 0, -BIG, BIG, 0, NULL, {0}},
+    {"file", "mesh_obstacle: closed STL surface (ASCII or binary), relative to the case file", "",
+      SD_OPT_STRING, offsetof(sd_geom, file), 0, 0, 0, 0, "", {0}},
+    {"scale", "mesh_obstacle: factor on the file's coordinates", "1", SD_OPT_DOUBLE,
+      offsetof(sd_geom, scale), 1, 1e-9, 1e9, 0, NULL, {0}},
+    {"offset", "mesh_obstacle: added to the file's coordinates after the scale", "m", SD_OPT_VEC3,
+      offsetof(sd_geom, offset), 0, -BIG, BIG, 0, NULL, {0, 0, 0}},
     {"velocity", "initial velocity (fluid_box)", "m/s", SD_OPT_VEC3, offsetof(sd_geom, velocity), 0,
       -BIG, BIG, 0, NULL, {0, 0, 0}},
     {"open_top", "tank without a lid (tank)", "", SD_OPT_BOOL, offsetof(sd_geom, open_top), 1, 0, 1,
@@ -34,8 +41,42 @@ static const sd_option geom_options[] = {
 
 const sd_option *sd_geom_options(void) { return geom_options; }
 
-int sd_geom_parse(const cJSON *obj, const char *path, int dim, sd_geom *g,
-                  sd_error *err) {
+void sd_geom_free(sd_geom *g) {
+  if (g->mesh) {
+    sd_mesh_free(g->mesh);
+    free(g->mesh);
+    g->mesh = NULL;
+  }
+}
+
+/* Read, scale and place a mesh obstacle's surface; its box is min, max. */
+static int load_mesh(sd_geom *g, const sd_sim *sim, sd_error *err) {
+  char q[160], file[1024];
+  snprintf(q, sizeof q, "%s.file", g->path);
+  if (!*g->file)
+    return sd_error_set(err, SD_ERR_INPUT, "%s is required for a mesh_obstacle",
+                        q);
+  sd_case_relative(sim->case_path, g->file, file, sizeof file);
+  g->mesh = sd_calloc(1, sizeof *g->mesh);
+  int rc = sd_mesh_read(file, g->scale, q, g->mesh, err);
+  if (rc)
+    return rc;
+  sd_mesh *m = g->mesh;
+  for (size_t k = 0; k < 3 * m->ntri; k++)
+    for (int d = 0; d < 3; d++)
+      m->v[3 * k + d] += g->offset[d];
+  for (int d = 0; d < 3; d++) {
+    m->lo[d] += g->offset[d];
+    m->hi[d] += g->offset[d];
+    g->min[d] = m->lo[d];
+    g->max[d] = m->hi[d];
+  }
+  return SD_OK;
+}
+
+int sd_geom_parse(const cJSON *obj, const char *path, const sd_sim *sim,
+                  sd_geom *g, sd_error *err) {
+  const int dim = sim->dim;
   memset(g, 0, sizeof *g);
   int rc = sd_options_apply(geom_options, obj, path, NULL, g, err);
   if (rc)
@@ -43,9 +84,15 @@ int sd_geom_parse(const cJSON *obj, const char *path, int dim, sd_geom *g,
   snprintf(g->path, sizeof g->path, "%s", path);
   /* Keys that mean nothing for this type are errors too: a velocity on a
    * tank is a mistake the user wants to hear about. */
-  static const char *const only[][2] = {{"velocity", "fluid_box"},
-                                        {"open_top", "tank"},
-                                        {"layers", "tank|box_obstacle"}};
+  static const char *const only[][2] = {
+      {"velocity", "fluid_box"},
+      {"open_top", "tank"},
+      {"layers", "tank|box_obstacle|mesh_obstacle"},
+      {"file", "mesh_obstacle"},
+      {"scale", "mesh_obstacle"},
+      {"offset", "mesh_obstacle"},
+      {"min", "fluid_box|tank|box_obstacle"},
+      {"max", "fluid_box|tank|box_obstacle"}};
   char tn[32];
   sd_choice_name(geom_options[0].choices, g->type, tn, sizeof tn);
   for (size_t k = 0; k < sizeof only / sizeof only[0]; k++)
@@ -54,6 +101,24 @@ int sd_geom_parse(const cJSON *obj, const char *path, int dim, sd_geom *g,
       return sd_error_set(err, SD_ERR_INPUT,
                           "%s.%s: not allowed for type \"%s\" (only %s)", path,
                           only[k][0], tn, only[k][1]);
+  if (g->type == SD_GEOM_MESH_OBSTACLE) {
+    /* In 2D the mesh is cut by the plane y = 0, which must cross it. */
+    int rc2 = load_mesh(g, sim, err);
+    /* ... far enough each side that the surface nearest a particle there
+     * is the cut's outline, not the mesh's ends in y. */
+    const double reach = 2.0 * sim->h + sim->dp * (sd_geom_layers(g, sim) + 1);
+    if (rc2 == SD_OK && dim == 2 && !(g->min[1] < -reach && g->max[1] > reach))
+      rc2 = sd_error_set(err, SD_ERR_INPUT,
+                         "%s: a 2D case cuts the mesh at y = 0: it must reach "
+                         "past y = +-%g m (its y = [%g, %g])",
+                         path, reach, g->min[1], g->max[1]);
+    if (rc2)
+      return rc2;
+  } else
+    for (const char *k = "min\0max\0"; *k; k += strlen(k) + 1)
+      if (!cJSON_GetObjectItemCaseSensitive(obj, k))
+        return sd_error_set(err, SD_ERR_INPUT, "%s.%s is required (%s)", path,
+                            k, k[1] == 'i' ? "lower corner" : "upper corner");
   if (dim == 2) {
     g->min[1] = g->max[1] = 0;
     g->velocity[1] = 0;
@@ -120,9 +185,81 @@ static int keep_point(const sd_geom *g, const lattice *L, int dim, long i,
   return g->type == SD_GEOM_TANK ? outside : near_face;
 }
 
+/* A mesh obstacle's lattice point p: inside its surface, less than
+ * `layers` spacings from it. */
+static int mesh_keeps(const sd_geom *g, const lattice *L, const double p[3]) {
+  return sd_mesh_winding(g->mesh, p) > 0.5 &&
+         sd_mesh_distance(g->mesh, p) < L->layers * fmin(L->s[0], L->s[2]);
+}
+
+/* Is fluid point p carved out by one of the n entries' mesh obstacles:
+ * inside one, or nearer its surface than dp/2 (where the fluid's first
+ * layer sits off a wall; the margin keeps the points exactly there)? */
+static int carved(const sd_geom *all, int n, const sd_sim *sim,
+                  const double p[3]) {
+  const double gap = 0.5 * sim->dp * (1 - 1e-6);
+  for (int e = 0; e < n; e++) {
+    const sd_geom *m = &all[e];
+    if (m->type != SD_GEOM_MESH_OBSTACLE)
+      continue;
+    int near_box = 1;
+    for (int d = 0; d < 3; d++)
+      near_box &= (sim->dim == 2 && d == 1) ||
+                  (p[d] > m->min[d] - gap && p[d] < m->max[d] + gap);
+    if (near_box && (sd_mesh_winding(m->mesh, p) > 0.5 ||
+                     sd_mesh_distance(m->mesh, p) < gap))
+      return 1;
+  }
+  return 0;
+}
+
+/* Lattice point (i, j, k) of entry g. */
+static void lattice_point(const sd_geom *g, const lattice *L, int dim,
+                          const long idx[3], double p[3]) {
+  for (int d = 0; d < 3; d++)
+    p[d] = (dim == 2 && d == 1) ? 0.0
+                                : g->min[d] + ((double)idx[d] + 0.5) * L->s[d];
+}
+
+/* Does entry g keep lattice point idx (at p), the others' meshes counted? */
+static int keeps(const sd_geom *g, const lattice *L, const sd_sim *sim,
+                 const long idx[3], const double p[3]) {
+  if (g->type == SD_GEOM_MESH_OBSTACLE)
+    return mesh_keeps(g, L, p);
+  if (!keep_point(g, L, sim->dim, idx[0], idx[1], idx[2]))
+    return 0;
+  return g->type != SD_GEOM_FLUID_BOX || !carved(sim->geom, sim->ngeom, sim, p);
+}
+
+/* Does fluid box g overlap a mesh obstacle's box (so the closed form does
+ * not count it)? */
+static int meets_mesh(const sd_geom *g, const sd_sim *sim) {
+  for (int e = 0; e < sim->ngeom; e++) {
+    const sd_geom *m = &sim->geom[e];
+    int over = m->type == SD_GEOM_MESH_OBSTACLE;
+    for (int d = 0; d < 3 && over; d++)
+      over = (sim->dim == 2 && d == 1) || (g->min[d] < m->max[d] + sim->dp &&
+                                           g->max[d] > m->min[d] - sim->dp);
+    if (over)
+      return 1;
+  }
+  return 0;
+}
+
+void sd_geom_prepare(sd_geom *g, int n, const sd_sim *sim) {
+  for (int e = 0; e < n; e++)
+    if (g[e].type == SD_GEOM_MESH_OBSTACLE ||
+        (g[e].type == SD_GEOM_FLUID_BOX && meets_mesh(&g[e], sim))) {
+      g[e].count = sd_geom_generate(&g[e], (sd_sim *)sim, 2);
+      g[e].counted = 1;
+    }
+}
+
 size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
   lattice L;
   make_lattice(g, sim, &L);
+  if (write == 0 && g->counted)
+    return g->count;
   const int dim = sim->dim;
   long lo[3] = {0, 0, 0}, hi[3];
   for (int d = 0; d < 3; d++)
@@ -134,6 +271,14 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
       lo[d] = -L.layers;
       hi[d] = L.n[d] + ((d == 2 && g->open_top) ? 0 : L.layers);
     }
+  if (!write && g->type == SD_GEOM_MESH_OBSTACLE) {
+    /* Not prepared yet (sd_geom_check's emptiness test): the lattice's
+     * size bounds it, and nothing more is asked of it there. */
+    double c = 1;
+    for (int d = 0; d < 3; d++)
+      c *= (double)(hi[d] - lo[d]);
+    return c < 1e18 ? (size_t)c : (size_t)1e18;
+  }
   if (!write) {
     /* Closed form: a fine dp must be refusable without visiting 1e15
      * lattice points. */
@@ -155,17 +300,18 @@ size_t sd_geom_generate(const sd_geom *g, sd_sim *sim, int write) {
   for (long k = lo[2]; k < hi[2]; k++)
     for (long j = lo[1]; j < hi[1]; j++)
       for (long i = lo[0]; i < hi[0]; i++) {
-        if (!keep_point(g, &L, dim, i, j, k))
+        const long idx[3] = {i, j, k};
+        double p[3];
+        lattice_point(g, &L, dim, idx, p);
+        if (!keeps(g, &L, sim, idx, p))
           continue;
         count++;
+        if (write == 2) /* sd_geom_prepare: count only */
+          continue;
         size_t m = P->n;
         sd_particles_resize(P, m + 1);
-        const long idx[3] = {i, j, k};
         for (int d = 0; d < 3; d++) {
-          sd_f64(P, SD_POS, d)[m] =
-              (dim == 2 && d == 1)
-                  ? 0.0
-                  : g->min[d] + ((double)idx[d] + 0.5) * L.s[d];
+          sd_f64(P, SD_POS, d)[m] = p[d];
           sd_f64(P, SD_VEL, d)[m] = kind == SD_KIND_FLUID ? g->velocity[d] : 0;
         }
         sd_f64(P, SD_RHO, 0)[m] = sim->rho0;
@@ -217,7 +363,11 @@ void sd_box_surface_point(const double lo[3], const double hi[3], int dim,
 void sd_geom_ghost(const sd_geom *g, int dim, const double p[3],
                    double off[3]) {
   double c[3] = {p[0], p[1], p[2]};
-  if (g->type != SD_GEOM_FLUID_BOX)
+  if (g->type == SD_GEOM_MESH_OBSTACLE) {
+    sd_mesh_closest(g->mesh, p, c);
+    if (dim == 2)
+      c[1] = p[1];
+  } else if (g->type != SD_GEOM_FLUID_BOX)
     sd_box_surface_point(g->min, g->max, dim, p, c);
   for (int d = 0; d < 3; d++)
     off[d] = 2.0 * (c[d] - p[d]);
@@ -290,7 +440,11 @@ int sd_geom_check(const sd_geom *g, int n, const sd_sim *sim, sd_error *err) {
         }
         continue;
       }
-      if (boxes_overlap(A->min, A->max, B->min, B->max, sim->dim))
+      /* A fluid box may fill round a mesh obstacle: it is carved. */
+      const int carve =
+          (A->type == SD_GEOM_FLUID_BOX && B->type == SD_GEOM_MESH_OBSTACLE) ||
+          (B->type == SD_GEOM_FLUID_BOX && A->type == SD_GEOM_MESH_OBSTACLE);
+      if (!carve && boxes_overlap(A->min, A->max, B->min, B->max, sim->dim))
         return sd_error_set(err, SD_ERR_INPUT, "%s overlaps %s", A->path,
                             B->path);
     }
@@ -308,6 +462,8 @@ int sd_geom_unfilled(const sd_geom *g, int n, int dim, const double p[3]) {
       const int open = d == 2 && g[e].type == SD_GEOM_TANK && g[e].open_top;
       in &= p[d] > g[e].min[d] && (open || p[d] < g[e].max[d]);
     }
+    if (in && g[e].type == SD_GEOM_MESH_OBSTACLE)
+      in = sd_mesh_winding(g[e].mesh, p) > 0.5;
     if (g[e].type == SD_GEOM_TANK) {
       tanks++;
       in_a_tank |= in;

@@ -15,6 +15,12 @@ independent readers (h5py, xml.etree) and checks them.
                                             the ballistic block: kinetic
                                             M |v0 + g t|^2 / 2, total constant,
                                             speed |v0 + g t|
+  check_output.py mesh MESH_CK BOX_CK RUN LO HI DP
+                                            a mesh obstacle's particles and
+                                            ghosts (checkpoint MESH_CK) are
+                                            the box obstacle's (BOX_CK); the
+                                            run's fluid stays out of the box
+                                            [LO, HI] and dp/2 off it
   check_output.py corrupt CHECKPOINT        overwrite 8 bytes in the middle
                                             of its first field's data (a
                                             fault for the restart to catch)
@@ -128,6 +134,49 @@ def check_energy(out, case_path):
     print(f"ok: energy and speed probes over {len(rows)} rows (M = {mass} kg, E = {e0:.6g} J)")
 
 
+def fields(path, names):
+    with h5py.File(path, "r") as f:
+        g = f["fields"]
+        return [np.stack([g[n][c][()] for c in sorted(g[n])], axis=1) for n in names]
+
+
+def check_mesh(mesh_ck, box_ck, run, lo, hi, dp):
+    lo, hi = np.array(json.loads(lo)), np.array(json.loads(hi))
+    (xm, km, gm), (xb, kb, gb) = (fields(p, ["position", "kind", "wall.ghost"])
+                                  for p in (mesh_ck, box_ck))
+    inside = lambda x: np.all((x > lo) & (x < hi), axis=1)
+    sel = [inside(x) & (k[:, 0] == 1) for x, k in ((xm, km), (xb, kb))]
+    if sel[0].sum() != sel[1].sum() or sel[0].sum() == 0:
+        fail(f"mesh obstacle has {sel[0].sum()} particles, the box {sel[1].sum()}")
+    om, ob = (np.lexsort(x[s].T[::-1]) for x, s in ((xm, sel[0]), (xb, sel[1])))
+    pm, pb = xm[sel[0]][om], xb[sel[1]][ob]
+    if np.max(np.abs(pm - pb)) > 1e-12:
+        fail(f"positions differ by {np.max(np.abs(pm - pb))} m")
+    # ghosts: equal where one face is strictly nearest (the box maps ties to
+    # the edge, the mesh to either face)
+    d = np.sort(np.concatenate([pm - lo, hi - pm], axis=1), axis=1)
+    clear = d[:, 1] - d[:, 0] > 1e-9
+    gdiff = np.max(np.abs(gm[sel[0]][om][clear] - gb[sel[1]][ob][clear]))
+    if gdiff > 1e-12:
+        fail(f"ghost vectors differ by {gdiff} m")
+    with h5py.File(f"{run}/particles.h5", "r") as f:
+        steps = sorted(k for k in f if k.startswith("step_"))
+        x0, k0 = f[steps[0]]["position"][()], f[steps[0]]["kind"][()]
+        last = steps[-1]
+        x, kind = f[last]["position"][()], f[last]["kind"][()]
+    # the carve: at the start no fluid inside the box or nearer than dp/2
+    f0 = x0[k0 == 0]
+    gap0 = np.linalg.norm(np.maximum(np.maximum(lo - f0, f0 - hi), 0), axis=1)
+    if gap0.min() < 0.5 * dp - 1e-9:
+        fail(f"fluid placed {gap0.min()} m from the obstacle, nearer than dp/2")
+    fl = x[kind == 0]
+    gap = np.linalg.norm(np.maximum(np.maximum(lo - fl, fl - hi), 0), axis=1)
+    if np.any(inside(fl)):
+        fail(f"{np.sum(inside(fl))} fluid particles inside the obstacle at {last}")
+    print(f"ok: {sel[0].sum()} obstacle particles as the box's, {clear.sum()} ghosts equal, "
+          f"{len(fl)} fluid particles outside it (nearest {gap.min():.4f} m at {last})")
+
+
 def corrupt(path):
     with h5py.File(path, "r") as f:
         g = f["fields"]
@@ -217,6 +266,8 @@ if __name__ == "__main__":
         check_fields(sys.argv[2])
     elif sys.argv[1] == "energy":
         check_energy(sys.argv[2], sys.argv[3])
+    elif sys.argv[1] == "mesh":
+        check_mesh(*sys.argv[2:7], float(sys.argv[7]))
     elif sys.argv[1] == "corrupt":
         corrupt(sys.argv[2])
     else:

@@ -96,16 +96,20 @@ run "faults: ... moved aside, the restart ends done" sh -c "'$SD' run --restart 
 # every step and a checkpoint every 0.05 s: the snapshots read back and the
 # run continues from its checkpoint to the end.  The writers close their
 # files after each write and replace checkpoints and indexes by rename.
-for at in 0.7 1.3 1.9; do
+# The moments count from its first checkpoint, so a slow start (a loaded
+# machine) does not leave nothing to continue from.
+for at in 0.2 0.6 1.1; do
   d=$F/kill$at
   # shellcheck disable=SC2086
   "$SD" run $H2 --set time.end=0.5 --set 'pipeline.output[out.hdf5].every=0.002' --checkpoint-every 0.05 --out "$d" 2>/dev/null &
   kpid=$!
+  w=0
+  while [ ! -f "$d/checkpoint.h5" ] && [ $w -lt 200 ]; do sleep 0.1; w=$((w + 1)); done
   sleep "$at"
   kill -KILL $kpid 2>/dev/null
   wait $kpid 2>/dev/null
-  if [ ! -f "$d/checkpoint.h5" ]; then ko "faults: killed at $at s" "no checkpoint written by then"
-  elif ! out=$("$PY" tests/check_output.py xdmf "$d"); then ko "faults: killed at $at s" "snapshots: $out"
-  elif ! out=$("$SD" run --restart "$d/checkpoint.h5" --out "$d" --quiet 2>&1); then ko "faults: killed at $at s" "restart: $out"
-  else ok "faults: killed at $at s: snapshots readable, restarted to the end"; fi
+  if [ ! -f "$d/checkpoint.h5" ]; then ko "faults: killed $at s after its first checkpoint" "no checkpoint written by then"
+  elif ! out=$("$PY" tests/check_output.py xdmf "$d"); then ko "faults: killed $at s after its first checkpoint" "snapshots: $out"
+  elif ! out=$("$SD" run --restart "$d/checkpoint.h5" --out "$d" --quiet 2>&1); then ko "faults: killed $at s after its first checkpoint" "restart: $out"
+  else ok "faults: killed $at s after its first checkpoint: snapshots readable, restarted to the end"; fi
 done

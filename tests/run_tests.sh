@@ -56,6 +56,7 @@ done < tests/cases_bad/EXPECT.tsv
 # Bodies with fluid and no coupling stage: allowed (a DEM test in water may
 # want it) but warned of, since the water will not move them.
 run "check warns: bodies in fluid, no coupling" sh -c "'$SD' check cases/floating_box.json --set dp=0.03 --set 'pipeline.rates[fsi.boundary_particles]=null' --set 'pipeline.rates[boundary.mdbc]=null' 2>&1 >/dev/null | grep -q 'no stage couples them'"
+run "check warns: bodies do not see a mesh obstacle" sh -c "'$SD' check cases/canelas1.json --set 'particles[2]={\"type\":\"mesh_obstacle\",\"name\":\"pier\",\"file\":\"meshes/pier.stl\",\"offset\":[6.5,0.35,0],\"scale\":0.5}' 2>&1 >/dev/null | grep -q 'particles.2. is a mesh obstacle: the fluid sees it, the 1 bodies do not'"
 run "check: a coupled case is not warned" sh -c "! '$SD' check cases/floating_box.json --set dp=0.03 2>&1 >/dev/null | grep -q 'couples'"
 # A folder holding a run is refused (exit 2, saying how to replace or
 # continue it), replaced with --overwrite (the old summary gone first), and
@@ -134,6 +135,17 @@ chmod 755 "$TMP/ww" && chmod 666 "$TMP/ww/p.so"
 run "plugins: refused when anyone can write the file" sh -c "'$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 >/dev/null; [ \$? -eq 2 ] && '$SD' check tests/cases/repulsion.json --set '$WW' 2>&1 | grep -q 'p.so is writable by anyone (a plugin is code that runs'"
 chmod 644 "$TMP/ww/p.so"
 run "plugins: loaded once only its owner can change it" "$SD" check tests/cases/repulsion.json --set "$WW"
+
+echo "== a mesh obstacle (an STL surface) against the same box obstacle"
+# A unit-cube STL scaled to 0.2 m: its particles and mDBC ghost vectors are
+# the box obstacle's; the water is carved round it (30 x 30 x 15 less the
+# 10 x 10 x 10 inside: 12,500) and stays out of it.
+MO=tests/cases/mesh_obstacle.json
+BOX='particles[block]={"type":"box_obstacle","name":"block","min":[0.2,0.2,0],"max":[0.4,0.4,0.2]}'
+run "mesh obstacle: alone" "$SD" run $MO --set 'particles[water]=null' --set physics.c0=20 --out "$TMP/mo1" --quiet --max-steps 1
+run "mesh obstacle: the box alone" "$SD" run $MO --set 'particles[water]=null' --set physics.c0=20 --set "$BOX" --out "$TMP/mo2" --quiet --max-steps 1
+run "mesh obstacle: in water" "$SD" run $MO --out "$TMP/mo3" --quiet
+run "mesh obstacle: the box's particles and ghosts, the water carved" sh -c "'$SD' check $MO | grep -q '^particles   12500 fluid' && '$PY' tests/check_output.py mesh '$TMP/mo1/checkpoint.h5' '$TMP/mo2/checkpoint.h5' '$TMP/mo3' '[0.2,0.2,0]' '[0.4,0.4,0.2]' 0.02"
 
 echo "== restart equivalence (neighbour interactions from the dlopen'd test plugin)"
 REP="tests/cases/repulsion.json"

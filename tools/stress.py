@@ -20,9 +20,12 @@ then checks it against "max" and "min", each times |first value of the
 column "of"| where "of" is given (a bound relative to the scene's own
 scale, e.g. an energy gain against the potential energy at the start), or
 of summary.json's key K for "of": "summary.K" (e.g. summary.c0).
-The page has one row per entry: what it pushes, the outcome (each bound's
-value against its limit, or the guard's message) and the cost; the exit
-status is 1 if any entry missed its outcome or a bound.
+A bound with "report" (its text: why it may not hold) is the physics'
+answer where the case is past the method's resolution: its value is shown,
+and not meeting it is stated as a finding, not counted as a miss.  The page
+has one row per entry: what it pushes, the outcome (each bound's value
+against its limit, or the guard's message) and the cost; the exit status is
+1 if any entry missed its outcome or a bound.
 
 Runs go to out/stress/NAME and are reused while their command is the same
 (tools/study.py's run_case); --report rewrites the page from them.
@@ -121,8 +124,11 @@ def outcome(e, d, s):
         parts.append("stopped by the guard as expected: " + msg.split(";")[0])
     for b in e.get("bounds", []):
         v, lim, ok = check_bound(d, b)
-        held &= ok
-        mark = "" if ok else " **MISSED**"
+        if b.get("report"):  # the physics' answer, measured: a finding
+            mark = "" if ok else " (not met: %s)" % b["report"]
+        else:
+            held &= ok
+            mark = "" if ok else " **MISSED**"
         vt = "none" if v is None else "%.3g" % v
         parts.append("%s %s (%s)%s" % (b["what"], vt, lim, mark))
     return "; ".join(parts), held

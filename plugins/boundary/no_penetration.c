@@ -55,6 +55,12 @@ static int no_penetration_init(sd_sim *sim, void *priv, sd_error *err) {
                             "%s: boundary.no_penetration covers fixed walls "
                             "only, and %s moves one",
                             path, sim->pipe[ph][k].path);
+  for (int e = 0; e < sim->ngeom; e++)
+    if (sim->geom[e].type == SD_GEOM_MESH_OBSTACLE)
+      return sd_error_set(err, SD_ERR_INPUT,
+                          "%s: boundary.no_penetration covers tanks and box "
+                          "obstacles, not the mesh obstacle %s",
+                          path, sim->geom[e].path);
   s->f_vm1 = sd_particles_find(&sim->P, "verlet.v_prev");
   if (!(s->pad = calloc((size_t)sim->ngeom + 1, sizeof *s->pad)))
     return sd_error_set(err, SD_ERR_FAIL, "%s: out of memory", path);

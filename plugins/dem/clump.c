@@ -48,12 +48,12 @@ double dem_shape_depth(const dem_shape *s, const double p[3]) {
     return m;
   }
   case DEM_SHAPE_SPHERE:
-    return s->radius - sqrt(dot(p, p));
+    return s->radius - sqrt(sd_dot(p, p));
   case DEM_SHAPE_CYLINDER:
     return fmin(s->radius - hypot(p[0], p[1]), 0.5 * s->length - fabs(p[2]));
   default: {
-    const double dist = dem_mesh_distance(&s->mesh, p);
-    return dem_mesh_winding(&s->mesh, p) > 0.5 ? dist : -dist;
+    const double dist = sd_mesh_distance(&s->mesh, p);
+    return sd_mesh_winding(&s->mesh, p) > 0.5 ? dist : -dist;
   }
   }
 }
@@ -72,7 +72,7 @@ void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]) {
     break;
   }
   case DEM_SHAPE_SPHERE: {
-    const double r = sqrt(dot(p, p));
+    const double r = sqrt(sd_dot(p, p));
     for (int d = 0; d < 3; d++)
       c[d] = r > 0 ? p[d] * s->radius / r : (d == 2 ? s->radius : 0);
     break;
@@ -90,7 +90,7 @@ void dem_shape_mirror(const dem_shape *s, const double p[3], double g[3]) {
     break;
   }
   default:
-    dem_mesh_closest(&s->mesh, p, c);
+    sd_mesh_closest(&s->mesh, p, c);
   }
   for (int d = 0; d < 3; d++)
     g[d] = 2.0 * c[d] - p[d];
@@ -403,7 +403,7 @@ void dem_shape_mass(const dem_shape *s, double rho, dem_massprops *mp) {
   }
   default: {
     double c[3], C[3][3];
-    dem_mesh_moments(&s->mesh, &V, c, C);
+    sd_mesh_moments(&s->mesh, &V, c, C);
     double M[10] = {V,       c[0] * V, c[1] * V, c[2] * V, C[0][0],
                     C[1][1], C[2][2],  C[0][1],  C[0][2],  C[1][2]};
     moments_to_props(M, rho, mp);
@@ -446,8 +446,8 @@ void dem_principal(const double I[3][3], double Ip[3], double R0[3][3]) {
                c1[3] = {R0[0][1], R0[1][1], R0[2][1]},
                c2[3] = {R0[0][2], R0[1][2], R0[2][2]};
   double x[3];
-  cross(c0, c1, x);
-  if (dot(x, c2) < 0)
+  sd_cross(c0, c1, x);
+  if (sd_dot(x, c2) < 0)
     for (int i = 0; i < 3; i++)
       R0[i][2] = -R0[i][2];
   gsl_eigen_symmv_free(w);

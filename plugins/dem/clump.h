@@ -19,8 +19,8 @@
 
 #include <stddef.h>
 
+#include "../../core/mesh.h"
 #include "../../core/sd_error.h"
-#include "mesh.h"
 
 typedef enum dem_shape_type {
   DEM_SHAPE_BOX = 0,
@@ -36,7 +36,7 @@ typedef struct dem_shape {
   double size[3]; /**< box edges */
   double radius;  /**< sphere, cylinder */
   double length;  /**< cylinder */
-  dem_mesh mesh;
+  sd_mesh mesh;
 } dem_shape;
 
 /** Spheres of a clump (centres in the frame the caller chose). */

@@ -98,8 +98,8 @@ static double energy(const dem_state *D, const sd_sim *sim) {
   double e = D->e_elastic;
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
-    e += 0.5 * b->mass * dot(b->v, b->v) + 0.5 * dot(b->w, D->b[i].L) -
-         b->mass * dot(sim->gravity, b->x);
+    e += 0.5 * b->mass * sd_dot(b->v, b->v) + 0.5 * sd_dot(b->w, D->b[i].L) -
+         b->mass * sd_dot(sim->gravity, b->x);
   }
   return e;
 }
@@ -175,7 +175,7 @@ static void place_particles(const dem_state *D, sd_sim *sim) {
     const double sb[3] = {s[0][i], s[1][i], s[2][i]};
     double r[3], wr[3];
     mat_vec(R[body[i]], sb, r);
-    cross(b->w, r, wr);
+    sd_cross(b->w, r, wr);
     for (int d = 0; d < 3; d++) {
       x[d][i] = b->x[d] + r[d];
       v[d][i] = b->v[d] + wr[d];
@@ -213,8 +213,8 @@ static int dem_run(sd_sim *sim, void *priv) {
   double vmax = 0;
   for (size_t i = 0; i < D->nb; i++) {
     const sd_body *b = &sim->bodies.b[i];
-    vmax = fmax(vmax,
-                sqrt(dot(b->v, b->v)) + sqrt(dot(b->w, b->w)) * D->b[i].rbound);
+    vmax = fmax(vmax, sqrt(sd_dot(b->v, b->v)) +
+                          sqrt(sd_dot(b->w, b->w)) * D->b[i].rbound);
   }
   const double v = fmax(D->v_ref, 2.0 * vmax);
   const double hmax = D->th1 * pow(v, -0.2) / D->steps_per_contact;

@@ -12,6 +12,7 @@
 
 #include <cJSON.h>
 
+#include "../../core/case.h"
 #include "../../core/sim.h"
 #include "clump.h"
 #include "dem.h"
@@ -201,6 +202,12 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
                             "%s = \"%s\": no \"particles\" entry has this "
                             "name",
                             q, o.from);
+      if (g->type == SD_GEOM_MESH_OBSTACLE)
+        return sd_error_set(err, SD_ERR_INPUT,
+                            "%s = \"%s\": a mesh obstacle is not a DEM wall "
+                            "(bodies do not collide with it; only the fluid "
+                            "sees it)",
+                            q, o.from);
       memcpy(o.min, g->min, sizeof o.min);
       memcpy(o.max, g->max, sizeof o.max);
       o.open_top = g->open_top;
@@ -209,7 +216,7 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
     memset(&w, 0, sizeof w);
     w.mat = mat;
     if (o.type == 0) {
-      const double nn = sqrt(dot(o.normal, o.normal));
+      const double nn = sqrt(sd_dot(o.normal, o.normal));
       if (!(nn > 0))
         return sd_error_set(err, SD_ERR_INPUT, "%s.normal: zero vector", p);
       w.g.type = SD_WALL_PLANE;
@@ -257,7 +264,7 @@ static int read_walls(dem_state *D, const sd_sim *sim, const cJSON *json,
 
 /* Rotation of the case (axis, angle) as a quaternion. */
 static void axis_angle(const double axis[3], double deg, double q[4]) {
-  const double n = sqrt(dot(axis, axis));
+  const double n = sqrt(sd_dot(axis, axis));
   const double a = deg * M_PI / 180.0;
   q[0] = cos(0.5 * a);
   for (int d = 0; d < 3; d++)
@@ -298,13 +305,8 @@ static int read_shape(const body_opts *o, const sd_sim *sim, const char *p,
     sd_path_key(q, sizeof q, p, "file");
     if (!*o->file)
       return sd_error_set(err, SD_ERR_INPUT, "%s is required for a mesh", q);
-    const char *slash = strrchr(sim->case_path, '/');
-    if (o->file[0] != '/' && slash)
-      snprintf(file, sizeof file, "%.*s/%s", (int)(slash - sim->case_path),
-               sim->case_path, o->file);
-    else
-      snprintf(file, sizeof file, "%s", o->file);
-    return dem_mesh_read(file, o->scale, q, &s->mesh, err);
+    sd_case_relative(sim->case_path, o->file, file, sizeof file);
+    return sd_mesh_read(file, o->scale, q, &s->mesh, err);
   }
   }
 }
@@ -560,7 +562,7 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
   const int dim = o.dim > 0 ? o.dim : (int)fmax(1.0, lround(L / sim->dp));
   dem_clump c;
   if ((rc = dem_clump_build(&shape, dim, o.sparsity, p, &c, err))) {
-    dem_mesh_free(&shape.mesh);
+    sd_mesh_free(&shape.mesh);
     return rc;
   }
   dem_massprops mp;
@@ -627,7 +629,7 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
       sb->bbox_body[0][d] = fmin(sb->bbox_body[0][d], bf[d] - c.r);
       sb->bbox_body[1][d] = fmax(sb->bbox_body[1][d], bf[d] + c.r);
     }
-    db->rbound = fmax(db->rbound, sqrt(dot(bf, bf)) + c.r);
+    db->rbound = fmax(db->rbound, sqrt(sd_dot(bf, bf)) + c.r);
     if (!c.surface[k])
       continue;
     memcpy(B->pts + 3 * m, bf, sizeof bf);
@@ -644,7 +646,7 @@ static int build_body(dem_state *D, sd_sim *sim, const cJSON *it, const char *p,
   dem_clump_free(&c);
   sb->pt_volume = pow(L / dim, 3);
   fluid_and_particles(D, sim, &shape, qc, o.position, R0, mp.com, i);
-  dem_mesh_free(&shape.mesh);
+  sd_mesh_free(&shape.mesh);
   return SD_OK;
 }
 
@@ -785,6 +787,13 @@ int dem_check_start(const dem_state *D, const sd_sim *sim, sd_error *err) {
                "(fsi.boundary_particles or fsi.contact_potential in "
                "pipeline.rates): the water will not move the bodies",
                D->nb);
+  for (int e = 0; e < sim->ngeom; e++)
+    if (sim->geom[e].type == SD_GEOM_MESH_OBSTACLE) {
+      sd_warning("%s is a mesh obstacle: the fluid sees it, the %zu bodies "
+                 "do not (they pass through it)",
+                 sim->geom[e].path, D->nb);
+      break;
+    }
   return SD_OK;
 }
 

@@ -142,7 +142,7 @@ static void apply(dem_body *db, const sd_body *b, const double x[3],
   double r[3], t[3];
   for (int d = 0; d < 3; d++)
     r[d] = x[d] - b->x[d];
-  cross(r, F, t);
+  sd_cross(r, F, t);
   for (int d = 0; d < 3; d++) {
     db->F[d] += sign * F[d];
     db->T[d] += sign * t[d];
@@ -159,7 +159,7 @@ static void contact_force(dem_state *D, const hm_pair *p, uint64_t key,
                           double delta, const double n[3], const double v12[3],
                           double h, double F[3], double *fn_out,
                           double *ft_out) {
-  const double vn = dot(v12, n);
+  const double vn = sd_dot(v12, n);
   double vt[3];
   for (int d = 0; d < 3; d++)
     vt[d] = v12[d] - vn * n[d];
@@ -175,11 +175,11 @@ static void contact_force(dem_state *D, const hm_pair *p, uint64_t key,
    * asked): Hertz (8/15) E* sqrt(R*) delta^(5/2), spring k_t |xi|^2 / 2. */
   if (D->energy_col >= 0)
     D->e_elastic += (8.0 / 15.0) * p->Estar * sd * delta * delta +
-                    4.0 * p->Gstar * sd * dot(s->xi, s->xi);
+                    4.0 * p->Gstar * sd * sd_dot(s->xi, s->xi);
   for (int d = 0; d < 3; d++)
     F[d] = Fn * n[d] + Ft[d];
   *fn_out = Fn;
-  *ft_out = D->log ? sqrt(dot(Ft, Ft)) : 0; /* for the log only */
+  *ft_out = D->log ? sqrt(sd_dot(Ft, Ft)) : 0; /* for the log only */
 }
 
 static void log_contact(dem_state *D, double t, size_t a, long b, double delta,
@@ -270,7 +270,7 @@ static void pair_candidates(dem_state *D, const sd_sim *sim, size_t i,
       const size_t kb = bb->pt0 + s;
       const double *cb = sw + 3 * kb;
       const double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
-      if (dot(dv, dv) >= cell * cell)
+      if (sd_dot(dv, dv) >= cell * cell)
         continue;
       if (D->ncand == D->cap_cand) {
         D->cap_cand = D->cap_cand ? 2 * D->cap_cand : 256;
@@ -362,7 +362,7 @@ void dem_moved(dem_state *D, const sd_sim *sim, double h) {
      * not w at its start; ample against that second-order difference */
     D->moved[i] +=
         1.5 * h *
-        (sqrt(dot(b->v, b->v)) + sqrt(dot(b->w, b->w)) * D->b[i].rbound);
+        (sqrt(sd_dot(b->v, b->v)) + sqrt(sd_dot(b->w, b->w)) * D->b[i].rbound);
     if (D->moved[i] > m1) {
       m2 = m1;
       m1 = D->moved[i];
@@ -395,7 +395,7 @@ static void sphere_contact(dem_state *D, sd_sim *sim, const dem_cand *c,
                *cb = sim->bodies.pts_world + 3 * (size_t)c->kb;
   const double ra = ba->pt_radius, rb = bb->pt_radius, reach = ra + rb;
   double dv[3] = {ca[0] - cb[0], ca[1] - cb[1], ca[2] - cb[2]};
-  const double d2 = dot(dv, dv);
+  const double d2 = sd_dot(dv, dv);
   if (d2 >= reach * reach || d2 == 0)
     return;
   const double dist = sqrt(d2), delta = reach - dist;

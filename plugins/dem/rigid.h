@@ -15,6 +15,7 @@
 #include <math.h>
 
 #include "../../core/bodies.h"
+#include "../../core/vec3.h"
 
 static inline void q_normalize(double q[4]) {
   const double s =
@@ -82,16 +83,6 @@ static inline void mat_tvec(const double R[3][3], const double v[3],
                             double o[3]) {
   for (int i = 0; i < 3; i++)
     o[i] = R[0][i] * v[0] + R[1][i] * v[1] + R[2][i] * v[2];
-}
-
-static inline void cross(const double a[3], const double b[3], double o[3]) {
-  o[0] = a[1] * b[2] - a[2] * b[1];
-  o[1] = a[2] * b[0] - a[0] * b[2];
-  o[2] = a[0] * b[1] - a[1] * b[0];
-}
-
-static inline double dot(const double a[3], const double b[3]) {
-  return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
 }
 
 /** omega = R(q) I_b^-1 R(q)^T L: angular velocity from angular momentum. */

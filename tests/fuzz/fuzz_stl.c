@@ -4,14 +4,14 @@
  *
  * An input is an STL file's bytes, ASCII or binary, written to a file of
  * its own (the reader takes a path, as a case names one) and read with
- * dem_mesh_read: a mesh or an error, never a crash, a hang or a leak.
+ * sd_mesh_read: a mesh or an error, never a crash, a hang or a leak.
  */
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <unistd.h>
 
-#include "../../plugins/dem/mesh.h"
+#include "../../core/mesh.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
@@ -26,9 +26,9 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
   fclose(f);
   if (put != size)
     return 0;
-  dem_mesh m;
+  sd_mesh m;
   sd_error err = {0};
-  if (dem_mesh_read(path, 1.0, "fuzz.stl", &m, &err) == SD_OK)
-    dem_mesh_free(&m);
+  if (sd_mesh_read(path, 1.0, "fuzz.stl", &m, &err) == SD_OK)
+    sd_mesh_free(&m);
   return 0;
 }

@@ -152,7 +152,7 @@ static void stl_box_moments_are_exact(void **state) {
     write_box_stl(path, a, b, c, bin, 0);
     dem_shape s = {.type = DEM_SHAPE_MESH};
     sd_error e;
-    assert_int_equal(dem_mesh_read(path, 2.0, "bodies[0].file", &s.mesh, &e),
+    assert_int_equal(sd_mesh_read(path, 2.0, "bodies[0].file", &s.mesh, &e),
                      SD_OK);
     remove(path);
     assert_int_equal(s.mesh.ntri, 12);
@@ -168,9 +168,9 @@ static void stl_box_moments_are_exact(void **state) {
       for (int j = 0; j < 3; j++)
         assert_true(fabs(mp.I[i][j] - ex.I[i][j]) < 1e-12 * ex.I[0][0]);
     const double in[3] = {0.3, 0.2, 0.1}, out[3] = {1.3, 0.2, 0.1};
-    assert_true(fabs(dem_mesh_winding(&s.mesh, in) - 1) < 1e-9);
-    assert_true(fabs(dem_mesh_winding(&s.mesh, out)) < 1e-9);
-    assert_true(fabs(dem_mesh_distance(&s.mesh, in) - 0.1) < 1e-12);
+    assert_true(fabs(sd_mesh_winding(&s.mesh, in) - 1) < 1e-9);
+    assert_true(fabs(sd_mesh_winding(&s.mesh, out)) < 1e-9);
+    assert_true(fabs(sd_mesh_distance(&s.mesh, in) - 0.1) < 1e-12);
     double g[3]; /* nearest face z = 0: the ghost node is at z = -0.1 */
     dem_shape_mirror(&s, in, g);
     assert_true(fabs(g[0] - 0.3) < 1e-12 && fabs(g[1] - 0.2) < 1e-12 &&
@@ -182,7 +182,7 @@ static void stl_box_moments_are_exact(void **state) {
     assert_int_equal(cm.n, cb.n);
     dem_clump_free(&cm);
     dem_clump_free(&cb);
-    dem_mesh_free(&s.mesh);
+    sd_mesh_free(&s.mesh);
   }
 }
 
@@ -191,14 +191,14 @@ static void stl_open_mesh_is_an_error(void **state) {
   char path[64];
   snprintf(path, sizeof path, "/tmp/sd_test_open_%d.stl", (int)getpid());
   write_box_stl(path, 1, 1, 1, 0, 1);
-  dem_mesh m;
+  sd_mesh m;
   sd_error e;
-  assert_int_equal(dem_mesh_read(path, 1.0, "bodies[2].file", &m, &e),
+  assert_int_equal(sd_mesh_read(path, 1.0, "bodies[2].file", &m, &e),
                    SD_ERR_INPUT);
   remove(path);
   assert_non_null(strstr(e.msg, "bodies[2].file"));
   assert_non_null(strstr(e.msg, "not closed"));
-  assert_int_equal(dem_mesh_read("/nonexistent.stl", 1.0, "f", &m, &e),
+  assert_int_equal(sd_mesh_read("/nonexistent.stl", 1.0, "f", &m, &e),
                    SD_ERR_INPUT);
 }
 
@@ -333,12 +333,12 @@ static void free_rotation(void **state) {
   const double Ia[3] = {1.0, 2.0, 3.0};
   double qa[4] = {1, 0, 0, 0}, La[3] = {0.1, 2.0, 0.05}, w[3];
   rigid_omega(qa, Ia, La, w);
-  const double E0 = 0.5 * dot(w, La);
+  const double E0 = 0.5 * sd_dot(w, La);
   double Emax = 0;
   for (int k = 0; k < 20000; k++) { /* 20 s: through the tennis-racket flips */
     rigid_rotate(qa, Ia, La, 1e-3);
     rigid_omega(qa, Ia, La, w);
-    Emax = fmax(Emax, fabs(0.5 * dot(w, La) / E0 - 1));
+    Emax = fmax(Emax, fabs(0.5 * sd_dot(w, La) / E0 - 1));
   }
   assert_true(Emax < 1e-4);
 }

@@ -11,15 +11,15 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "rigid.h"
+#include "vec3.h"
 
-void dem_mesh_free(dem_mesh *m) {
+void sd_mesh_free(sd_mesh *m) {
   free(m->v);
   m->v = NULL;
   m->ntri = 0;
 }
 
-static void push_tri(dem_mesh *m, size_t *cap, const double t[9]) {
+static void push_tri(sd_mesh *m, size_t *cap, const double t[9]) {
   if (m->ntri == *cap) {
     *cap = *cap ? 2 * *cap : 64;
     m->v = sd_realloc(m->v, *cap * 9 * sizeof(double));
@@ -28,7 +28,7 @@ static void push_tri(dem_mesh *m, size_t *cap, const double t[9]) {
 }
 
 /* Binary STL: 80-byte header, uint32 count, 50 bytes per triangle. */
-static int read_binary(FILE *f, long size, dem_mesh *m) {
+static int read_binary(FILE *f, long size, sd_mesh *m) {
   unsigned char hdr[84];
   if (size < 84 || fread(hdr, 1, 84, f) != 84)
     return -1;
@@ -52,7 +52,7 @@ static int read_binary(FILE *f, long size, dem_mesh *m) {
 }
 
 /* ASCII STL: "facet ... outer loop vertex x y z (x3) endloop endfacet". */
-static int read_ascii(FILE *f, dem_mesh *m) {
+static int read_ascii(FILE *f, sd_mesh *m) {
   char word[64];
   double t[9];
   int nv = 0;
@@ -91,8 +91,8 @@ static int cmp_edge(const void *x, const void *y) {
   return c ? c : cmp3(a->b, b->b);
 }
 
-int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
-                  sd_error *err) {
+int sd_mesh_read(const char *file, double scale, const char *path, sd_mesh *m,
+                 sd_error *err) {
   memset(m, 0, sizeof *m);
   FILE *f = fopen(file, "rb");
   if (!f)
@@ -108,13 +108,13 @@ int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
    * first when the size matches its record count exactly. */
   int rc = read_binary(f, size, m);
   if (rc) {
-    dem_mesh_free(m);
+    sd_mesh_free(m);
     rewind(f);
     rc = got == 5 && strncmp(head, "solid", 5) == 0 ? read_ascii(f, m) : -1;
   }
   fclose(f);
   if (rc || !m->ntri) {
-    dem_mesh_free(m);
+    sd_mesh_free(m);
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s = \"%s\": not a readable STL file (ASCII or "
                         "binary)",
@@ -142,9 +142,9 @@ int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
       e1[d] = p[3 + d] - p[d];
       e2[d] = p[6 + d] - p[d];
     }
-    cross(e1, e2, c);
-    if (sqrt(dot(c, c)) <= 1e-24 * diag * diag) {
-      dem_mesh_free(m);
+    sd_cross(e1, e2, c);
+    if (sqrt(sd_dot(c, c)) <= 1e-24 * diag * diag) {
+      sd_mesh_free(m);
       return sd_error_set(err, SD_ERR_INPUT,
                           "%s = \"%s\": triangle %zu is degenerate (zero "
                           "area)",
@@ -179,7 +179,7 @@ int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
   if (bad < ne) {
     const edge e = E[bad];
     free(E);
-    dem_mesh_free(m);
+    sd_mesh_free(m);
     return sd_error_set(err, SD_ERR_INPUT,
                         "%s = \"%s\": the mesh is not closed and consistently "
                         "oriented (edge (%g, %g, %g)-(%g, %g, %g) is not "
@@ -190,7 +190,7 @@ int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
   }
   free(E);
   double vol, c[3], C[3][3];
-  dem_mesh_moments(m, &vol, c, C);
+  sd_mesh_moments(m, &vol, c, C);
   if (vol < 0) /* normals point inwards: reverse every triangle */
     for (size_t t = 0; t < m->ntri; t++)
       for (int d = 0; d < 3; d++) {
@@ -206,15 +206,16 @@ int dem_mesh_read(const char *file, double scale, const char *path, dem_mesh *m,
 static double solid_angle(const double a[3], const double b[3],
                           const double c[3]) {
   double bc[3];
-  cross(b, c, bc);
-  const double la = sqrt(dot(a, a)), lb = sqrt(dot(b, b)), lc = sqrt(dot(c, c));
-  const double num = dot(a, bc);
+  sd_cross(b, c, bc);
+  const double la = sqrt(sd_dot(a, a)), lb = sqrt(sd_dot(b, b)),
+               lc = sqrt(sd_dot(c, c));
+  const double num = sd_dot(a, bc);
   const double den =
-      la * lb * lc + dot(a, b) * lc + dot(a, c) * lb + dot(b, c) * la;
+      la * lb * lc + sd_dot(a, b) * lc + sd_dot(a, c) * lb + sd_dot(b, c) * la;
   return 2.0 * atan2(num, den);
 }
 
-double dem_mesh_winding(const dem_mesh *m, const double p[3]) {
+double sd_mesh_winding(const sd_mesh *m, const double p[3]) {
   double s = 0;
   for (size_t t = 0; t < m->ntri; t++) {
     double a[3], b[3], c[3];
@@ -239,14 +240,14 @@ static double tri_dist2(const double p[3], const double a[3], const double b[3],
     ac[d] = c[d] - a[d];
     ap[d] = p[d] - a[d];
   }
-  const double d1 = dot(ab, ap), d2 = dot(ac, ap);
+  const double d1 = sd_dot(ab, ap), d2 = sd_dot(ac, ap);
   double bp[3], cp[3];
   for (int d = 0; d < 3; d++) {
     bp[d] = p[d] - b[d];
     cp[d] = p[d] - c[d];
   }
-  const double d3 = dot(ab, bp), d4 = dot(ac, bp);
-  const double d5 = dot(ab, cp), d6 = dot(ac, cp);
+  const double d3 = sd_dot(ab, bp), d4 = sd_dot(ac, bp);
+  const double d5 = sd_dot(ab, cp), d6 = sd_dot(ac, cp);
   const double va = d3 * d6 - d5 * d4, vb = d5 * d2 - d1 * d6,
                vc = d1 * d4 - d3 * d2;
   double u, v; /* closest point a + u ab + v ac */
@@ -272,10 +273,10 @@ static double tri_dist2(const double p[3], const double a[3], const double b[3],
     q[d] = a[d] + u * ab[d] + v * ac[d];
     e[d] = q[d] - p[d];
   }
-  return dot(e, e);
+  return sd_dot(e, e);
 }
 
-double dem_mesh_closest(const dem_mesh *m, const double p[3], double c[3]) {
+double sd_mesh_closest(const sd_mesh *m, const double p[3], double c[3]) {
   double best = INFINITY, q[3];
   c[0] = p[0], c[1] = p[1], c[2] = p[2];
   for (size_t t = 0; t < m->ntri; t++) {
@@ -289,23 +290,23 @@ double dem_mesh_closest(const dem_mesh *m, const double p[3], double c[3]) {
   return sqrt(best);
 }
 
-double dem_mesh_distance(const dem_mesh *m, const double p[3]) {
+double sd_mesh_distance(const sd_mesh *m, const double p[3]) {
   double c[3];
-  return dem_mesh_closest(m, p, c);
+  return sd_mesh_closest(m, p, c);
 }
 
 /* Each triangle and the origin span a signed tetrahedron; with A = [a b c]
  * its volume is det A / 6 and its second moments are
  * det A / 120 (A M A^T), M = [[2,1,1],[1,2,1],[1,1,2]] (the canonical
  * tetrahedron's covariance mapped by A; Tonon 2004, J. Math. Stat. 1:8). */
-void dem_mesh_moments(const dem_mesh *m, double *vol, double c[3],
-                      double C[3][3]) {
+void sd_mesh_moments(const sd_mesh *m, double *vol, double c[3],
+                     double C[3][3]) {
   double V = 0, S[3] = {0, 0, 0}, Q[3][3] = {{0}};
   for (size_t t = 0; t < m->ntri; t++) {
     const double *a = m->v + 9 * t, *b = a + 3, *cc = a + 6;
     double bc[3];
-    cross(b, cc, bc);
-    const double det = dot(a, bc);
+    sd_cross(b, cc, bc);
+    const double det = sd_dot(a, bc);
     V += det / 6.0;
     for (int d = 0; d < 3; d++)
       S[d] += det / 24.0 * (a[d] + b[d] + cc[d]);
