@@ -8,7 +8,7 @@
 #   make validate    validation runs and ParaView checks, docs/validation.md
 #   make accuracy    the shipped cases against their benchmarks, docs/accuracy.md
 #   make report      speed against error, docs/speed-vs-error.md (QUICK=1: minutes)
-#   make stress      the hard cases (cases/stress/suite.json), docs/stability.md
+#   make stress      the hard cases (studies/stress.json), docs/stability.md
 #   PORTABLE=1       no -march=native
 
 CC      ?= gcc
@@ -131,7 +131,7 @@ validate: deps deps-validate
 # cores) and held to its bounds; fails if one misses them
 stress: deps
 	$(MAKE) $(BUILD)/sphdem
-	SPHDEM=$(BUILD)/sphdem $(PY) tools/stress.py cases/stress/suite.json --threads $${THREADS:-2}
+	SPHDEM=$(BUILD)/sphdem $(PY) tools/stress.py studies/stress.json --threads $${THREADS:-2}
 
 docs: $(BUILD)/sphdem
 	$(BUILD)/sphdem plugins --markdown > docs/options.md

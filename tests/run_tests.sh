@@ -93,9 +93,9 @@ run "ballistic/3d check" "$PY" tests/check_output.py ballistic "$TMP/b3" cases/b
 # probe.energy on a tumbling cube in flight (bodies' translation and
 # rotation, gravity) against dem.bodies' own energy probe, written apart:
 # the two agree and neither drifts (no contact while it flies).
-run "dem/probe.energy matches dem.bodies' energy in flight" sh -c "'$SD' run cases/dem/cube_rest.json --out '$TMP/ce' --quiet --set time.end=0.3 --set 'bodies[cube].position=[0,0,0.5]' --set 'bodies[cube].velocity=[1,0,2]' --set 'bodies[cube].omega=[1,2,3]' --set 'pipeline.output[1]={\"stage\":\"probe.energy\",\"name\":\"E_total\",\"part\":\"total\"}' --set 'pipeline.output[2]={\"stage\":\"out.probes\",\"every\":0.01}' && '$PY' -c \"
+run "dem/probe.energy matches dem.bodies' energy in flight" sh -c "'$SD' run cases/dem/cube_rest.json --out '$TMP/cube_energy' --quiet --set time.end=0.3 --set 'bodies[cube].position=[0,0,0.5]' --set 'bodies[cube].velocity=[1,0,2]' --set 'bodies[cube].omega=[1,2,3]' --set 'pipeline.output[1]={\"stage\":\"probe.energy\",\"name\":\"E_total\",\"part\":\"total\"}' --set 'pipeline.output[2]={\"stage\":\"out.probes\",\"every\":0.01}' && '$PY' -c \"
 import csv
-r = list(csv.DictReader(open('$TMP/ce/probes.csv')))
+r = list(csv.DictReader(open('$TMP/cube_energy/probes.csv')))
 e0 = float(r[0]['energy'])
 assert len(r) == 31 and e0 > 1, (len(r), e0)
 for x in r:
@@ -236,7 +236,7 @@ THIN='pipeline.after_step=[{"stage":"test.thin","at":0.1,"rho":%s}]'
 "$SD" run tests/cases/repulsion.json --set "$(printf "$THIN" -1)" --out "$TMP/thin" --quiet >"$TMP/thin.log" 2>&1
 rc=$?
 [ $rc -eq 3 ] && grep -q "fell to a density at or below guard.min_density_ratio = 0 times rho0 = 1000 kg/m^3 and were removed.*rho = -1 kg/m^3" "$TMP/thin.log" &&
-  grep -q "11 of 1000 fluid particles .* fell to guard.min_density_ratio rho0" "$TMP/thin.log" && ok "guard/a density <= 0" ||
+  grep -q "11 of 1000 fluid particles lost by t = .*: 0 left the domain .*, 0 moved faster than guard.max_mach c0, 11 fell to a density at or below guard.min_density_ratio rho0" "$TMP/thin.log" && ok "guard/a density <= 0" ||
   ko "guard/a density <= 0" "exit $rc: $(cat "$TMP/thin.log")"
 run "guard/a density of rho0/2 stays by default" "$SD" run tests/cases/repulsion.json --set "$(printf "$THIN" 500)" \
   --out "$TMP/thin500" --quiet

@@ -1,6 +1,6 @@
 #!/usr/bin/python3
 """stress.py [SUITE.json] [--threads N] [--only TEXT] [--report]: run the
-hard cases of a stress suite (cases/stress/suite.json) and write its page
+hard cases of a stress suite (studies/stress.json) and write its page
 (docs/stability.md).
 
 Each entry runs one case (its file and --set overrides) and says what it
@@ -143,7 +143,7 @@ def cost(s):
 
 def main():
     args = sys.argv[1:]
-    suite_path = args[0] if args and not args[0].startswith("--") else os.path.join(ROOT, "cases/stress/suite.json")
+    suite_path = args[0] if args and not args[0].startswith("--") else os.path.join(ROOT, "studies/stress.json")
     threads = int(args[args.index("--threads") + 1]) if "--threads" in args else 2
     only = args[args.index("--only") + 1] if "--only" in args else None
     report = "--report" in args

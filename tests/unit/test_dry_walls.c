@@ -35,7 +35,8 @@ typedef struct scene {
 static void add_entry(scene *S, int k, const char *json) {
   cJSON *o = cJSON_Parse(json);
   sd_error e = {0};
-  assert_int_equal(sd_geom_parse(o, "particles[0]", 2, &S->geom[k], &e), 0);
+  assert_int_equal(sd_geom_parse(o, "particles[0]", &S->sim, &S->geom[k], &e),
+                   0);
   cJSON_Delete(o);
   sd_geom_generate(&S->geom[k], &S->sim, 1);
 }

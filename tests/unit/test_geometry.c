@@ -30,7 +30,7 @@ static void make_sim(sd_sim *s, int dim, double dp) {
 static size_t gen(sd_sim *s, const char *json, int write, sd_geom *g) {
   cJSON *o = cJSON_Parse(json);
   sd_error e = {0};
-  int rc = sd_geom_parse(o, "particles[0]", s->dim, g, &e);
+  int rc = sd_geom_parse(o, "particles[0]", s, g, &e);
   cJSON_Delete(o);
   if (rc)
     fail_msg("%s", e.msg);
