@@ -27,7 +27,8 @@ has one row per entry: what it pushes, the outcome (each bound's value
 against its limit, or the guard's message) and the cost; the exit status is
 1 if any entry missed its outcome or a bound.
 
-Runs go to out/stress/NAME and are reused while their command is the same
+The suite's "intro" opens the page and its "outro" (lines) closes it: what
+the rows found, in words.  Runs go to out/stress/NAME and are reused while their command is the same
 (tools/study.py's run_case); --report rewrites the page from them.
 """
 import csv
@@ -170,6 +171,7 @@ def main():
         lines.append("| `%s` | %s | %s | %s | %s |" % (
             e["name"], e["pushes"], text, "yes" if held else "**no**", cost(s) if s else ""))
         print("%s: %s" % (e["name"], "held" if held else "MISSED: " + text), flush=True)
+    lines += [""] + suite.get("outro", [])
     lines += ["", "Each case's file is in `cases/stress/` (the shipped cases with `--set` where the entry "
               "names one); the bounds, their reasons and the overrides are in `%s`. Machine: %s." % (
                   os.path.relpath(suite_path, ROOT), cpu_name()), ""]
