@@ -9,7 +9,7 @@ stop it with exit 3 and a message matching the regular expression
 "message") and the bounds its
 outputs must hold.  A bound reads one column of probes.csv or bodies.csv
 (or "speed": |v| of a body from vx, vy, vz; or a summary.json key with
-"summary") and takes a statistic of it:
+"summary", dotted into an object: "n_lost_by.speed") and takes a statistic of it:
 
   max, min, first, last    over the rows (those from t >= "after" on)
   rise                     the largest value less the first (a gain)
@@ -65,8 +65,10 @@ def rows(path, after):
 
 def series(d, b):
     """The values the bound b reads, in time order (a list of floats)."""
-    if "summary" in b:
-        v = summary(d).get(b["summary"])
+    if "summary" in b:  # a key, or a dotted path into an object
+        v = summary(d)
+        for k in b["summary"].split("."):
+            v = v.get(k) if isinstance(v, dict) else None
         return [] if v is None else [float(v)]
     rs = rows(os.path.join(d, b.get("file", "probes.csv")), b.get("after", -1e300))
     if "body" in b:
@@ -173,7 +175,7 @@ def main():
         print("%s: %s" % (e["name"], "held" if held else "MISSED: " + text), flush=True)
     lines += [""] + suite.get("outro", [])
     lines += ["", "Each case's file is in `cases/stress/` (the shipped cases with `--set` where the entry "
-              "names one); the bounds, their reasons and the overrides are in `%s`. Machine: %s." % (
+              "names one); the bounds, their reasons and the overrides are in `%s`. Wall times are as the runs went, on %s (a shared machine: other work may have run beside them)." % (
                   os.path.relpath(suite_path, ROOT), cpu_name()), ""]
     page = os.path.join(ROOT, suite["page"])
     open(page, "w").write("\n".join(lines))
