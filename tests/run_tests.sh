@@ -525,6 +525,21 @@ run "tools/convergence fits" "$PY" tests/check_convergence.py
 # finished runs (runs nothing: no "study:" line) and writes the same page.
 run "tools/study runs and writes its page" sh -c "SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>/dev/null >/dev/null && grep -q '^| fsi momentum | body.s velocity change (m/s) | 0\.00[0-9]* | 0\.00[0-9]* | 0\.00[0-9]* | [0-9.e-]* | [0-9.e-]* |' '$TMP/study/tiny.md'"
 run "tools/study reuses finished runs" sh -c "cp '$TMP/study/tiny.md' '$TMP/study/first.md' && SPHDEM='$SD' '$PY' tools/study.py tests/studies/tiny.json --out '$TMP/study' --page '$TMP/study/tiny.md' --threads 1 2>'$TMP/study/err' >/dev/null && ! grep -q '^study:' '$TMP/study/err' && cmp '$TMP/study/first.md' '$TMP/study/tiny.md'"
+# tools/stress.py on a suite of three ballistic runs: one holding its bounds
+# (a report bound's miss stated, not counted), one the guard must stop, one
+# missing a bound: the page has each row and the exit status is 1.
+cat > "$TMP/stress.json" <<EOF
+{"page": "$TMP/stress.md", "out": "$TMP/stress", "intro": "tiny",
+ "cases": [
+  {"name": "holds", "case": "cases/ballistic.json", "set": ["time.end=0.2"], "pushes": "p",
+   "bounds": [{"what": "lowest mean z", "column": "z_mean", "stat": "min", "min": 0},
+              {"what": "x_max under 0.1", "column": "x_max", "stat": "max", "max": 0.1, "report": "it flies"}]},
+  {"name": "stops", "case": "cases/ballistic.json", "set": ["domain.max=[2,1,10]"], "pushes": "p",
+   "expect": "unphysical", "message": "[1-9][0-9]* left the domain"},
+  {"name": "misses", "case": "cases/ballistic.json", "set": ["time.end=0.2"], "pushes": "p",
+   "bounds": [{"what": "x_max under 0.1", "column": "x_max", "stat": "max", "max": 0.1}]}]}
+EOF
+run "tools/stress: rows, the guard's stop, a miss (exit 1)" sh -c "SPHDEM='$SD' '$PY' tools/stress.py '$TMP/stress.json' --threads 1 >/dev/null 2>&1; [ \$? -eq 1 ] && grep -q '^| .holds. | p | lowest mean z [0-9.]* (>= 0); x_max under 0.1 [0-9.]* (<= 0.1) (not met: it flies) | yes |' '$TMP/stress.md' && grep -q '^| .stops. | p | stopped by the guard as expected: 100 of 1000 fluid particles lost' '$TMP/stress.md' && grep -q '^| .misses. | p | x_max under 0.1 [0-9.]* (<= 0.1) \*\*MISSED\*\* | \*\*no\*\* |' '$TMP/stress.md'"
 # The accuracy page, speed against error and their metrics (tests/check_pages.py):
 # made-up answers, then short real runs made, archived and read back.
 mkdir -p "$TMP/pages"
