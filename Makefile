@@ -97,7 +97,7 @@ test: deps
 
 # The fuzz targets (tests/fuzz/*.c), linked with libFuzzer's main.
 FUZZ_TARGETS := case stl checkpoint
-$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c $(BUILD)/libsphdem.a
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_file.h $(BUILD)/libsphdem.a
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) -fsanitize=fuzzer $< $(BUILD)/libsphdem.a $(LDFLAGS) $(LDLIBS) -o $@
 
@@ -150,7 +150,7 @@ accuracy: deps
 	SPHDEM=$(BUILD)/sphdem $(PY) tools/accuracy.py studies/accuracy.json $(if $(REPORT),--report)
 
 format:
-	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tests/fuzz/*.c tools/bench/*.c
+	clang-format -i core/*.[ch] plugins/*/*.[ch] tests/unit/*.[ch] tests/plugin/*.c tests/fuzz/*.[ch] tools/bench/*.c
 
 # clang-tidy (checks in .clang-tidy) with the flags clang knows: no gcc-only
 # warnings, no -march.

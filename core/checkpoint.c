@@ -12,11 +12,8 @@
 
 #include "h5util.h"
 
-/* Numbers stored per body, in this order (names are stored apart); the
- * last six (the Verlet impulse) came later: checkpoints without them
- * (BODY_NUMS_OLD) load with zeros there. */
+/* Numbers stored per body, in this order (names are stored apart). */
 #define BODY_NUMS 30
-#define BODY_NUMS_OLD 24
 static void body_pack(const sd_body *b, double *o) {
   int k = 0;
   o[k++] = b->mass;
@@ -39,7 +36,7 @@ static void body_pack(const sd_body *b, double *o) {
   for (int d = 0; d < 3; d++)
     o[k++] = b->jt_fluid[d];
 }
-static void body_unpack(sd_body *b, const double *o, int nums) {
+static void body_unpack(sd_body *b, const double *o) {
   int k = 0;
   b->mass = o[k++];
   b->volume = o[k++];
@@ -57,9 +54,9 @@ static void body_unpack(sd_body *b, const double *o, int nums) {
   for (int d = 0; d < 3; d++)
     b->w[d] = o[k++];
   for (int d = 0; d < 3; d++)
-    b->j_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
+    b->j_fluid[d] = o[k++];
   for (int d = 0; d < 3; d++)
-    b->jt_fluid[d] = nums > BODY_NUMS_OLD ? o[k++] : 0.0;
+    b->jt_fluid[d] = o[k++];
 }
 
 /* The checkpoint's header, in HDF5's user block (bytes HDF5 leaves to the
@@ -296,16 +293,15 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
    * count the file's size cannot hold is damage, refused before the store
    * is sized to it. */
   struct stat st;
+  const long long fsize = stat(path, &st) == 0 ? (long long)st.st_size : 0;
   const double need =
       n * (double)sd_particles_bytes_per_particle(P, SD_FIELD_CHECKPOINT);
-  if (!bad &&
-      (!(n >= 0) || stat(path, &st) != 0 || need > (double)st.st_size)) {
+  if (!bad && (!(n >= 0) || need > (double)fsize)) {
     H5Fclose(f);
     return sd_error_set(err, SD_ERR_INPUT,
                         "--restart %s: holds %g particles, more than its %lld "
                         "bytes can (the file is damaged)",
-                        path, n,
-                        (long long)(stat(path, &st) == 0 ? st.st_size : 0));
+                        path, n, fsize);
   }
   if (!bad)
     sd_particles_resize(P, (size_t)n);
@@ -334,17 +330,14 @@ int sd_checkpoint_read_state(sd_sim *sim, const char *path, sd_error *err) {
     H5Gclose(g);
   long nb = sd_h5_size(f, "bodies");
   const size_t nbody = sim->bodies.n;
-  const int nums = nb >= 0 && (size_t)nb == nbody * BODY_NUMS_OLD
-                       ? BODY_NUMS_OLD
-                       : BODY_NUMS;
-  if (!bad && nb > 0 && (size_t)nb == nbody * (size_t)nums) {
+  if (nb != (long)(nbody * BODY_NUMS)) {
+    bad = 1;
+  } else if (!bad && nb > 0) {
     double *buf = sd_malloc((size_t)nb * sizeof *buf);
     bad |= sd_h5_read(f, "bodies", SD_F64, buf, (size_t)nb) != nb;
     for (size_t i = 0; !bad && i < nbody; i++)
-      body_unpack(&sim->bodies.b[i], buf + i * (size_t)nums, nums);
+      body_unpack(&sim->bodies.b[i], buf + i * BODY_NUMS);
     free(buf);
-  } else if (nb != (long)(nbody * BODY_NUMS)) {
-    bad = 1;
   }
   hid_t gs = -1;
   if (!bad && H5Lexists(f, "stages", H5P_DEFAULT) > 0)

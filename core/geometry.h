@@ -69,7 +69,9 @@ int sd_geom_check(const sd_geom *g, int n, const struct sd_sim *sim,
 
 /**
  * Generate the particles of one entry into sim->P (write = 1), or only
- * count them, in closed form (write = 0).  Returns the number of particles.
+ * count them: in closed form, or as sd_geom_prepare counted them (write =
+ * 0), or by visiting the lattice (write = 2, what sd_geom_prepare does).
+ * Returns the number of particles.
  */
 size_t sd_geom_generate(const sd_geom *g, struct sd_sim *sim, int write);
 

@@ -406,6 +406,8 @@ static int cmd_run(const cli *c, sd_error *err) {
     return rc;
   }
   snprintf(sim.out_dir, sizeof sim.out_dir, "%s", out);
+  char sp[1100];
+  snprintf(sp, sizeof sp, "%s/summary.json", out);
   char logp[1100];
   /* appended to on a restart; a fresh run finds none (claim_out) */
   snprintf(logp, sizeof logp, "%s/log.txt", out);
@@ -442,10 +444,8 @@ static int cmd_run(const cli *c, sd_error *err) {
     /* Written now so that a run that dies (or whose disk fills) leaves a
      * summary that is not "done", and the room for the last one. */
     const sd_run_result running = {.status = "running", .wall_s_total = -1};
-    char sp0[1100];
-    snprintf(sp0, sizeof sp0, "%s/summary.json", out);
-    if (sd_summary_write(&sim, &running, NULL, sp0) != SD_OK)
-      rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", sp0,
+    if (sd_summary_write(&sim, &running, NULL, sp) != SD_OK)
+      rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", sp,
                         strerror(errno));
     if (rc == SD_OK)
       rc = sd_sim_run(&sim, &ro, &res, err);
@@ -460,8 +460,6 @@ static int cmd_run(const cli *c, sd_error *err) {
     sd_summary_time_line(&sim, res.wall_s, tl, sizeof tl);
     sd_log_detail("%s", tl);
   }
-  char sp[1100];
-  snprintf(sp, sizeof sp, "%s/summary.json", out);
   if (sim.integrator && sd_summary_write(&sim, &res, err, sp) != SD_OK &&
       rc == SD_OK)
     rc = sd_error_set(err, SD_ERR_FAIL, "%s: cannot write: %s", sp,

@@ -20,6 +20,7 @@
 
 #include "case.h"
 #include "checkpoint.h"
+#include "fuzz_file.h"
 #include "h5util.h"
 #include "sim.h"
 
@@ -52,17 +53,9 @@ static sd_sim *seed_sim(void) {
 }
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  static char path[64];
-  if (!path[0]) {
-    sd_h5_quiet();
-    snprintf(path, sizeof path, "/tmp/sphdem-fuzz-%ld.h5", (long)getpid());
-  }
-  FILE *f = fopen(path, "wb");
-  if (!f)
-    return 0;
-  const size_t put = fwrite(data, 1, size, f);
-  fclose(f);
-  if (put != size)
+  sd_h5_quiet();
+  const char *path = fuzz_file(data, size, "h5");
+  if (!path)
     return 0;
   sd_error err = {0};
   cJSON *json = NULL;

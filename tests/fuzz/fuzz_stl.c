@@ -12,19 +12,13 @@
 #include <unistd.h>
 
 #include "../../core/mesh.h"
+#include "fuzz_file.h"
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size);
 
 int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
-  static char path[64];
-  if (!path[0])
-    snprintf(path, sizeof path, "/tmp/sphdem-fuzz-%ld.stl", (long)getpid());
-  FILE *f = fopen(path, "wb");
-  if (!f)
-    return 0;
-  const size_t put = fwrite(data, 1, size, f);
-  fclose(f);
-  if (put != size)
+  const char *path = fuzz_file(data, size, "stl");
+  if (!path)
     return 0;
   sd_mesh m;
   sd_error err = {0};
